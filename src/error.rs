@@ -1,0 +1,111 @@
+//! Errors carried as values, and the warnings Radiance prints as it goes.
+//!
+//! A tool's `main` turns an [`Error`] into one line `prog: message` on stderr
+//! and an exit code; library code never prints fatal errors itself.
+
+use std::fmt;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
+
+/// What went wrong, in the exit-code classes Radiance uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Bad input from the user: exit 1.
+    User,
+    /// The system failed us (a file would not open): exit 2.
+    System,
+    /// Something we do not build yet: exit 1, with a message saying so.
+    Unsupported,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Error {
+    pub kind: Kind,
+    pub message: String,
+}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    pub fn user(message: impl Into<String>) -> Error {
+        Error { kind: Kind::User, message: message.into() }
+    }
+
+    pub fn system(message: impl Into<String>) -> Error {
+        Error { kind: Kind::System, message: message.into() }
+    }
+
+    pub fn unsupported(message: impl Into<String>) -> Error {
+        Error { kind: Kind::Unsupported, message: message.into() }
+    }
+
+    /// An I/O failure on `what` (a file name or a description).
+    pub fn io(what: &str, err: &std::io::Error) -> Error {
+        Error::system(format!("{what}: {err}"))
+    }
+
+    /// Prefix the message with more context (`file:line: ...`).
+    pub fn context(mut self, prefix: impl fmt::Display) -> Error {
+        self.message = format!("{prefix}: {}", self.message);
+        self
+    }
+
+    pub fn exit_code(&self) -> i32 {
+        match self.kind {
+            Kind::User | Kind::Unsupported => 1,
+            Kind::System => 2,
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Error {}
+
+static PROGNAME: OnceLock<String> = OnceLock::new();
+static WARNINGS: AtomicBool = AtomicBool::new(true);
+
+/// Set the program name used in messages (`argv[0]`'s base name).
+pub fn set_progname(argv0: &str) {
+    let base = argv0.rsplit('/').next().unwrap_or(argv0);
+    let _ = PROGNAME.set(base.to_string());
+}
+
+pub fn progname() -> &'static str {
+    PROGNAME.get().map(String::as_str).unwrap_or("radiance")
+}
+
+/// `-w`: turn warnings on or off.
+pub fn set_warnings(on: bool) {
+    WARNINGS.store(on, Ordering::Relaxed);
+}
+
+pub fn warnings_enabled() -> bool {
+    WARNINGS.load(Ordering::Relaxed)
+}
+
+/// Print `prog: warning - message` unless warnings are off.
+pub fn warning(message: impl fmt::Display) {
+    if warnings_enabled() {
+        eprintln!("{}: warning - {message}", progname());
+    }
+}
+
+/// Report a fatal error the way every tool does and give its exit code.
+pub fn report(err: &Error) -> i32 {
+    eprintln!("{}: {}", progname(), err.message);
+    err.exit_code()
+}
+
+/// Run a tool's body and exit with its code; a closed pipe ends quietly.
+pub fn exit_with(result: Result<()>) -> ! {
+    match result {
+        Ok(()) => std::process::exit(0),
+        Err(e) if e.message.contains("Broken pipe") => std::process::exit(0),
+        Err(e) => std::process::exit(report(&e)),
+    }
+}

@@ -1,0 +1,21 @@
+//! A reimplementation of the Radiance lighting-simulation toolchain.
+//!
+//! The library holds everything; the binaries under `bin/` parse their
+//! command lines and call it.
+
+pub mod color;
+pub mod error;
+pub mod render;
+pub mod scene;
+
+/// Radiance's geometric tolerance (`FTINY` in double-precision builds).
+pub const FTINY: f64 = 1e-6;
+
+/// The version string our tools report, as Radiance's `-version` does.
+pub const VERSION: &str = "RADIANCE 6.0a";
+
+pub use color::Color;
+pub use error::{Error, Result};
+
+/// Double-precision vectors, as Radiance's `FVECT`.
+pub type Vec3 = glam::DVec3;

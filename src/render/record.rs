@@ -1,0 +1,112 @@
+//! What one traced ray reports: the fields rtrace's `-o` letters print
+//! (`rtrace-rpict-cli.md` §3.3).
+
+use crate::scene::ObjIndex;
+use crate::{Color, Vec3};
+
+/// Radiance's "no intersection" distance.
+pub const FHUGE: f64 = 1e10;
+
+/// The fields of one ray, filled as far as the request needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RayRecord {
+    /// `o`, `d`: origin and unit direction as traced.
+    pub origin: Vec3,
+    pub direction: Vec3,
+    /// `v`: radiance (irradiance with `-i`/`-I`).
+    pub value: Color,
+    /// `V`: value × coefficient to the primary (trace mode).
+    pub contribution: Color,
+    /// `w`: ray weight.
+    pub weight: f64,
+    /// `W`: colour coefficient to the primary.
+    pub coefficient: Color,
+    /// `l`: effective length; `L`: distance to the first intersection.
+    pub effective_length: f64,
+    pub first_length: f64,
+    /// `c`: local (u, v) coordinates.
+    pub uv: [f64; 2],
+    /// `p`: intersection point (the origin when nothing was hit).
+    pub point: Vec3,
+    /// `n`: perturbed normal facing the ray; `N`: unperturbed geometric normal.
+    pub normal: Vec3,
+    pub geometric_normal: Vec3,
+    /// `s`, `m`, `M`: the surface hit, its modifier, and the material that shaded it.
+    pub surface: Option<ObjIndex>,
+    pub modifier: Option<ObjIndex>,
+    pub material: Option<ObjIndex>,
+    /// `r`, `R`: mirrored contribution and length; `x`, `X`: the rest.
+    pub mirrored: Color,
+    pub mirrored_length: f64,
+    pub unmirrored: Color,
+    pub unmirrored_length: f64,
+    /// Depth in the ray tree (0 = primary); trace lines are indented by it.
+    pub depth: u32,
+    /// A shadow ray toward a source (printed only by `-oT`).
+    pub shadow: bool,
+    /// Whether anything was hit (a distant source counts as a hit).
+    pub hit: bool,
+}
+
+impl RayRecord {
+    /// The record of a ray that hits nothing, or of a flush request.
+    pub fn missed(origin: Vec3, direction: Vec3) -> RayRecord {
+        RayRecord {
+            origin,
+            direction,
+            value: Color::ZERO,
+            contribution: Color::ZERO,
+            weight: 1.0,
+            coefficient: Color::ONE,
+            effective_length: FHUGE,
+            first_length: FHUGE,
+            uv: [0.0, 0.0],
+            point: origin,
+            normal: Vec3::ZERO,
+            geometric_normal: Vec3::ZERO,
+            surface: None,
+            modifier: None,
+            material: None,
+            mirrored: Color::ZERO,
+            mirrored_length: FHUGE,
+            unmirrored: Color::ZERO,
+            unmirrored_length: FHUGE,
+            depth: 0,
+            shadow: false,
+            hit: false,
+        }
+    }
+}
+
+/// What an rtrace run asks of each ray.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Request {
+    /// Shading is needed (`v V r x` letters, or `-I`/`-i`); otherwise the
+    /// ray is only cast (`o d c L p N s w m M`).
+    pub shade: bool,
+    /// `-I`: irradiance at the given point with the given normal.
+    pub irradiance_at_point: bool,
+    /// `t`: report every ray traced; `T`: also shadow rays.
+    pub trace: bool,
+    pub trace_shadow: bool,
+    /// `-ld`: limit the ray to its input direction's length.
+    pub limit_distance: bool,
+}
+
+/// A ray tree's answer: the primary ray, and in trace mode every ray traced
+/// in the order it finished (children before parents).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TracedRay {
+    pub primary: RayRecord,
+    pub trace: Vec<RayRecord>,
+}
+
+/// Anything that answers rtrace's rays.
+pub trait RayTracer: Sync {
+    /// Trace one input ray (`direction` as given, not yet normalised; never
+    /// zero). `seed` identifies the ray for repeatable random numbers.
+    fn trace(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> TracedRay;
+
+    /// The scene whose object indices the records name.
+    fn scene(&self) -> &crate::scene::Scene;
+}
