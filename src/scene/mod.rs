@@ -1,7 +1,12 @@
 //! The Radiance scene language: object types, objects, and the reader.
 
+pub mod layout;
+pub mod modifiers;
 pub mod object;
+pub mod reader;
 pub mod types;
+pub mod words;
 
 pub use object::{Location, ObjIndex, Object, Scene};
 pub use types::{Class, ObjType};
+pub use reader::{read_scene, SceneReader};

@@ -1,0 +1,299 @@
+//! The scene reader: Radiance's `readobj`/`getobject` (`scene-language.md`
+//! §1). Reads files, standard input and `!command` output into one
+//! [`Scene`], resolving modifier names and aliases as it goes.
+//!
+//! Errors are one line, `FILE:LINE: what is wrong (type "name")`; warnings
+//! (empty inputs, failed commands) go through [`warning`].
+
+use std::io::Read;
+use std::os::unix::ffi::OsStrExt;
+use std::process::{Command, Stdio};
+use std::sync::Arc;
+
+use crate::error::{warning, Error, Result};
+
+use super::layout;
+use super::modifiers::ModifierTable;
+use super::object::{Location, ObjIndex, Object, Scene};
+use super::types::ObjType;
+use super::words::{parse_int, parse_real, Cursor};
+
+/// The modifier word that only an alias may use.
+const INHERIT: &str = "inherit";
+
+/// What the modifier word of an object named.
+#[derive(Clone, Copy, PartialEq)]
+enum Modifier {
+    Given(Option<ObjIndex>),
+    Inherit,
+}
+
+/// Reads scene inputs one after another into one scene.
+#[derive(Debug, Default)]
+pub struct SceneReader {
+    scene: Scene,
+    mods: ModifierTable,
+}
+
+/// Where a message points: the input's name and a line.
+struct At<'s> {
+    file: &'s Arc<str>,
+    line: u32,
+}
+
+impl At<'_> {
+    fn error(&self, message: impl std::fmt::Display) -> Error {
+        Error::user(format!("{}:{}: {message}", self.file, self.line))
+    }
+}
+
+fn text(word: &[u8]) -> String {
+    String::from_utf8_lossy(word).into_owned()
+}
+
+/// An I/O error's text without Rust's ` (os error N)` tail, as `perror`
+/// would print it.
+fn os_message(err: &std::io::Error) -> String {
+    let s = err.to_string();
+    match s.find(" (os error ") {
+        Some(i) => s[..i].to_string(),
+        None => s,
+    }
+}
+
+impl SceneReader {
+    pub fn new() -> SceneReader {
+        SceneReader::default()
+    }
+
+    /// Continue after the objects of an existing scene (oconv -i): the
+    /// modifier table is rebuilt from it.
+    pub fn with_scene(scene: Scene) -> SceneReader {
+        let mods = ModifierTable::from_objects(&scene.objects);
+        SceneReader { scene, mods }
+    }
+
+    /// Read one scene input as oconv/rtrace name it: a file name, "-" for
+    /// stdin, or "!command" (run through `sh -c`, its stdout parsed as
+    /// scene text; nested `!` lines too).
+    pub fn read_input(&mut self, name: &str) -> Result<()> {
+        if name == "-" {
+            let mut buf = Vec::new();
+            std::io::stdin()
+                .read_to_end(&mut buf)
+                .map_err(|e| Error::system(format!("(standard input): error reading scene: {}", os_message(&e))))?;
+            self.read_bytes(&buf, "standard input")
+        } else if name.starts_with('!') {
+            self.run_command(name.as_bytes())
+        } else {
+            let buf = std::fs::read(name).map_err(|e| {
+                Error::system(format!("cannot open scene file \"{name}\": {}", os_message(&e)))
+            })?;
+            self.read_bytes(&buf, name)
+        }
+    }
+
+    /// Parse scene text; `source` names it in messages.
+    pub fn read_str(&mut self, text: &str, source: &str) -> Result<()> {
+        self.read_bytes(text.as_bytes(), source)
+    }
+
+    pub fn finish(self) -> Scene {
+        self.scene
+    }
+
+    /// Parse one input's text and warn if it held no objects.
+    fn read_bytes(&mut self, text: &[u8], source: &str) -> Result<()> {
+        let before = self.scene.len();
+        self.parse(text, &Arc::from(source))?;
+        if self.scene.len() == before {
+            warning(format!("({source}): empty file"));
+        }
+        Ok(())
+    }
+
+    /// Run a `!command` line (given with its `!`) and read its output.
+    fn run_command(&mut self, line: &[u8]) -> Result<()> {
+        let name = text(line);
+        let shell_text = std::ffi::OsStr::from_bytes(line.get(1..).unwrap_or_default());
+        let output = Command::new("/bin/sh")
+            .arg("-c")
+            .arg(shell_text)
+            .stdin(Stdio::inherit())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .output()
+            .map_err(|e| Error::system(format!("cannot execute \"{name}\": {}", os_message(&e))))?;
+        let before = self.scene.len();
+        self.parse(&output.stdout, &Arc::from(name.as_str()))?;
+        if !output.status.success() {
+            warning(format!("bad status from \"{name}\""));
+        }
+        if self.scene.len() == before {
+            warning(format!("({name}): empty file"));
+        }
+        Ok(())
+    }
+
+    /// The statement loop: white space, `#` comments, `!` commands, objects.
+    fn parse(&mut self, text: &[u8], file: &Arc<str>) -> Result<()> {
+        let mut cur = Cursor::new(text);
+        while cur.skip_space() {
+            match cur.peek() {
+                Some(b'#') => cur.skip_comment(),
+                Some(b'!') => {
+                    let line = cur.command_line();
+                    self.run_command(&line)?;
+                }
+                _ => self.read_object(&mut cur, file)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// One primitive: `modifier type identifier` and its arguments.
+    fn read_object(&mut self, cur: &mut Cursor, file: &Arc<str>) -> Result<()> {
+        let start = At { file, line: cur.line() };
+        let Some((mword, mline)) = cur.word() else { return Ok(()) };
+        let mname = text(&mword);
+        let tword = cur.word();
+        let iword = cur.word();
+        let object = match &iword {
+            Some((w, _)) => format!(" (object \"{}\")", text(w)),
+            None => String::new(),
+        };
+        let at_mod = At { file, line: mline };
+        if mname.contains('\t') {
+            return Err(at_mod.error(format!("illegal tab in modifier \"{mname}\"")));
+        }
+        let modifier = match mname.as_str() {
+            "void" => Modifier::Given(None),
+            INHERIT => Modifier::Inherit,
+            _ => match self.mods.lookup(&mname) {
+                Some(i) => Modifier::Given(Some(i)),
+                None => return Err(at_mod.error(format!("undefined modifier \"{mname}\"{object}"))),
+            },
+        };
+        let Some((tword, tline)) = tword else {
+            return Err(start.error(format!("missing type after modifier \"{mname}\"")));
+        };
+        let tname = text(&tword);
+        let Some(otype) = ObjType::from_name(&tname) else {
+            let at = At { file, line: tline };
+            return Err(at.error(format!("unknown type \"{tname}\"{object}")));
+        };
+        let Some((iword, iline)) = iword else {
+            return Err(start.error(format!("missing identifier for {tname}")));
+        };
+        let name = text(&iword);
+        if name.contains('\t') {
+            let at = At { file, line: iline };
+            return Err(at.error(format!("illegal tab in identifier \"{name}\"")));
+        }
+        let what = format!("{tname} \"{name}\"");
+        let loc = Location { file: file.clone(), line: start.line };
+        let obj = if otype == ObjType::Alias {
+            self.alias(cur, &start, modifier, name, loc)?
+        } else {
+            let (sargs, rargs) = read_arguments(cur, &start, &what)?;
+            let Modifier::Given(modifier) = modifier else {
+                return Err(start.error(format!("inappropriate use of '{INHERIT}' modifier ({what})")));
+            };
+            let obj = Object { otype, name, modifier, sargs, rargs, loc };
+            if otype.is_geometry() {
+                layout::check(&obj).map_err(|e| e.context(format!("{file}:{}", start.line)))?;
+            }
+            obj
+        };
+        self.scene.objects.push(obj);
+        self.mods.insert(&self.scene.objects, self.scene.objects.len() - 1);
+        Ok(())
+    }
+
+    /// `modifier alias name target`, stored as octree-file.md §4 says.
+    fn alias(&self, cur: &mut Cursor, start: &At, modifier: Modifier, name: String, loc: Location) -> Result<Object> {
+        let Some((tword, tline)) = cur.word() else {
+            return Err(start.error(format!("missing reference for alias \"{name}\"")));
+        };
+        let tname = text(&tword);
+        let Some(mut target) = self.mods.lookup(&tname) else {
+            let at = At { file: start.file, line: tline };
+            return Err(at.error(format!("bad reference \"{tname}\" (alias \"{name}\")")));
+        };
+        let objects = &self.scene.objects;
+        // Skip chains of pure synonyms to what they stand for.
+        while let Some(o) = objects.get(target) {
+            match o.modifier {
+                Some(m) if o.otype == ObjType::Alias && o.sargs.is_empty() => target = m,
+                _ => break,
+            }
+        }
+        let target_mod = objects.get(target).and_then(|o| o.modifier);
+        let (modifier, sargs) = match modifier {
+            Modifier::Inherit => (Some(target), Vec::new()),
+            Modifier::Given(m) if m == target_mod => (Some(target), Vec::new()),
+            Modifier::Given(m) => (m, vec![tname]),
+        };
+        Ok(Object { otype: ObjType::Alias, name, modifier, sargs, rargs: Vec::new(), loc })
+    }
+}
+
+/// Read an argument count word; `what` describes the object for messages.
+fn read_count(cur: &mut Cursor, start: &At, kind: &str, what: &str) -> Result<usize> {
+    let Some((w, line)) = cur.word() else {
+        return Err(start.error(format!("missing {kind} count ({what})")));
+    };
+    let at = At { file: start.file, line };
+    match parse_int(&w).map(usize::try_from) {
+        Some(Ok(n)) => Ok(n),
+        _ => Err(at.error(format!("bad {kind} count \"{}\" ({what})", text(&w)))),
+    }
+}
+
+/// `Ns s1 … Ni Nr r1 …` with Ni = 0.
+fn read_arguments(cur: &mut Cursor, start: &At, what: &str) -> Result<(Vec<String>, Vec<f64>)> {
+    let ns = read_count(cur, start, "string argument", what)?;
+    // Push as words come: a huge count must not allocate before the words exist.
+    let mut sargs = Vec::new();
+    for _ in 0..ns {
+        let Some((w, _)) = cur.word() else {
+            return Err(start.error(format!("missing string argument ({what})")));
+        };
+        sargs.push(text(&w));
+    }
+    let Some((w, line)) = cur.word() else {
+        return Err(start.error(format!("missing integer argument count ({what})")));
+    };
+    if parse_int(&w) != Some(0) {
+        let at = At { file: start.file, line };
+        let msg = match parse_int(&w) {
+            Some(_) => "non-zero integer argument count",
+            None => "bad integer argument count",
+        };
+        return Err(at.error(format!("{msg} \"{}\" ({what})", text(&w))));
+    }
+    let nr = read_count(cur, start, "real argument", what)?;
+    let mut rargs = Vec::new();
+    for _ in 0..nr {
+        let Some((w, line)) = cur.word() else {
+            return Err(start.error(format!("missing real argument ({what})")));
+        };
+        match parse_real(&w) {
+            Some(v) => rargs.push(v),
+            None => {
+                let at = At { file: start.file, line };
+                return Err(at.error(format!("bad real argument \"{}\" ({what})", text(&w))));
+            }
+        }
+    }
+    Ok((sargs, rargs))
+}
+
+/// Read all inputs in order into one scene.
+pub fn read_scene(inputs: &[String]) -> Result<Scene> {
+    let mut reader = SceneReader::new();
+    for input in inputs {
+        reader.read_input(input)?;
+    }
+    Ok(reader.finish())
+}
