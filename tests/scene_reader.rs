@@ -232,7 +232,7 @@ fn files_and_scene_continuation() {
     assert_eq!(r.finish(), s);
 
     let missing = dir.join("local.rad").display().to_string();
-    let e = read_scene(&[missing.clone()]).unwrap_err();
+    let e = read_scene(std::slice::from_ref(&missing)).unwrap_err();
     assert_eq!(e.kind, Kind::System);
     assert_eq!(e.message, format!("cannot open scene file \"{missing}\": No such file or directory"));
     std::fs::remove_dir_all(&dir).unwrap();

@@ -29,7 +29,7 @@ impl Count {
             Count::Exactly(k) => n == k,
             Count::AtLeast(k) => n >= k,
             Count::OneOf(ks) => ks.contains(&n),
-            Count::Vertices => n >= 9 && n % 3 == 0,
+            Count::Vertices => n >= 9 && n.is_multiple_of(3),
         }
     }
 }

@@ -99,9 +99,7 @@ impl ModifierTable {
 fn modifier_strings(t: ObjType, nstrings: usize) -> usize {
     match t {
         ObjType::Alias | ObjType::Illum | ObjType::Mirror => nstrings.min(1),
-        ObjType::Mixfunc | ObjType::Mixdata | ObjType::Mixtext | ObjType::Mixpict => {
-            if nstrings >= 2 { 2 } else { 0 }
-        }
+        ObjType::Mixfunc | ObjType::Mixdata | ObjType::Mixtext | ObjType::Mixpict if nstrings >= 2 => 2,
         ObjType::Antimatter => nstrings,
         _ => 0,
     }
