@@ -3,8 +3,10 @@
 //! The library holds everything; the binaries under `bin/` parse their
 //! command lines and call it.
 
+pub mod accel;
 pub mod color;
 pub mod error;
+pub mod geometry;
 pub mod render;
 pub mod scene;
 

@@ -1,0 +1,5 @@
+//! Acceleration structures for ray queries over the scene's surfaces.
+
+pub mod bvh;
+
+pub use bvh::{Bvh, Hit};

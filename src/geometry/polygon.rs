@@ -1,0 +1,180 @@
+//! `polygon`: a planar face, convex or not, with holes cut through coincident
+//! seam edges; normal by the right-hand rule (vertices counter-clockwise
+//! seen from the front).
+
+use crate::error::warning;
+use crate::scene::Object;
+use crate::{FTINY, Result, Vec3};
+
+use super::{bad_args, normalize};
+
+/// Allowed distance of a vertex from the plane before the `non-planar
+/// vertex` warning (relative to the plane offset, or absolute near 0).
+const VERTEPS: f64 = 1e-5;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polygon {
+    pub vertices: Vec<Vec3>,
+    /// Unit normal.
+    pub normal: Vec3,
+    /// Plane offset: mean of `normal · v` over the vertices.
+    pub offset: f64,
+    pub area: f64,
+    /// Dominant axis of the normal: the inside test projects along it.
+    ax: usize,
+}
+
+/// `FRELEQ`: relative equality within FTINY.
+fn rel_eq(a: f64, b: f64) -> bool {
+    (a - b).abs() <= FTINY * 0.5 * (a.abs() + b.abs())
+}
+
+impl Polygon {
+    /// Normalisation of §2.1: a closing vertex equal to the first is dropped
+    /// (n > 3); zero area drops the polygon with a warning; vertices off the
+    /// plane only warn.
+    pub fn from_object(obj: &Object) -> Result<Option<Polygon>> {
+        let a = &obj.rargs;
+        if a.len() < 9 || a.len() % 3 != 0 {
+            return Err(bad_args(obj));
+        }
+        let mut vertices: Vec<Vec3> = a.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+        let n = vertices.len();
+        if n > 3 && vertices[0].distance_squared(vertices[n - 1]) <= FTINY * FTINY {
+            vertices.pop();
+        }
+        let v0 = vertices[0];
+        let mut normal = Vec3::ZERO;
+        for w in vertices[1..].windows(2) {
+            normal += (w[0] - v0).cross(w[1] - v0);
+        }
+        let len = normalize(&mut normal);
+        if len == 0.0 {
+            warning(format!("zero area for {}", obj.describe()));
+            return Ok(None);
+        }
+        let mut offset = normal.dot(v0);
+        let small = offset.abs() <= VERTEPS;
+        let mut bad = false;
+        for (i, v) in vertices.iter().enumerate().skip(1) {
+            let d = normal.dot(*v);
+            let i = i as f64;
+            bad |= if small { (d - offset / i).abs() > VERTEPS } else { (1.0 - d * i / offset).abs() > VERTEPS };
+            offset += d;
+        }
+        offset /= vertices.len() as f64;
+        if vertices.len() > 3 && bad {
+            warning(format!("non-planar vertex for {}", obj.describe()));
+        }
+        let mut ax = usize::from(normal.y.abs() > normal.x.abs());
+        if normal.z.abs() > normal[ax].abs() {
+            ax = 2;
+        }
+        Ok(Some(Polygon { vertices, normal, offset, area: 0.5 * len, ax }))
+    }
+
+    /// Distance to the plane, then the inside test on the plane point.
+    pub fn intersect(&self, org: Vec3, dir: Vec3, tmax: f64) -> Option<f64> {
+        let rdot = -dir.dot(self.normal);
+        if rdot.abs() <= FTINY {
+            return None; // parallel to the plane
+        }
+        let t = (org.dot(self.normal) - self.offset) / rdot;
+        if t <= FTINY || t >= tmax {
+            return None;
+        }
+        self.contains(org + dir * t).then_some(t)
+    }
+
+    /// Radiance's inside test: crossings of a ray along +u in the plane
+    /// projected along the dominant axis, counting points on an edge as
+    /// inside (so seam edges of a hole leave no crack).
+    pub fn contains(&self, p: Vec3) -> bool {
+        let u = (self.ax + 1) % 3;
+        let w = (u + 1) % 3;
+        let (x, y) = (p[u], p[w]);
+        let mut crossings = 0u32;
+        let mut prev = self.vertices[self.vertices.len() - 1];
+        for &cur in &self.vertices {
+            let (pu, pw, qu, qw) = (prev[u], prev[w], cur[u], cur[w]);
+            prev = cur;
+            if rel_eq(pw, y) && rel_eq(qw, y) && ((pu > x) != (qu > x)) {
+                return true; // on a horizontal edge
+            }
+            if (pw > y) != (qw > y) {
+                let right = u8::from(pu > x) + u8::from(qu > x);
+                if right == 2 {
+                    crossings += 1;
+                } else if right == 1 {
+                    let a = (pw - y) * (qu - x);
+                    let b = (pu - x) * (qw - y);
+                    if rel_eq(a, b) {
+                        return true; // on a slanted edge
+                    }
+                    crossings += u32::from((qw > pw) != (a > b));
+                } else if rel_eq(pu, x) && rel_eq(qu, x) {
+                    return true; // on a vertical edge
+                }
+            }
+        }
+        crossings & 1 == 1
+    }
+
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        self.vertices.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), v| (lo.min(*v), hi.max(*v)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::testutil::obj;
+    use crate::scene::ObjType;
+
+    fn poly(v: &[f64]) -> Polygon {
+        Polygon::from_object(&obj(ObjType::Polygon, "p", v)).unwrap().unwrap()
+    }
+
+    #[test]
+    fn normal_area_offset_and_closing_vertex() {
+        let p = poly(&[0., 0., 1., 2., 0., 1., 2., 2., 1., 0., 2., 1., 0., 0., 1.]);
+        assert_eq!(p.vertices.len(), 4);
+        assert_eq!(p.normal, Vec3::Z);
+        assert_eq!(p.area, 4.0);
+        assert_eq!(p.offset, 1.0);
+        let cw = poly(&[0., 0., 0., 0., 1., 0., 1., 0., 0.]);
+        assert_eq!(cw.normal, -Vec3::Z);
+    }
+
+    #[test]
+    fn degenerate_and_bad_polygons() {
+        assert_eq!(Polygon::from_object(&obj(ObjType::Polygon, "z", &[0., 0., 0., 1., 0., 0., 2., 0., 0.])).unwrap(), None);
+        let e = Polygon::from_object(&obj(ObjType::Polygon, "p", &[0.; 8])).unwrap_err();
+        assert_eq!(e.message, "bad # arguments for polygon \"p\"");
+        assert!(Polygon::from_object(&obj(ObjType::Polygon, "p", &[0.; 6])).is_err());
+    }
+
+    #[test]
+    fn concave_polygon_with_seam_hole() {
+        // 4x4 square with a 2x2 hole cut through a seam edge from (0,0) to (1,1).
+        let p = poly(&[
+            0., 0., 0., 4., 0., 0., 4., 4., 0., 0., 4., 0., 0., 0., 0., // outer, closed back to start
+            1., 1., 0., 1., 3., 0., 3., 3., 0., 3., 1., 0., 1., 1., 0., // hole, clockwise
+        ]);
+        assert_eq!(p.normal, Vec3::Z);
+        assert!((p.area - 12.0).abs() < 1e-12);
+        assert!(p.contains(Vec3::new(0.5, 0.5, 0.)));
+        assert!(p.contains(Vec3::new(3.5, 3.5, 0.)));
+        assert!(!p.contains(Vec3::new(2.0, 2.0, 0.)));
+        assert!(!p.contains(Vec3::new(5.0, 2.0, 0.)));
+        let down = -Vec3::Z;
+        assert_eq!(p.intersect(Vec3::new(0.5, 2., 1.), down, 1e10), Some(1.0));
+        assert_eq!(p.intersect(Vec3::new(2.0, 2., 1.), down, 1e10), None);
+        // Points on the seam itself are inside: no crack.
+        assert!(p.contains(Vec3::new(0.25, 0.25, 0.)));
+        // Leaving the plane: t = 0 is ignored.
+        assert_eq!(p.intersect(Vec3::new(0.5, 0.5, 0.), Vec3::Z, 1e10), None);
+        // Parallel rays never hit.
+        assert_eq!(p.intersect(Vec3::new(-1., 0.5, 0.), Vec3::X, 1e10), None);
+    }
+}
