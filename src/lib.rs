@@ -7,6 +7,8 @@ pub mod accel;
 pub mod color;
 pub mod error;
 pub mod geometry;
+pub mod light;
+pub mod material;
 pub mod render;
 pub mod scene;
 

@@ -1,7 +1,14 @@
 //! Renderers: the ray tree, shading dispatch, direct lighting.
 
+pub mod direct;
 pub mod options;
+pub mod random;
+pub mod ray;
 pub mod record;
+pub mod renderer;
+pub mod scene;
+pub mod trace;
 
 pub use options::RenderOptions;
 pub use record::{RayRecord, RayTracer, Request, TracedRay};
+pub use renderer::{open_tracer, Renderer};

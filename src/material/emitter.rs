@@ -1,0 +1,156 @@
+//! light, glow, illum and spotlight: what a ray sees when it meets an
+//! emitting surface (`scene-language.md` §3.9; source.c `m_light`).
+
+use std::f64::consts::PI;
+
+use crate::render::ray::{rtype, Ray};
+use crate::render::trace::Tracer;
+use crate::scene::{ObjIndex, ObjType};
+use crate::{Color, Vec3, FTINY};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EmitterKind {
+    Light,
+    Glow,
+    Illum,
+    Spotlight,
+}
+
+/// A spotlight's cone (srcsupp.c `makespot`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpotCone {
+    /// Solid angle of the cone, 2π(1 − cos(angle/2)).
+    pub solid_angle: f64,
+    pub aim: Vec3,
+    pub focal_length: f64,
+}
+
+impl SpotCone {
+    /// Is a ray leaving `org` in `dir` outside the cone (`spotout`)?
+    pub fn outside(&self, dir: Vec3) -> bool {
+        self.solid_angle < 2.0 * PI * (1.0 + self.aim.dot(dir))
+    }
+}
+
+/// What stands in for an illum (or mirror) to rays that do not sample it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Alternate {
+    /// No string argument.
+    None,
+    /// The string `void`: the surface lets rays pass.
+    Void,
+    /// A named modifier (latest definition before the material).
+    Modifier(ObjIndex),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Emitter {
+    pub kind: EmitterKind,
+    pub color: Color,
+    /// glow: radius within which it acts as a source.
+    pub max_radius: f64,
+    pub spot: Option<SpotCone>,
+    /// illum: its alternate material.
+    pub alternate: Alternate,
+}
+
+impl Emitter {
+    /// Build from a material's arguments; `Err` holds the message.
+    pub fn new(otype: ObjType, rargs: &[f64], alternate: Alternate) -> Result<Emitter, &'static str> {
+        let (kind, n) = match otype {
+            ObjType::Light => (EmitterKind::Light, 3),
+            ObjType::Illum => (EmitterKind::Illum, 3),
+            ObjType::Glow => (EmitterKind::Glow, 4),
+            ObjType::Spotlight => (EmitterKind::Spotlight, 7),
+            _ => return Err("not an emitter"),
+        };
+        if rargs.len() != n {
+            return Err("bad number of arguments");
+        }
+        let spot = if kind == EmitterKind::Spotlight {
+            if rargs[3] <= FTINY {
+                return Err("zero angle");
+            }
+            let aim = Vec3::new(rargs[4], rargs[5], rargs[6]);
+            let flen = aim.length();
+            if flen == 0.0 {
+                return Err("zero focus vector");
+            }
+            Some(SpotCone {
+                solid_angle: 2.0 * PI * (1.0 - (PI / 180.0 / 2.0 * rargs[3]).cos()),
+                aim: aim / flen,
+                focal_length: flen,
+            })
+        } else {
+            None
+        };
+        Ok(Emitter {
+            kind,
+            color: Color::new(rargs[0], rargs[1], rargs[2]),
+            max_radius: if kind == EmitterKind::Glow { rargs[3] } else { 0.0 },
+            spot,
+            alternate,
+        })
+    }
+
+    /// A glow too far from the point to act as a source there (`distglow`).
+    fn distant_glow(&self, d: f64) -> bool {
+        self.kind == EmitterKind::Glow && self.max_radius >= -FTINY && d > self.max_radius
+    }
+
+    /// Shade a ray that hit this emitter (`m_light`).
+    pub fn shade(&self, tracer: &mut Tracer, r: &mut Ray, omod: Option<ObjIndex>) -> bool {
+        // Ambient and specular samples must not count sources twice.
+        if r.crtype & (rtype::AMBIENT | rtype::SPECULAR) != 0
+            && !(r.crtype & rtype::SHADOW != 0 || r.rod < 0.0 || self.distant_glow(r.t))
+        {
+            r.coef = Color::ZERO;
+            return true;
+        }
+        let aimed_elsewhere = match r.source {
+            Some(s) => Some(tracer.source_object(s)) != r.target.object(),
+            None => false,
+        };
+        if aimed_elsewhere && (self.kind != EmitterKind::Illum || tracer.illum_blocks(r)) {
+            r.coef = Color::ZERO;
+            return true;
+        }
+        // An illum not being sampled shows its alternate.
+        if self.kind == EmitterKind::Illum && (r.source.is_none() || aimed_elsewhere) {
+            return match self.alternate {
+                Alternate::Modifier(m) => tracer.rayshade(r, Some(m)),
+                Alternate::None | Alternate::Void => {
+                    tracer.raytrans(r);
+                    true
+                }
+            };
+        }
+        if !(tracer.options().direct_visibility
+            || r.crtype & rtype::SHADOW != 0
+            || self.distant_glow(r.path_length + r.t))
+        {
+            r.coef = Color::ZERO;
+            return true;
+        }
+        if r.rod < 0.0 {
+            if !tracer.options().backface_visible {
+                tracer.raytrans(r);
+            }
+            return true;
+        }
+        if let Some(spot) = &self.spot {
+            if spot.outside(r.dir) {
+                return true;
+            }
+        }
+        tracer.raytexture(r, omod);
+        r.value = self.color * r.pcol;
+        true
+    }
+
+    /// Does this emitter act as a weak source (glow or illum) that an illum
+    /// in front of it blocks (`weaksrcmat`)?
+    pub fn is_weak_source(&self) -> bool {
+        matches!(self.kind, EmitterKind::Glow | EmitterKind::Illum)
+    }
+}

@@ -1,0 +1,49 @@
+//! Materials: how a surface answers a ray. Each kind lives in its own file.
+
+pub mod emitter;
+pub mod mirror;
+pub mod normal;
+
+pub use emitter::{Alternate, Emitter, EmitterKind};
+pub use mirror::Mirror;
+pub use normal::{Normal, NormalKind};
+
+use crate::render::ray::Ray;
+use crate::render::trace::Tracer;
+use crate::scene::ObjIndex;
+
+/// A material's shading model with its arguments decoded.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Model {
+    Normal(Normal),
+    Mirror(Mirror),
+    Emitter(Emitter),
+}
+
+/// A material ready to shade: the object that defines it (named by `-oM`),
+/// its model, and the modifiers above it (patterns and textures).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub obj: ObjIndex,
+    pub model: Model,
+    pub omod: Option<ObjIndex>,
+    /// Transparent materials lose coincident-hit ties (§2.1).
+    pub transparent: bool,
+}
+
+impl Material {
+    pub fn shade(&self, tracer: &mut Tracer, r: &mut Ray) -> bool {
+        match &self.model {
+            Model::Normal(m) => m.shade(tracer, r, self.omod),
+            Model::Mirror(m) => m.shade(tracer, r, self.omod),
+            Model::Emitter(m) => m.shade(tracer, r, self.omod),
+        }
+    }
+
+    pub fn emitter(&self) -> Option<&Emitter> {
+        match &self.model {
+            Model::Emitter(e) => Some(e),
+            _ => None,
+        }
+    }
+}

@@ -1,0 +1,171 @@
+//! Direct lighting: sample every source, sort the potential contributions,
+//! and test shadows until what is left cannot matter (`scene-language.md`
+//! §3.11; Radiance's source.c `direct`).
+
+use crate::color::{bright, mean};
+use crate::light::{source_samples, SourceSample};
+use crate::render::ray::{rtype, Ray, Target};
+use crate::render::trace::{DirectCoefficient, Tracer};
+use crate::{Color, FTINY};
+
+/// Test at least this many shadows (MINSHADCNT).
+const MIN_SHADOW_TESTS: usize = 2;
+
+/// One potential contribution (source.c's CONTRIB).
+#[derive(Clone, Copy, Debug)]
+struct Contribution {
+    source: usize,
+    dir: crate::Vec3,
+    coef: Color,
+    value: Color,
+    /// Photopic brightness of `value`; after sorting, the sum of it and all
+    /// smaller ones.
+    brightness: f64,
+}
+
+/// Buffers reused across calls; one level per recursion depth so a
+/// reflected ray's direct() does not clobber its parent's.
+#[derive(Default)]
+pub struct DirectBuffers {
+    levels: Vec<(Vec<SourceSample>, Vec<Contribution>)>,
+    depth: usize,
+}
+
+impl Tracer<'_> {
+    /// Add the direct contribution of all light sources to `r`, weighting
+    /// each sample by the material's coefficient function.
+    pub fn direct(&mut self, r: &mut Ray, material: &dyn DirectCoefficient) {
+        let depth = self.buffers.depth;
+        if self.buffers.levels.len() <= depth {
+            self.buffers.levels.push(Default::default());
+        }
+        let (mut samples, mut contribs) = std::mem::take(&mut self.buffers.levels[depth]);
+        self.buffers.depth += 1;
+        self.direct_with(r, material, &mut samples, &mut contribs);
+        self.buffers.depth -= 1;
+        self.buffers.levels[depth] = (samples, contribs);
+    }
+
+    fn direct_with(
+        &mut self,
+        r: &mut Ray,
+        material: &dyn DirectCoefficient,
+        samples: &mut Vec<SourceSample>,
+        contribs: &mut Vec<Contribution>,
+    ) {
+        let rs = self.rs;
+        if rs.sources.is_empty() {
+            return;
+        }
+        {
+            let mut rand = || self.uniform();
+            source_samples(&rs.sources, r.point, r.weight, &rs.options, &mut rand, samples);
+        }
+        contribs.clear();
+        // 1. Potential contributions, unoccluded.
+        for s in samples.iter() {
+            let coef = material.coefficient(s.dir, s.omega);
+            if crate::color::max_channel(coef) <= 0.0 {
+                continue;
+            }
+            let Some(mut sr) = r.spawn(rtype::RSHADOW, None) else { return };
+            sr.aim(s.dir);
+            sr.source = Some(s.source);
+            sr.coef = coef;
+            self.source_value(&mut sr);
+            let value = sr.value * coef;
+            let b = bright(value);
+            if b <= 0.0 {
+                continue;
+            }
+            contribs.push(Contribution { source: s.source, dir: s.dir, coef, value, brightness: b });
+        }
+        if contribs.is_empty() {
+            return;
+        }
+        // 2. Brightest first, then suffix sums.
+        contribs.sort_by(|a, b| b.brightness.total_cmp(&a.brightness));
+        for k in (1..contribs.len()).rev() {
+            contribs[k - 1].brightness += contribs[k].brightness;
+        }
+        let ncnts = contribs.len();
+        let nshadcheck = ((ncnts as f64).powf(rs.options.direct_certainty) + 0.5) as usize;
+        let threshold = rs.options.direct_threshold / r.weight;
+        // 3. Shadow tests while the rest could still matter.
+        let mut nhits = 0usize;
+        let mut hwt = 0.0;
+        let mut sn = 0;
+        while sn < ncnts {
+            let rest = if sn + nshadcheck >= ncnts {
+                contribs[sn].brightness
+            } else {
+                contribs[sn].brightness - contribs[sn + nshadcheck].brightness
+            };
+            if sn >= MIN_SHADOW_TESTS && rest < threshold * bright(r.value) {
+                break;
+            }
+            let c = contribs[sn];
+            let stats = &rs.sources[c.source].hit_stats;
+            stats.record_test();
+            let rt = if r.through(c.dir) { rtype::TSHADOW } else { rtype::RSHADOW };
+            if let Some(mut sr) = r.spawn(rt, None) {
+                sr.aim(c.dir);
+                sr.source = Some(c.source);
+                sr.coef = c.coef;
+                let src = &rs.sources[c.source];
+                let hit_other = self.local_hit(&mut sr)
+                    && (sr.target != Target::Surface(src.obj) || src.flags.follows());
+                let mut value = c.value;
+                if hit_other {
+                    self.raycont(&mut sr);
+                    if self.trace_log.is_some() {
+                        let rec = self.record_of(&sr);
+                        if let Some(log) = self.trace_log.as_mut() {
+                            log.push(rec);
+                        }
+                    }
+                    if mean(sr.value) <= FTINY {
+                        hwt += stats.hit_ratio();
+                        sn += 1;
+                        continue; // blocked
+                    }
+                    value = sr.value * sr.coef;
+                }
+                r.value += value;
+                nhits += 1;
+                stats.record_hit();
+            }
+            hwt += stats.hit_ratio();
+            sn += 1;
+        }
+        // 4. The untested rest, scaled by the sources' hit rates.
+        let hwt = if hwt > FTINY { nhits as f64 / hwt } else { 0.5 };
+        for c in &contribs[sn..] {
+            let prob = hwt * rs.sources[c.source].hit_stats.hit_ratio();
+            r.value += if prob < 1.0 { c.value * prob } else { c.value };
+        }
+    }
+
+    /// The value a shadow ray would bring from its source if nothing were in
+    /// the way (`srcvalue`): intersect the source alone and shade it.
+    fn source_value(&mut self, sr: &mut Ray) {
+        let rs = self.rs;
+        let Some(s) = sr.source else { return };
+        let src = &rs.sources[s];
+        if src.flags.distant() {
+            if !self.source_hit(sr) {
+                return;
+            }
+        } else {
+            let Some(shape) = rs.bvh.shape(src.obj) else { return };
+            let Some(t) = shape.intersect(sr.org, sr.dir, crate::render::record::FHUGE) else { return };
+            sr.target = Target::Surface(src.obj);
+            sr.t = t;
+            sr.point = sr.org + sr.dir * t;
+            sr.normal = shape.normal_at(sr.point);
+            sr.rod = -sr.dir.dot(sr.normal);
+        }
+        let m = rs.scene.objects[src.obj].modifier;
+        self.rayshade(sr, m);
+    }
+}

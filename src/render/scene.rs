@@ -1,0 +1,270 @@
+//! A scene made ready to render: shapes in a BVH, materials decoded, light
+//! sources found, and the modifier chains resolved as Radiance resolves them.
+
+use crate::accel::Bvh;
+use crate::error::{Error, Result};
+use crate::geometry::Shape;
+use crate::light::{collect_sources, LightSource};
+use crate::material::{Alternate, Emitter, Material, Mirror, Model, Normal};
+use crate::render::RenderOptions;
+use crate::scene::modifiers::ModifierTable;
+use crate::scene::{Class, ObjIndex, ObjType, Object, Scene};
+
+/// How a modifier object shades.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shader {
+    /// A decoded material (index into `RenderScene::materials`).
+    Material(usize),
+    /// A pure alias: shade with the target and its modifiers.
+    Synonym(ObjIndex),
+}
+
+pub struct RenderScene {
+    pub scene: Scene,
+    pub bvh: Bvh,
+    pub sources: Vec<LightSource>,
+    pub materials: Vec<Material>,
+    /// Per object: how it shades as a modifier (None if never used as one).
+    pub shaders: Vec<Option<Shader>>,
+    /// Per object: the material that shades it as a surface (`findmaterial`).
+    pub surface_material: Vec<Option<ObjIndex>>,
+    pub options: RenderOptions,
+    /// Header lines of the octree the scene came from (without FORMAT=).
+    pub header: Vec<String>,
+}
+
+/// One-line message for an object: `file:line: what (object "name")`.
+pub fn object_error(obj: &Object, what: impl std::fmt::Display) -> Error {
+    Error::user(format!("{}: {what} ({} \"{}\")", obj.loc, obj.otype.name(), obj.name))
+}
+
+fn not_built(obj: &Object, what: &str) -> Error {
+    Error::unsupported(format!(
+        "{}: {what} is not built yet ({} \"{}\")",
+        obj.loc,
+        obj.otype.name(),
+        obj.name
+    ))
+}
+
+/// Modifier names, for `lastmod`: the latest definition before an object.
+struct ModifierNames<'a> {
+    table: ModifierTable,
+    scene: &'a Scene,
+}
+
+impl<'a> ModifierNames<'a> {
+    fn new(scene: &'a Scene) -> Self {
+        ModifierNames { table: ModifierTable::from_objects(&scene.objects), scene }
+    }
+
+    /// The modifier named `name` defined last before object `before`; `void` is None.
+    fn lastmod(&self, before: ObjIndex, name: &str) -> Result<Option<ObjIndex>> {
+        if name == "void" {
+            return Ok(None);
+        }
+        match self.table.last_before(&self.scene.objects, before, name) {
+            Some(i) => Ok(Some(i)),
+            None => Err(object_error(&self.scene.objects[before], format!("undefined modifier \"{name}\""))),
+        }
+    }
+}
+
+/// Radiance's `findmaterial`: the first material up an object's modifier chain.
+pub fn find_material(scene: &Scene, obj: ObjIndex) -> Option<ObjIndex> {
+    let names = ModifierNames::new(scene);
+    find_material_with(scene, &names, obj)
+}
+
+fn find_material_with(scene: &Scene, names: &ModifierNames, obj: ObjIndex) -> Option<ObjIndex> {
+    let mut m = scene.objects[obj].modifier;
+    let mut guard = 0;
+    while let Some(i) = m {
+        guard += 1;
+        if guard > scene.len() {
+            return None;
+        }
+        let o = &scene.objects[i];
+        match o.otype.class() {
+            Class::Material => return Some(i),
+            Class::Alias if !o.sargs.is_empty() => {
+                match names.lastmod(i, &o.sargs[0]).ok().flatten() {
+                    Some(t) if scene.objects[t].otype.class() == Class::Material => return Some(t),
+                    Some(t) => m = Some(t),
+                    None => return None,
+                }
+            }
+            _ => m = o.modifier,
+        }
+    }
+    None
+}
+
+impl RenderScene {
+    pub fn new(scene: Scene, options: RenderOptions, header: Vec<String>) -> Result<RenderScene> {
+        check_options(&options)?;
+        let names = ModifierNames::new(&scene);
+        let mut shapes = Vec::new();
+        for (i, o) in scene.objects.iter().enumerate() {
+            match o.otype {
+                ObjType::Instance | ObjType::Mesh => return Err(not_built(o, o.otype.name())),
+                t if t.is_geometry() => {
+                    if let Some(s) = Shape::from_object(o).map_err(|e| e.context(&o.loc))? {
+                        shapes.push((i, s));
+                    }
+                }
+                _ => {}
+            }
+        }
+        let mut prep = Preparer {
+            scene: &scene,
+            names: &names,
+            materials: Vec::new(),
+            shaders: vec![None; scene.len()],
+            options: &options,
+        };
+        let mut surface_material = vec![None; scene.len()];
+        for (i, o) in scene.objects.iter().enumerate() {
+            if o.otype.class() == Class::Surface {
+                prep.prepare_chain(o.modifier)?;
+                surface_material[i] = find_material_with(&scene, &names, i);
+            }
+        }
+        let Preparer { materials, shaders, .. } = prep;
+        let material_of = |obj: ObjIndex| surface_material[obj];
+        let sources = collect_sources(&scene, &material_of)?;
+        let bvh = Bvh::build(shapes);
+        Ok(RenderScene { scene, bvh, sources, materials, shaders, surface_material, options, header })
+    }
+
+    /// The decoded material of a modifier object, following pure aliases.
+    pub fn material_of_modifier(&self, mut m: ObjIndex) -> Option<&Material> {
+        for _ in 0..=self.scene.len() {
+            match self.shaders[m]? {
+                Shader::Material(i) => return Some(&self.materials[i]),
+                Shader::Synonym(t) => m = t,
+            }
+        }
+        None
+    }
+
+    /// The material shading a surface, decoded.
+    pub fn surface_shader(&self, obj: ObjIndex) -> Option<&Material> {
+        self.scene.objects[obj].modifier.and_then(|m| self.material_of_modifier(m))
+    }
+}
+
+/// Options this build cannot honour yet fail loudly instead of being ignored.
+fn check_options(o: &RenderOptions) -> Result<()> {
+    if o.ambient_bounces > 0 {
+        return Err(Error::unsupported(
+            "-ab > 0: the indirect (ambient) calculation is not built yet; use -ab 0 with -av",
+        ));
+    }
+    if o.mist_extinction != crate::Color::ZERO || o.mist_albedo != crate::Color::ZERO {
+        return Err(Error::unsupported("-me/-ma: participating media are not built yet"));
+    }
+    if o.ambient_file.is_some() {
+        return Err(Error::unsupported("-af: ambient files are not built yet"));
+    }
+    Ok(())
+}
+
+struct Preparer<'a> {
+    scene: &'a Scene,
+    names: &'a ModifierNames<'a>,
+    materials: Vec<Material>,
+    shaders: Vec<Option<Shader>>,
+    options: &'a RenderOptions,
+}
+
+impl Preparer<'_> {
+    /// Prepare every modifier a surface's chain can reach.
+    fn prepare_chain(&mut self, m: Option<ObjIndex>) -> Result<()> {
+        let Some(m) = m else { return Ok(()) };
+        if self.shaders[m].is_some() {
+            return Ok(());
+        }
+        let o = &self.scene.objects[m];
+        match o.otype.class() {
+            Class::Alias => {
+                if o.sargs.is_empty() {
+                    let target = o.modifier.ok_or_else(|| object_error(o, "bad alias"))?;
+                    self.shaders[m] = Some(Shader::Synonym(target));
+                    self.prepare_chain(Some(target))
+                } else {
+                    let Some(target) = self.names.lastmod(m, &o.sargs[0])? else {
+                        return Err(object_error(o, "alias of void"));
+                    };
+                    let t = &self.scene.objects[target];
+                    if t.otype.class() == Class::Alias {
+                        return Err(not_built(o, "an alias of an alias with a new modifier"));
+                    }
+                    if t.otype.class() != Class::Material {
+                        return Err(not_built(t, t.otype.name()));
+                    }
+                    let i = self.material(target, o.modifier)?;
+                    self.shaders[m] = Some(Shader::Material(i));
+                    self.prepare_chain(o.modifier)
+                }
+            }
+            Class::Material => {
+                let i = self.material(m, o.modifier)?;
+                self.shaders[m] = Some(Shader::Material(i));
+                self.prepare_chain(o.modifier)
+            }
+            Class::Pattern | Class::Texture | Class::Mixture => Err(not_built(o, o.otype.name())),
+            Class::Surface | Class::Volume => Err(object_error(o, "illegal modifier")),
+        }
+    }
+
+    /// Decode material object `obj` (whose arguments are used) with modifiers `omod`.
+    fn material(&mut self, obj: ObjIndex, omod: Option<ObjIndex>) -> Result<usize> {
+        let o = &self.scene.objects[obj];
+        crate::scene::layout::check(o).map_err(|e| e.context(&o.loc))?;
+        let bad = || object_error(o, "bad number of arguments");
+        let alternate = |names: &ModifierNames| -> Result<Alternate> {
+            match o.sargs.len() {
+                0 => Ok(Alternate::None),
+                1 if o.sargs[0] == "void" => Ok(Alternate::Void),
+                1 => Ok(Alternate::Modifier(
+                    names.lastmod(obj, &o.sargs[0])?.ok_or_else(bad)?,
+                )),
+                _ => Err(bad()),
+            }
+        };
+        let model = match o.otype {
+            ObjType::Plastic | ObjType::Metal | ObjType::Trans => {
+                if !o.sargs.is_empty() {
+                    return Err(bad());
+                }
+                Model::Normal(Normal::new(o.otype, &o.rargs).ok_or_else(bad)?)
+            }
+            ObjType::Mirror => {
+                if o.rargs.len() != 3 {
+                    return Err(bad());
+                }
+                if self.options.direct_relays > 0 {
+                    return Err(not_built(
+                        o,
+                        "virtual light sources from mirrors (use -dr 0 to render without them)",
+                    ));
+                }
+                let alt = alternate(self.names)?;
+                Model::Mirror(Mirror { color: crate::Color::new(o.rargs[0], o.rargs[1], o.rargs[2]), alternate: alt })
+            }
+            ObjType::Light | ObjType::Glow | ObjType::Illum | ObjType::Spotlight => {
+                let alt = if o.otype == ObjType::Illum { alternate(self.names)? } else { Alternate::None };
+                Model::Emitter(Emitter::new(o.otype, &o.rargs, alt).map_err(|e| object_error(o, e))?)
+            }
+            t => return Err(not_built(o, t.name())),
+        };
+        if let Model::Emitter(Emitter { alternate: Alternate::Modifier(a), .. })
+        | Model::Mirror(Mirror { alternate: Alternate::Modifier(a), .. }) = &model
+        {
+            self.prepare_chain(Some(*a))?;
+        }
+        self.materials.push(Material { obj, model, omod, transparent: o.otype.is_transparent() });
+        Ok(self.materials.len() - 1)
+    }
+}

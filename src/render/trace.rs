@@ -1,0 +1,325 @@
+//! The ray tree: finding what a ray hits and asking its material for a
+//! value (Radiance's raytrace.c: `raytrace`, `raycont`, `rayshade`,
+//! `raytrans`, `rayorigin`'s limits).
+
+use crate::material::Material;
+use crate::render::ray::{rtype, Ray, Target};
+use crate::render::record::RayRecord;
+use crate::render::scene::{RenderScene, Shader};
+use crate::render::random::Rng;
+use crate::render::RenderOptions;
+use crate::scene::{ObjIndex, ObjType};
+use crate::{Color, Vec3, FTINY};
+
+/// A material's direct-lighting coefficient for a source sample: BRDF × cos × ω.
+pub trait DirectCoefficient {
+    fn coefficient(&self, l: Vec3, omega: f64) -> Color;
+}
+
+/// The plastic Radiance substitutes for every material in an irradiance
+/// calculation (`Lamb` in raytrace.c): colour π, no specular.
+fn lambertian() -> crate::material::Normal {
+    crate::material::Normal {
+        kind: crate::material::NormalKind::Plastic,
+        color: Color::splat(std::f64::consts::PI),
+        spec: 0.0,
+        rough: 0.0,
+        trans: 0.0,
+        tspec: 0.0,
+    }
+}
+
+/// One thread's tracing state: the scene, random numbers, reusable buffers,
+/// and the trace log when `-ot`/`-oT` asks for one.
+pub struct Tracer<'a> {
+    pub rs: &'a RenderScene,
+    rng: Rng,
+    /// `-i`: shade with the Lambertian substitute.
+    pub irradiance: bool,
+    /// Rays are only cast, not shaded.
+    pub cast_only: bool,
+    pub trace_log: Option<Vec<RayRecord>>,
+    pub(crate) buffers: crate::render::direct::DirectBuffers,
+}
+
+impl<'a> Tracer<'a> {
+    pub fn new(rs: &'a RenderScene, seed: u64) -> Tracer<'a> {
+        Tracer {
+            rs,
+            rng: Rng::new(seed),
+            irradiance: rs.options.irradiance,
+            cast_only: false,
+            trace_log: None,
+            buffers: Default::default(),
+        }
+    }
+
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = Rng::new(seed);
+    }
+
+    pub fn options(&self) -> &RenderOptions {
+        &self.rs.options
+    }
+
+    pub fn uniform(&mut self) -> f64 {
+        self.rng.uniform()
+    }
+
+    /// A spawned ray that passes Radiance's weight and depth limits
+    /// (the tail of `rayorigin`), with Russian roulette when `-lr` ≤ 0.
+    pub fn child(&mut self, parent: &Ray, rt: u32, coef: Option<Color>) -> Option<Ray> {
+        let mut r = parent.spawn(rt, coef)?;
+        if r.weight <= 0.0 {
+            return None;
+        }
+        if r.crtype & rtype::SHADOW != 0 {
+            return Some(r);
+        }
+        let maxdepth = self.rs.options.limit_reflection;
+        let minweight = self.rs.options.limit_weight;
+        if maxdepth <= 0 && coef.is_some() {
+            if maxdepth < 0 && r.level > -maxdepth {
+                return None;
+            }
+            if r.weight >= minweight {
+                return Some(r);
+            }
+            if minweight <= 0.0 || self.rng.uniform() > r.weight / minweight {
+                return None;
+            }
+            r.coef *= minweight / r.weight;
+            r.weight = minweight;
+            return Some(r);
+        }
+        if r.weight >= minweight && r.level <= maxdepth.abs() { Some(r) } else { None }
+    }
+
+    /// Trace a ray and compute its value (`raytrace`).
+    pub fn rayvalue(&mut self, r: &mut Ray) {
+        if self.local_hit(r) {
+            if !self.cast_only {
+                self.raycont(r);
+            }
+        } else if r.rmax <= FTINY && self.source_hit(r) && !self.cast_only {
+            // A distant source: shade it with its own modifier.
+            let m = r.target.object().and_then(|o| self.rs.scene.objects[o].modifier);
+            self.rayshade(r, m);
+        }
+        if self.trace_log.is_some() {
+            let rec = self.record_of(r);
+            if let Some(log) = self.trace_log.as_mut() {
+                log.push(rec);
+            }
+        }
+    }
+
+    /// Find the nearest surface along the ray (`localhit`), filling in the
+    /// hit point, normal and `rod`.
+    pub fn local_hit(&self, r: &mut Ray) -> bool {
+        let tmax = if r.rmax > FTINY { r.rmax } else { crate::render::record::FHUGE };
+        let rs = self.rs;
+        let (org, dir) = (r.org, r.dir);
+        let hit = rs.bvh.closest_hit(org, dir, tmax, |_| false, |cand, best| prefer_hit(rs, org, dir, cand, best));
+        match hit {
+            Some(h) => {
+                let Some(shape) = rs.bvh.shape(h.obj) else { return false };
+                r.target = Target::Surface(h.obj);
+                r.t = h.t;
+                r.point = org + dir * h.t;
+                r.normal = shape.normal_at(r.point);
+                r.rod = -dir.dot(r.normal);
+                r.unmirrored_length = r.t;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// A ray that escaped the scene: does it see a distant source (`sourcehit`)?
+    pub fn source_hit(&self, r: &mut Ray) -> bool {
+        let ambient_or_specular = r.crtype & (rtype::AMBIENT | rtype::SPECULAR) != 0;
+        match crate::light::distant_source_hit(&self.rs.sources, r.dir, r.source, ambient_or_specular) {
+            Some(s) => {
+                r.target = Target::Distant(self.rs.sources[s].obj);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Shade what was hit, or pass through when it has no material (`raycont`).
+    pub fn raycont(&mut self, r: &mut Ray) {
+        let Some(obj) = r.target.object() else { return };
+        let m = self.rs.scene.objects[obj].modifier;
+        if !self.rayshade(r, m) {
+            self.raytrans(r);
+        }
+    }
+
+    /// Continue the ray unchanged beyond the surface (`raytrans`).
+    pub fn raytrans(&mut self, r: &mut Ray) {
+        let Some(mut tr) = r.spawn(rtype::TRANS, None) else { return };
+        tr.aim(r.dir);
+        self.rayvalue(&mut tr);
+        r.value = tr.value;
+        r.mirrored = tr.mirrored;
+        r.mirrored_length = r.t + tr.mirrored_length;
+        r.unmirrored_length = r.t + tr.unmirrored_length;
+    }
+
+    /// Shade with a modifier chain (`rayshade`); false when no material.
+    pub fn rayshade(&mut self, r: &mut Ray, m: Option<ObjIndex>) -> bool {
+        let Some(m) = m else { return false };
+        r.unmirrored_length = r.t;
+        let rs = self.rs;
+        let Some(material) = rs.material_of_modifier(m) else {
+            return matches!(rs.shaders[m], Some(Shader::Synonym(_)));
+        };
+        if self.irradiance && r.crtype & !(rtype::PRIMARY | rtype::TRANS) == 0 {
+            if material.transparent {
+                self.raytrans(r);
+                return true;
+            }
+            if material.emitter().is_none() {
+                r.pcol = Color::ONE;
+                return lambertian().shade(self, r, None);
+            }
+        }
+        material.shade(self, r)
+    }
+
+    /// Shade a ray with the Lambertian substitute, as `-I` does (`rayirrad`).
+    pub fn shade_lambertian(&mut self, r: &mut Ray) {
+        lambertian().shade(self, r, None);
+    }
+
+    /// Apply the patterns and textures above a material (`raytexture`).
+    /// None are built yet, and scenes that use them are refused when the
+    /// scene is prepared, so the chain here is always empty.
+    pub fn raytexture(&mut self, _r: &mut Ray, _omod: Option<ObjIndex>) {}
+
+    /// The ambient (indirect) term for a diffuse coefficient (`multambient`).
+    /// With `-ab 0` it is the constant `-av` (the only case built so far).
+    pub fn multambient(&mut self, coef: Color, _r: &Ray, _normal: Vec3) -> Color {
+        coef * self.rs.options.ambient_value
+    }
+
+    /// Is the surface hit flat (polygon or ring; `isflat`)?
+    pub fn hit_is_flat(&self, r: &Ray) -> bool {
+        match r.target {
+            Target::Surface(o) => matches!(self.rs.scene.objects[o].otype, ObjType::Polygon | ObjType::Ring),
+            _ => false,
+        }
+    }
+
+    /// The surface object of source `s`.
+    pub fn source_object(&self, s: usize) -> ObjIndex {
+        self.rs.sources[s].obj
+    }
+
+    /// An illum hit from the front blocks shadow rays aimed at a glow or
+    /// illum behind it (`illumblock`).
+    pub fn illum_blocks(&self, r: &Ray) -> bool {
+        let Some(s) = r.source else { return false };
+        let src = &self.rs.sources[s];
+        r.rod > 0.0
+            && self.rs.surface_shader(src.obj).and_then(Material::emitter).is_some_and(|e| e.is_weak_source())
+    }
+
+    pub fn modifier_is_transparent(&self, m: ObjIndex) -> bool {
+        self.rs.material_of_modifier(m).is_some_and(|mat| mat.transparent)
+    }
+
+    pub fn modifier_has_material(&self, m: ObjIndex) -> bool {
+        self.rs.material_of_modifier(m).is_some()
+    }
+
+    /// A unit vector perpendicular to `n` for sampling frames
+    /// (`getperpendicular`; random with `-u+`).
+    pub fn perpendicular(&mut self, n: Vec3) -> Vec3 {
+        let mut v = if self.rs.options.uncorrelated {
+            Vec3::new(self.uniform() - 0.5, self.uniform() - 0.5, self.uniform() - 0.5)
+        } else {
+            Vec3::new(0.5, 0.5, 0.5)
+        };
+        // Take the axis least aligned with n when v happens to be parallel.
+        let mut u = v - n * v.dot(n);
+        if u.length_squared() < 1e-12 {
+            v = if n.x.abs() < 0.6 { Vec3::X } else if n.y.abs() < 0.6 { Vec3::Y } else { Vec3::Z };
+            u = v - n * v.dot(n);
+        }
+        u.normalize()
+    }
+}
+
+/// Coincident-hit tie-break (raytrace.c `rayreject`, §2.1): should the
+/// candidate replace the current best?
+fn prefer_hit(rs: &RenderScene, org: Vec3, dir: Vec3, cand: ObjIndex, best: ObjIndex) -> bool {
+    let mnew = rs.surface_material[cand];
+    let mold = rs.surface_material[best];
+    let transp = |m: ObjIndex| rs.scene.objects[m].otype.is_transparent();
+    match (mnew, mold) {
+        (None, Some(_)) => return false,
+        (Some(_), None) => return true,
+        (Some(a), Some(b)) => {
+            if transp(a) && !transp(b) {
+                return false;
+            }
+            if transp(b) && !transp(a) {
+                return true;
+            }
+        }
+        (None, None) => {}
+    }
+    let rod_of = |o: ObjIndex| -> f64 {
+        let Some(shape) = rs.bvh.shape(o) else { return 0.0 };
+        let t = shape.intersect(org, dir, crate::render::record::FHUGE).unwrap_or(0.0);
+        -dir.dot(shape.normal_at(org + dir * t))
+    };
+    let (rod_new, rod_old) = (rod_of(cand), rod_of(best));
+    if rod_new <= 0.0 {
+        if rod_old > 0.0 {
+            return false;
+        }
+    } else if rod_old <= 0.0 {
+        return true;
+    }
+    // The later modifier definition wins.
+    let omod = |o: ObjIndex| rs.scene.objects[o].modifier.map_or(-1, |m| m as i64);
+    omod(best) < omod(cand)
+}
+
+impl Tracer<'_> {
+    /// The `-o` fields of a finished ray.
+    pub fn record_of(&self, r: &Ray) -> RayRecord {
+        let obj = r.target.object();
+        let mut rec = RayRecord::missed(r.org, r.dir);
+        rec.value = r.value;
+        rec.weight = r.weight;
+        rec.coefficient = match r.source {
+            Some(s) if Some(self.source_object(s)) != obj => Color::ZERO,
+            _ => r.path_coef * r.coef,
+        };
+        rec.contribution = r.path_coef * r.coef * r.value;
+        rec.first_length = r.t;
+        rec.effective_length = r.effective_length();
+        rec.uv = r.uv;
+        rec.point = r.point;
+        rec.mirrored = r.mirrored;
+        rec.mirrored_length = r.mirrored_length;
+        rec.unmirrored = r.value - r.mirrored;
+        rec.unmirrored_length = r.unmirrored_length;
+        rec.depth = r.depth;
+        rec.shadow = r.crtype & rtype::SHADOW != 0;
+        rec.hit = obj.is_some();
+        rec.surface = obj;
+        if let Some(o) = obj {
+            rec.modifier = self.rs.scene.objects[o].modifier;
+            rec.material = self.rs.surface_material[o];
+            rec.normal = r.perturbed_normal().0;
+            rec.geometric_normal = r.geometric_normal();
+        }
+        rec
+    }
+}
