@@ -5,7 +5,9 @@
 
 pub mod color;
 pub mod error;
+pub mod options;
 pub mod render;
+pub mod rtrace;
 pub mod scene;
 
 /// Radiance's geometric tolerance (`FTINY` in double-precision builds).

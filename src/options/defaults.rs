@@ -1,0 +1,128 @@
+//! `-defaults` tables (`rtrace-rpict-cli.md` §2.4, §5.6) and the C printf
+//! conversions they and rtrace's ascii output use (`%e`, `%.2e`, `%f`).
+
+use crate::render::RenderOptions;
+
+/// C `%.{prec}e`: mantissa correctly rounded, exponent with sign and at
+/// least two digits; `inf`, `-inf`, `nan`, `-nan` as glibc prints them.
+pub fn c_exp(x: f64, prec: usize) -> String {
+    if let Some(s) = non_finite(x) {
+        return s;
+    }
+    let rust = format!("{x:.prec$e}");
+    let (mantissa, exponent) = rust.split_once('e').unwrap_or((&rust, "0"));
+    let (sign, digits) = match exponent.strip_prefix('-') {
+        Some(d) => ('-', d),
+        None => ('+', exponent),
+    };
+    format!("{mantissa}e{sign}{digits:0>2}")
+}
+
+/// C `%.{prec}f`.
+pub fn c_fixed(x: f64, prec: usize) -> String {
+    non_finite(x).unwrap_or_else(|| format!("{x:.prec$}"))
+}
+
+fn non_finite(x: f64) -> Option<String> {
+    let sign = if x.is_sign_negative() { "-" } else { "" };
+    if x.is_nan() {
+        Some(format!("{sign}nan"))
+    } else if x.is_infinite() {
+        Some(format!("{sign}inf"))
+    } else {
+        None
+    }
+}
+
+/// Colour values are single precision in Radiance; print them as such.
+fn f32_of(x: f64) -> f64 {
+    x as f32 as f64
+}
+
+/// A boolean line: `-X+` or `-X-`, four TABs, `# on_text` or `# off_text`.
+pub fn bool_line(name: &str, on: bool, on_text: &str, off_text: &str) -> String {
+    if on {
+        format!("{name}+\t\t\t\t# {on_text}\n")
+    } else {
+        format!("{name}-\t\t\t\t# {off_text}\n")
+    }
+}
+
+/// An integer line: `-X %-9d`, three TABs.
+pub fn int_line(name: &str, value: i32, text: &str) -> String {
+    format!("{name} {value:<9}\t\t\t# {text}\n")
+}
+
+/// A float line: `-X %f`, three TABs.
+pub fn float_line(name: &str, value: f64, text: &str) -> String {
+    format!("{name} {}\t\t\t# {text}\n", c_fixed(value, 6))
+}
+
+/// The rendering options' part of the table, as Radiance's print_rdefaults
+/// (plus the photon-map search radius line).
+pub fn render_defaults(o: &RenderOptions) -> String {
+    let triple = |c: crate::Color, f: &dyn Fn(f64) -> String| {
+        format!("{} {} {}", f(f32_of(c.x)), f(f32_of(c.y)), f(f32_of(c.z)))
+    };
+    let fixed = |x: f64| c_fixed(x, 6);
+    let exp2 = |x: f64| c_exp(x, 2);
+    let mut s = String::new();
+    s += &bool_line("-i", o.irradiance, "irradiance calculation on", "irradiance calculation off");
+    s += &bool_line(
+        "-u",
+        o.uncorrelated,
+        "uncorrelated Monte Carlo sampling",
+        "correlated quasi-Monte Carlo sampling",
+    );
+    s += &bool_line("-bv", o.backface_visible, "back face visibility on", "back face visibility off");
+    s += &float_line("-dt", o.direct_threshold, "direct threshold");
+    s += &float_line("-dc", o.direct_certainty, "direct certainty");
+    s += &float_line("-dj", o.direct_jitter, "direct jitter");
+    s += &float_line("-ds", o.source_subdivision, "direct sampling");
+    s += &int_line("-dr", o.direct_relays, "direct relays");
+    s += &int_line("-dp", o.virtual_pretest_density, "direct pretest density");
+    s += &bool_line("-dv", o.direct_visibility, "direct visibility on", "direct visibility off");
+    s += &float_line("-ss", o.specular_sampling, "specular sampling");
+    s += &float_line("-st", o.specular_threshold, "specular threshold");
+    s += &format!("-av {}\t# ambient value\n", triple(o.ambient_value, &fixed));
+    s += &int_line("-aw", o.ambient_value_weight, "ambient value weight");
+    s += &int_line("-ab", o.ambient_bounces, "ambient bounces");
+    s += &float_line("-aa", o.ambient_accuracy, "ambient accuracy");
+    s += &int_line("-ar", o.ambient_resolution, "ambient resolution");
+    s += &int_line("-ad", o.ambient_divisions, "ambient divisions");
+    s += &int_line("-as", o.ambient_super_samples, "ambient super-samples");
+    s += &format!("-me {}\t# mist extinction coefficient\n", triple(o.mist_extinction, &exp2));
+    s += &format!("-ma {}\t# mist scattering albedo\n", triple(o.mist_albedo, &fixed));
+    s += &float_line("-mg", o.mist_eccentricity, "mist scattering eccentricity");
+    s += &float_line("-ms", o.mist_sampling_distance, "mist sampling distance");
+    let roulette = if o.limit_reflection <= 0 { " (Russian roulette)" } else { "" };
+    s += &int_line("-lr", o.limit_reflection, &format!("limit reflection{roulette}"));
+    s += &format!("-lw {}\t\t\t# limit weight\n", c_exp(o.limit_weight, 2));
+    s += &format!("-am {}\t\t\t\t# max photon search radius\n", c_fixed(f32_of(o.photon_max_radius), 1));
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn c_exponent_format() {
+        assert_eq!(c_exp(0.7, 6), "7.000000e-01");
+        assert_eq!(c_exp(-0.0, 6), "-0.000000e+00");
+        assert_eq!(c_exp(1e10, 6), "1.000000e+10");
+        assert_eq!(c_exp(1e-300, 6), "1.000000e-300");
+        assert_eq!(c_exp(1e-4, 2), "1.00e-04");
+        assert_eq!(c_exp(f64::NAN, 6), "nan");
+        assert_eq!(c_exp(f64::NEG_INFINITY, 6), "-inf");
+    }
+
+    #[test]
+    fn rpict_table_matches_the_spec() {
+        let text = render_defaults(&RenderOptions::rpict_defaults());
+        assert!(text.starts_with("-i-\t\t\t\t# irradiance calculation off\n-u-\t\t\t\t# correlated"));
+        assert!(text.contains("-lr 7        \t\t\t# limit reflection\n"));
+        assert!(text.contains("-ar 64       \t\t\t# ambient resolution\n"));
+        assert!(text.ends_with("-lw 1.00e-04\t\t\t# limit weight\n-am 0.0\t\t\t\t# max photon search radius\n"));
+    }
+}

@@ -1,0 +1,233 @@
+//! Ordered, multi-threaded streaming of rays: a reader thread, rayon
+//! workers, and a writer that emits answers strictly in input order
+//! (`rtrace-rpict-cli.md` §3.1, §3.4).
+//!
+//! Each answer is written as soon as it and all before it are done; the
+//! writer flushes whenever nothing further is ready, so a client may send
+//! one ray and wait for its answer. Memory is bounded: at most `window`
+//! rays are read but not yet written.
+
+use std::collections::BTreeMap;
+use std::io::{self, BufRead, Write};
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, RecvError, SyncSender, TryRecvError, channel, sync_channel};
+
+use crate::render::{RayRecord, RayTracer, Request};
+use crate::{Error, Result, Vec3};
+
+use super::input::{Input, InputFormat, RayReader};
+use super::output::RecordWriter;
+
+/// How a run streams: formats, request, limits.
+#[derive(Clone, Debug)]
+pub struct StreamPlan {
+    pub input_format: InputFormat,
+    pub writer: RecordWriter,
+    pub request: Request,
+    /// `-x`, `-y` (§3.4).
+    pub x_resolution: i32,
+    pub y_resolution: i32,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+impl StreamPlan {
+    /// Records to process before stopping (`None`: to end of input).
+    fn record_limit(&self) -> Option<u64> {
+        let (x, y) = (self.x_resolution as i64, self.y_resolution as i64);
+        let n = if x > 1 { x.saturating_mul(y) } else { y };
+        // Radiance converts to unsigned: a negative count never runs out.
+        (n > 0).then_some(n as u64)
+    }
+
+    /// Radiance's flush interval: every `x` rays unless a picture is made.
+    fn flush_interval(&self) -> i64 {
+        if self.y_resolution == 0 || self.x_resolution <= 1 { self.x_resolution as i64 } else { 0 }
+    }
+
+    fn is_picture(&self) -> bool {
+        self.x_resolution > 0 && self.y_resolution > 0
+    }
+}
+
+/// One answer, in input order.
+enum Answer {
+    /// A traced ray: its formatted bytes and its record's origin/direction.
+    Ray(Vec<u8>, Vec3, Vec3),
+    /// A zero-direction flush request.
+    Flush,
+    /// End of input; `early` when `-y` asked for more.
+    End { early: bool },
+    /// Input that could not be read (after all rays before it).
+    Failed(Error),
+}
+
+/// Trace every input ray with `tracer`, writing answers to `out` in order.
+/// A closed output (broken pipe) ends quietly with `Ok`.
+pub fn stream_rays(
+    plan: &StreamPlan,
+    input: Box<dyn BufRead + Send>,
+    out: &mut dyn Write,
+    tracer: &'static dyn RayTracer,
+) -> Result<()> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(plan.threads)
+        .build()
+        .map_err(|e| Error::system(format!("system - cannot start threads: {e}")))?;
+    let window = (plan.threads * 64).max(256);
+    let (answers_tx, answers) = channel::<(u64, Answer)>();
+    let (permits_tx, permits) = sync_channel::<()>(window);
+    let reader_plan = plan.clone();
+    std::thread::Builder::new()
+        .name("rtrace-input".into())
+        .spawn(move || read_rays(reader_plan, input, tracer, pool, answers_tx, permits_tx))
+        .map_err(|e| Error::system(format!("system - cannot start input thread: {e}")))?;
+    match write_answers(plan, out, tracer, &answers, &permits) {
+        Err(WriteStop::Pipe) => Ok(()),
+        Err(WriteStop::Io(e)) => Err(Error::system(format!("system - write error: {}", crate::options::expand::strerror(&e)))),
+        Err(WriteStop::Input(e)) => Err(e),
+        Ok(()) => Ok(()),
+    }
+}
+
+/// The reader: parse records, hand rays to the pool, never more than the
+/// window ahead of the writer.
+fn read_rays(
+    plan: StreamPlan,
+    input: Box<dyn BufRead + Send>,
+    tracer: &'static dyn RayTracer,
+    pool: rayon::ThreadPool,
+    answers: std::sync::mpsc::Sender<(u64, Answer)>,
+    permits: SyncSender<()>,
+) {
+    let pool = Arc::new(pool);
+    let writer = Arc::new(plan.writer.clone());
+    let mut reader = RayReader::new(input, plan.input_format);
+    let limit = plan.record_limit();
+    let mut index = 0u64;
+    loop {
+        if permits.send(()).is_err() {
+            return; // the writer has stopped
+        }
+        if limit.is_some_and(|n| index >= n) {
+            let _ = answers.send((index, Answer::End { early: false }));
+            return;
+        }
+        let answer = match reader.next_input() {
+            Ok(Input::Ray { origin, direction }) => {
+                let (tx, writer, request) = (answers.clone(), writer.clone(), plan.request);
+                let seed = index;
+                pool.spawn(move || {
+                    let traced = tracer.trace(origin, direction, &request, seed);
+                    let mut bytes = Vec::new();
+                    writer.write_ray(&mut bytes, &traced.primary, &traced.trace, tracer.scene());
+                    let p = &traced.primary;
+                    let _ = tx.send((seed, Answer::Ray(bytes, p.origin, p.direction)));
+                });
+                index += 1;
+                continue;
+            }
+            Ok(Input::Flush) => Answer::Flush,
+            Ok(Input::End) => Answer::End { early: limit.is_some() },
+            Err(e) => Answer::Failed(e),
+        };
+        let last = !matches!(answer, Answer::Flush);
+        if answers.send((index, answer)).is_err() || last {
+            return;
+        }
+        index += 1;
+    }
+}
+
+enum WriteStop {
+    Pipe,
+    Io(io::Error),
+    Input(Error),
+}
+
+fn io_stop(e: io::Error) -> WriteStop {
+    if e.kind() == io::ErrorKind::BrokenPipe { WriteStop::Pipe } else { WriteStop::Io(e) }
+}
+
+/// The writer: reorder answers, apply Radiance's flush rules, and flush
+/// whenever it would otherwise wait holding output.
+fn write_answers(
+    plan: &StreamPlan,
+    out: &mut dyn Write,
+    tracer: &'static dyn RayTracer,
+    answers: &Receiver<(u64, Answer)>,
+    permits: &Receiver<()>,
+) -> std::result::Result<(), WriteStop> {
+    let mut pending: BTreeMap<u64, Answer> = BTreeMap::new();
+    let mut next = 0u64;
+    let mut unflushed = false;
+    let mut something_to_flush = false;
+    let interval = plan.flush_interval();
+    let mut until_flush = interval;
+    let mut last = RayRecord::missed(Vec3::ZERO, Vec3::ZERO);
+    loop {
+        let answer = match pending.remove(&next) {
+            Some(a) => a,
+            None => {
+                let got = match answers.try_recv() {
+                    Ok(got) => got,
+                    Err(TryRecvError::Empty) => {
+                        if unflushed && !plan.is_picture() {
+                            out.flush().map_err(io_stop)?;
+                            unflushed = false;
+                        }
+                        match answers.recv() {
+                            Ok(got) => got,
+                            Err(RecvError) => return Ok(()),
+                        }
+                    }
+                    Err(TryRecvError::Disconnected) => return Ok(()),
+                };
+                pending.insert(got.0, got.1);
+                continue;
+            }
+        };
+        next += 1;
+        let _ = permits.try_recv();
+        match answer {
+            Answer::Ray(bytes, origin, direction) => {
+                out.write_all(&bytes).map_err(io_stop)?;
+                unflushed = true;
+                last.origin = origin;
+                last.direction = direction;
+                until_flush -= 1;
+                if until_flush == 0 {
+                    out.flush().map_err(io_stop)?;
+                    unflushed = false;
+                    until_flush = plan.x_resolution as i64;
+                } else {
+                    something_to_flush = true;
+                }
+            }
+            Answer::Flush => {
+                let bogus = RayRecord::missed(last.origin, last.direction);
+                let mut bytes = Vec::new();
+                plan.writer.write_ray(&mut bytes, &bogus, &[], tracer.scene());
+                out.write_all(&bytes).map_err(io_stop)?;
+                unflushed = true;
+                if something_to_flush {
+                    out.flush().map_err(io_stop)?;
+                    unflushed = false;
+                    until_flush = interval;
+                    something_to_flush = false;
+                }
+            }
+            Answer::End { early } => {
+                out.flush().map_err(io_stop)?;
+                if early {
+                    crate::error::warning("unexpected EOF on input");
+                }
+                return Ok(());
+            }
+            Answer::Failed(e) => {
+                out.flush().map_err(io_stop)?;
+                return Err(WriteStop::Input(e));
+            }
+        }
+    }
+}
