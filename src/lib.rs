@@ -9,7 +9,9 @@ pub mod error;
 pub mod geometry;
 pub mod light;
 pub mod material;
+pub mod options;
 pub mod render;
+pub mod rtrace;
 pub mod scene;
 
 /// Radiance's geometric tolerance (`FTINY` in double-precision builds).
