@@ -5,6 +5,7 @@
 
 pub mod color;
 pub mod error;
+pub mod light;
 pub mod render;
 pub mod scene;
 
