@@ -12,12 +12,12 @@ pub mod sample;
 pub mod source;
 
 pub use partition::{Cell, MAXSPART};
-pub use sample::{distant_source_hit, source_samples, SourceSample, FHUGE};
+pub use sample::{FHUGE, SourceSample, distant_source_hit, source_samples};
 pub use source::{
-    collect_sources, collect_sources_with, AimStats, HitStats, LightSource, SourceFlags, Spot,
+    AimStats, HitStats, LightSource, SourceFlags, Spot, collect_sources, collect_sources_with,
 };
 
-use crate::{Vec3, FTINY};
+use crate::{FTINY, Vec3};
 
 /// Normalise `v` the way Radiance's `normalize()` does, returning the unit
 /// vector and the old length (0 for the zero vector, which is returned
@@ -28,7 +28,7 @@ pub(crate) fn normalize(v: Vec3) -> (Vec3, f64) {
     if d == 0.0 {
         return (v, 0.0);
     }
-    let (len, scale) = if d <= 1.0 + FTINY && d >= 1.0 - FTINY {
+    let (len, scale) = if (1.0 - FTINY..=1.0 + FTINY).contains(&d) {
         let len = 0.5 + 0.5 * d;
         (len, 2.0 - len)
     } else {
@@ -42,6 +42,34 @@ pub(crate) fn normalize(v: Vec3) -> (Vec3, f64) {
 /// (`ss2`, `srad`, proximity, spot size and focal length) in `float`.
 pub(crate) fn f32r(x: f64) -> f64 {
     x as f32 as f64
+}
+
+/// A test object: `modifier otype name 0 0 N rargs`.
+#[cfg(test)]
+pub(crate) fn test_object(
+    otype: crate::scene::ObjType,
+    name: &str,
+    modifier: Option<crate::scene::ObjIndex>,
+    rargs: &[f64],
+) -> crate::scene::Object {
+    crate::scene::Object {
+        otype,
+        name: name.into(),
+        modifier,
+        sargs: vec![],
+        rargs: rargs.to_vec(),
+        loc: crate::scene::Location {
+            file: "test".into(),
+            line: 1,
+        },
+    }
+}
+
+/// The sources of a test scene whose surfaces name their materials directly.
+#[cfg(test)]
+pub(crate) fn test_sources(objects: Vec<crate::scene::Object>) -> Vec<LightSource> {
+    let scene = crate::scene::Scene { objects };
+    collect_sources(&scene, &|i| scene.objects[i].modifier).unwrap()
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@
 //! before upper half, so sample `k` of a source is the `k`-th leaf.
 
 use super::source::{LightSource, SourceFlags};
-use crate::{Vec3, FTINY};
+use crate::{FTINY, Vec3};
 
 /// The most cells a source is split into (Radiance's `MAXSPART`).
 pub const MAXSPART: i32 = 64;
@@ -21,7 +21,10 @@ pub struct Cell {
 }
 
 impl Cell {
-    pub const WHOLE: Cell = Cell { center: [0; 3], size: [MAXSPART; 3] };
+    pub const WHOLE: Cell = Cell {
+        center: [0; 3],
+        size: [MAXSPART; 3],
+    };
 
     /// The lower and upper halves along `axis`.
     fn halves(self, axis: usize) -> (Cell, Cell) {
@@ -61,7 +64,15 @@ fn flat_cells(src: &LightSource, point: Vec3, weight: f64, ds: f64, out: &mut Ve
     let k = k * k;
     let [u, v, _] = src.axes;
     let split = FlatSplit { point, out };
-    split.run(MAXSPART, Cell::WHOLE, src.center, u, v, k * u.dot(u), k * v.dot(v));
+    split.run(
+        MAXSPART,
+        Cell::WHOLE,
+        src.center,
+        u,
+        v,
+        k * u.dot(u),
+        k * v.dot(v),
+    );
 }
 
 struct FlatSplit<'a> {
@@ -71,7 +82,16 @@ struct FlatSplit<'a> {
 
 impl FlatSplit<'_> {
     #[allow(clippy::too_many_arguments)]
-    fn run(self, budget: i32, cell: Cell, cent: Vec3, u: Vec3, v: Vec3, du2: f64, dv2: f64) -> Self {
+    fn run(
+        self,
+        budget: i32,
+        cell: Cell,
+        cent: Vec3,
+        u: Vec3,
+        v: Vec3,
+        du2: f64,
+        dv2: f64,
+    ) -> Self {
         let d2 = self.point.distance_squared(cent);
         if budget < 2 || (d2 >= du2 && d2 >= dv2) {
             self.out.push(cell);
@@ -83,8 +103,15 @@ impl FlatSplit<'_> {
             (1, 0.5 * v, u, 0.5 * v, du2, 0.25 * dv2)
         };
         let (lo, hi) = cell.halves(axis);
-        self.run(budget / 2, lo, cent - half, u, v, du2, dv2)
-            .run(budget / 2, hi, cent + half, u, v, du2, dv2)
+        self.run(budget / 2, lo, cent - half, u, v, du2, dv2).run(
+            budget / 2,
+            hi,
+            cent + half,
+            u,
+            v,
+            du2,
+            dv2,
+        )
     }
 }
 
@@ -111,7 +138,15 @@ fn cylinder_cells(src: &LightSource, point: Vec3, weight: f64, ds: f64, out: &mu
     cylinder_split(point, out, MAXSPART, Cell::WHOLE, src.center, u, safe2);
 }
 
-fn cylinder_split(p: Vec3, out: &mut Vec<Cell>, budget: i32, cell: Cell, cent: Vec3, axis: Vec3, d2: f64) {
+fn cylinder_split(
+    p: Vec3,
+    out: &mut Vec<Cell>,
+    budget: i32,
+    cell: Cell,
+    cent: Vec3,
+    axis: Vec3,
+    d2: f64,
+) {
     if budget < 2 || p.distance_squared(cent) >= d2 {
         out.push(cell);
         return;
@@ -125,32 +160,39 @@ fn cylinder_split(p: Vec3, out: &mut Vec<Cell>, budget: i32, cell: Cell, cent: V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::light::collect_sources;
-    use crate::scene::{Location, ObjType, Object, Scene};
+    use crate::light::{test_object, test_sources};
+    use crate::scene::ObjType;
 
     fn source(otype: ObjType, rargs: &[f64]) -> LightSource {
-        let mk = |otype, modifier, rargs: &[f64]| Object {
-            otype,
-            name: "x".into(),
-            modifier,
-            sargs: vec![],
-            rargs: rargs.to_vec(),
-            loc: Location { file: "t".into(), line: 1 },
-        };
-        let scene = Scene { objects: vec![mk(ObjType::Light, None, &[1., 1., 1.]), mk(otype, Some(0), rargs)] };
-        collect_sources(&scene, &|i| scene.objects[i].modifier).unwrap().remove(0)
+        let light = test_object(ObjType::Light, "l", None, &[1., 1., 1.]);
+        test_sources(vec![light, test_object(otype, "x", Some(0), rargs)]).remove(0)
     }
 
     /// The 1×1 light 2 m above the floor, facing down.
     fn lamp() -> LightSource {
-        source(ObjType::Polygon, &[-0.5, -0.5, 2., -0.5, 0.5, 2., 0.5, 0.5, 2., 0.5, -0.5, 2.])
+        source(
+            ObjType::Polygon,
+            &[-0.5, -0.5, 2., -0.5, 0.5, 2., 0.5, 0.5, 2., 0.5, -0.5, 2.],
+        )
     }
 
     #[test]
     fn halves_tile_the_parent() {
         let (lo, hi) = Cell::WHOLE.halves(1);
-        assert_eq!(lo, Cell { center: [0, -32, 0], size: [64, 32, 64] });
-        assert_eq!(hi, Cell { center: [0, 32, 0], size: [64, 32, 64] });
+        assert_eq!(
+            lo,
+            Cell {
+                center: [0, -32, 0],
+                size: [64, 32, 64]
+            }
+        );
+        assert_eq!(
+            hi,
+            Cell {
+                center: [0, 32, 0],
+                size: [64, 32, 64]
+            }
+        );
     }
 
     #[test]
@@ -162,9 +204,27 @@ mod tests {
         assert_eq!(cells.len(), 16);
         // Depth-first order. U = ½(v1−v0) runs along +y, V = ½(v3−v0)
         // along +x; V is split first (Du > Dv fails when equal), then U.
-        assert_eq!(cells[0], Cell { center: [-48, -48, 0], size: [16, 16, 64] });
-        assert_eq!(cells[1], Cell { center: [-16, -48, 0], size: [16, 16, 64] });
-        assert_eq!(cells[15], Cell { center: [48, 48, 0], size: [16, 16, 64] });
+        assert_eq!(
+            cells[0],
+            Cell {
+                center: [-48, -48, 0],
+                size: [16, 16, 64]
+            }
+        );
+        assert_eq!(
+            cells[1],
+            Cell {
+                center: [-16, -48, 0],
+                size: [16, 16, 64]
+            }
+        );
+        assert_eq!(
+            cells[15],
+            Cell {
+                center: [48, 48, 0],
+                size: [16, 16, 64]
+            }
+        );
         let area: i32 = cells.iter().map(|c| c.size[0] * c.size[1]).sum();
         assert_eq!(area, 64 * 64);
     }
@@ -208,7 +268,13 @@ mod tests {
         // 2 m below: |U|²·4/.04 = 25 > 4 → split: D = 25, 6.25, 1.5625 < 4.06.
         partition(&c, Vec3::ZERO, 1.0, 0.2, &mut cells);
         assert_eq!(cells.len(), 4);
-        assert_eq!(cells[0], Cell { center: [-48, 0, 0], size: [16, 64, 64] });
+        assert_eq!(
+            cells[0],
+            Cell {
+                center: [-48, 0, 0],
+                size: [16, 64, 64]
+            }
+        );
     }
 
     #[test]

@@ -5,10 +5,10 @@
 use std::f64::consts::PI;
 
 use super::normalize;
-use super::partition::{partition, Cell, MAXSPART};
+use super::partition::{Cell, MAXSPART, partition};
 use super::source::{LightSource, SourceFlags};
 use crate::render::RenderOptions;
-use crate::{Vec3, FTINY};
+use crate::{FTINY, Vec3};
 
 /// The distance Radiance gives samples of distant sources.
 pub const FHUGE: f64 = 1e10;
@@ -60,7 +60,15 @@ pub fn source_samples(
         partition(src, point, weight, options.source_subdivision, &mut cells);
         let whole = cells.len() == 1;
         for cell in &cells {
-            out.extend(sample_cell(src, sn, cell, whole, point, options.direct_jitter, rand));
+            out.extend(sample_cell(
+                src,
+                sn,
+                cell,
+                whole,
+                point,
+                options.direct_jitter,
+                rand,
+            ));
         }
     }
 }
@@ -86,12 +94,12 @@ fn sample_cell(
         } else {
             [rand(), rand(), rand()]
         };
-        for i in 0..3 {
-            pos[i] = jitter * (1.0 - 2.0 * xi[i]) * f64::from(cell.size[i]) * inv;
+        for ((p, x), size) in pos.iter_mut().zip(xi).zip(cell.size) {
+            *p = jitter * (1.0 - 2.0 * x) * f64::from(size) * inv;
         }
     }
-    for i in 0..3 {
-        pos[i] += f64::from(cell.center[i]) * inv;
+    for (p, c) in pos.iter_mut().zip(cell.center) {
+        *p += f64::from(c) * inv;
     }
     if flags.contains(SourceFlags::CIRCULAR) && (!whole || jitter > 0.7) {
         warp_into_disk(&mut pos, flags);
@@ -115,13 +123,21 @@ fn sample_cell(
     } else {
         su * sv * sw * (inv * inv * inv)
     };
-    let spot = src.spot.as_ref().filter(|_| flags.contains(SourceFlags::SPOT));
+    let spot = src
+        .spot
+        .as_ref()
+        .filter(|_| flags.contains(SourceFlags::SPOT));
     if distant {
         omega *= src.area;
         if spot.is_some_and(|s| s.outside(point, dir)) {
             return None;
         }
-        return Some(SourceSample { source: sn, dir, omega, distance: FHUGE });
+        return Some(SourceSample {
+            source: sn,
+            dir,
+            omega,
+            distance: FHUGE,
+        });
     }
     if omega <= 1e-4 {
         return None;
@@ -137,7 +153,12 @@ fn sample_cell(
         let df = d + s.focal_length;
         omega = omega * (d * d) / (df * df);
     }
-    Some(SourceSample { source: sn, dir, omega, distance: d })
+    Some(SourceSample {
+        source: sn,
+        dir,
+        omega,
+        distance: d,
+    })
 }
 
 /// Scale a sample position so a square's cells cover a disk (flat and
@@ -145,17 +166,27 @@ fn sample_cell(
 /// square and cube the source axes were fitted to.
 fn warp_into_disk(pos: &mut [f64; 3], flags: SourceFlags) {
     let trim = if flags.intersects(SourceFlags::FLAT | SourceFlags::DISTANT) {
+        // Radiance's truncated 2/√π, kept for identical sample positions.
+        #[allow(clippy::approx_constant)]
         let d = 1.12837917;
-        [d * (1.0 - 0.5 * pos[1] * pos[1]).sqrt(), d * (1.0 - 0.5 * pos[0] * pos[0]).sqrt(), 0.0]
+        [
+            d * (1.0 - 0.5 * pos[1] * pos[1]).sqrt(),
+            d * (1.0 - 0.5 * pos[0] * pos[0]).sqrt(),
+            0.0,
+        ]
     } else {
         let sq = pos.map(|x| x * x);
         let max = sq[0].max(sq[1]).max(sq[2]);
         let sum = sq[0] + sq[1] + sq[2];
-        let t = if sum > FTINY * FTINY { (1.0 / 0.7236) * (max / sum).sqrt() } else { 0.0 };
+        let t = if sum > FTINY * FTINY {
+            (1.0 / 0.7236) * (max / sum).sqrt()
+        } else {
+            0.0
+        };
         [t; 3]
     };
-    for i in 0..3 {
-        pos[i] *= trim[i];
+    for (p, t) in pos.iter_mut().zip(trim) {
+        *p *= t;
     }
 }
 
@@ -206,23 +237,11 @@ pub fn distant_source_hit(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::light::collect_sources;
-    use crate::scene::{Location, ObjType, Object, Scene};
+    use crate::light::{test_object, test_sources as sources};
+    use crate::scene::{ObjType, Object};
 
     fn mk(otype: ObjType, modifier: Option<usize>, rargs: &[f64]) -> Object {
-        Object {
-            otype,
-            name: "x".into(),
-            modifier,
-            sargs: vec![],
-            rargs: rargs.to_vec(),
-            loc: Location { file: "t".into(), line: 1 },
-        }
-    }
-
-    fn sources(objects: Vec<Object>) -> Vec<LightSource> {
-        let scene = Scene { objects };
-        collect_sources(&scene, &|i| scene.objects[i].modifier).unwrap()
+        test_object(otype, "x", modifier, rargs)
     }
 
     fn light() -> Object {
@@ -230,7 +249,11 @@ mod tests {
     }
 
     fn opts(ds: f64, dj: f64) -> RenderOptions {
-        RenderOptions { source_subdivision: ds, direct_jitter: dj, ..RenderOptions::rtrace_defaults() }
+        RenderOptions {
+            source_subdivision: ds,
+            direct_jitter: dj,
+            ..RenderOptions::rtrace_defaults()
+        }
     }
 
     fn samples(s: &[LightSource], p: Vec3, o: &RenderOptions) -> Vec<SourceSample> {
@@ -276,7 +299,10 @@ mod tests {
         // Nearly in the plane: -n·l ≈ 5e-5 ≤ 1e-4.
         let s = sources(vec![light(), mk(ObjType::Polygon, Some(0), &LAMP)]);
         assert!(samples(&s, Vec3::new(1000.0, 0.0, 1.95), &opts(0.0, 0.0)).is_empty());
-        assert_eq!(samples(&s, Vec3::new(1000.0, 0.0, 1.8), &opts(0.0, 0.0)).len(), 1);
+        assert_eq!(
+            samples(&s, Vec3::new(1000.0, 0.0, 1.8), &opts(0.0, 0.0)).len(),
+            1
+        );
     }
 
     #[test]
@@ -287,12 +313,19 @@ mod tests {
         assert!(!skip_source(&s[0], Vec3::ZERO));
         assert!(samples(&s, Vec3::ZERO, &opts(0.0, 0.0)).is_empty());
         assert!(skip_source(&s[0], Vec3::new(0.0, 0.0, -0.2)));
-        assert_eq!(samples(&s, Vec3::new(0.0, 0.0, 0.2), &opts(0.0, 0.0)).len(), 1);
+        assert_eq!(
+            samples(&s, Vec3::new(0.0, 0.0, 0.2), &opts(0.0, 0.0)).len(),
+            1
+        );
     }
 
     #[test]
     fn spotlight_cone_and_focal_factor() {
-        let spot = mk(ObjType::Spotlight, None, &[100., 100., 100., 90., 0., 0., -1.]);
+        let spot = mk(
+            ObjType::Spotlight,
+            None,
+            &[100., 100., 100., 90., 0., 0., -1.],
+        );
         let s = sources(vec![spot, mk(ObjType::Polygon, Some(0), &LAMP)]);
         let p = Vec3::new(0.5, 0.0, 0.0);
         let out = samples(&s, p, &opts(0.0, 0.0));
@@ -305,7 +338,10 @@ mod tests {
 
     #[test]
     fn distant_source_samples_have_its_solid_angle() {
-        let s = sources(vec![light(), mk(ObjType::Source, Some(0), &[0., 0., 1., 0.5])]);
+        let s = sources(vec![
+            light(),
+            mk(ObjType::Source, Some(0), &[0., 0., 1., 0.5]),
+        ]);
         let out = samples(&s, Vec3::new(5.0, 5.0, 0.0), &opts(0.2, 0.0));
         assert_eq!(out.len(), 1);
         assert_eq!(out[0].dir, Vec3::Z);

@@ -7,9 +7,9 @@ use std::ops::{BitOr, BitOrAssign};
 use std::sync::atomic::{AtomicI64, AtomicU64, Ordering::Relaxed};
 
 use super::{f32r, normalize};
-use crate::error::{warning, Error, Result};
+use crate::error::{Error, Result, warning};
 use crate::scene::{Class, ObjIndex, ObjType, Object, Scene};
-use crate::{Vec3, FTINY};
+use crate::{FTINY, Vec3};
 
 /// A source's flags, with Radiance's bit values.
 #[derive(Clone, Copy, PartialEq, Eq, Default, Debug, Hash)]
@@ -85,7 +85,11 @@ impl Spot {
         if len == 0.0 {
             return Err(obj_error("zero focus vector", m));
         }
-        Ok(Spot { solid_angle, aim, focal_length: f32r(len) })
+        Ok(Spot {
+            solid_angle,
+            aim,
+            focal_length: f32r(len),
+        })
     }
 
     /// Whether a ray from `origin` in unit direction `dir` (toward the
@@ -122,7 +126,10 @@ pub struct HitStats {
 
 impl HitStats {
     pub fn new() -> HitStats {
-        HitStats { ntests: AtomicU64::new(2), nhits: AtomicU64::new(1) }
+        HitStats {
+            ntests: AtomicU64::new(2),
+            nhits: AtomicU64::new(1),
+        }
     }
 
     /// Count one shadow test; both counts are halved when the test count
@@ -163,7 +170,10 @@ impl Default for HitStats {
 
 impl Clone for HitStats {
     fn clone(&self) -> HitStats {
-        HitStats { ntests: AtomicU64::new(self.tests()), nhits: AtomicU64::new(self.hits()) }
+        HitStats {
+            ntests: AtomicU64::new(self.tests()),
+            nhits: AtomicU64::new(self.hits()),
+        }
     }
 }
 
@@ -233,10 +243,12 @@ pub struct LightSource {
 }
 
 impl LightSource {
-    fn new(obj: ObjIndex, material: ObjIndex, flags: SourceFlags, leniency: i64) -> LightSource {
+    /// A source of `flags` with nothing set yet; `collect_sources` fills
+    /// in the objects.
+    fn new(flags: SourceFlags, leniency: i64) -> LightSource {
         LightSource {
-            obj,
-            material,
+            obj: 0,
+            material: 0,
             flags,
             center: Vec3::ZERO,
             axes: [Vec3::ZERO; 3],
@@ -283,7 +295,9 @@ pub fn collect_sources_with(
             continue;
         }
         let Some(mi) = material_of(i) else { continue };
-        let Some(m) = scene.objects.get(mi) else { continue };
+        let Some(m) = scene.objects.get(mi) else {
+            continue;
+        };
         if !m.otype.is_emitter() {
             continue;
         }
@@ -292,10 +306,7 @@ pub fn collect_sources_with(
             ObjType::Spotlight => 7,
             _ => 3,
         };
-        let a = &m.rargs;
-        if a.len() != nargs {
-            return Err(obj_error("bad # arguments", m));
-        }
+        let a = real_args(m, nargs, "bad # arguments")?;
         if a[0] <= FTINY && a[1] <= FTINY && a[2] <= FTINY {
             continue;
         }
@@ -304,13 +315,14 @@ pub fn collect_sources_with(
         }
         let rand = perp_rand.as_deref_mut();
         let mut src = match o.otype {
-            ObjType::Polygon => polygon_source(i, mi, o, rand)?,
-            ObjType::Source => distant_source(i, mi, o, rand)?,
-            ObjType::Sphere => sphere_source(i, mi, o)?,
-            ObjType::Ring => ring_source(i, mi, o, rand)?,
-            ObjType::Cylinder => cylinder_source(i, mi, o, rand)?,
+            ObjType::Polygon => polygon_source(o, rand)?,
+            ObjType::Source => distant_source(o, rand)?,
+            ObjType::Sphere => sphere_source(o)?,
+            ObjType::Ring => ring_source(o, rand)?,
+            ObjType::Cylinder => cylinder_source(o, rand)?,
             _ => return Err(obj_error("illegal material", o)),
         };
+        (src.obj, src.material) = (i, mi);
         match m.otype {
             ObjType::Glow => {
                 src.flags |= SourceFlags::PROX;
@@ -321,7 +333,10 @@ pub fn collect_sources_with(
             }
             ObjType::Spotlight => {
                 if src.flags.contains(SourceFlags::DISTANT) {
-                    warning(format!("distant source is a spotlight for {}", o.describe()));
+                    warning(format!(
+                        "distant source is a spotlight for {}",
+                        o.describe()
+                    ));
                 }
                 src.flags |= SourceFlags::SPOT;
                 let spot = Spot::from_material(m)?;
@@ -333,8 +348,8 @@ pub fn collect_sources_with(
             }
             _ => {}
         }
-        src.transparent_illum = m.otype == ObjType::Illum
-            && m.sargs.first().is_none_or(|alt| alt == "void");
+        src.transparent_illum =
+            m.otype == ObjType::Illum && m.sargs.first().is_none_or(|alt| alt == "void");
         sources.push(src);
     }
     Ok(sources)
@@ -343,6 +358,15 @@ pub fn collect_sources_with(
 /// `msg for type "name"`, as Radiance's `objerror` words it.
 fn obj_error(msg: &str, o: &Object) -> Error {
     Error::user(format!("{msg} for {}", o.describe()))
+}
+
+/// `o`'s real arguments, which must number `n` (else the error `msg`).
+fn real_args<'a>(o: &'a Object, n: usize, msg: &str) -> Result<&'a [f64]> {
+    if o.rargs.len() == n {
+        Ok(&o.rargs)
+    } else {
+        Err(obj_error(msg, o))
+    }
 }
 
 /// A unit vector perpendicular to the unit vector `v` (Radiance's
@@ -395,7 +419,7 @@ pub(crate) struct Face {
 impl Face {
     pub fn new(o: &Object) -> Result<Face> {
         let a = &o.rargs;
-        if a.len() < 9 || a.len() % 3 != 0 {
+        if a.len() < 9 || !a.len().is_multiple_of(3) {
             return Err(obj_error("bad # arguments", o));
         }
         let mut verts: Vec<Vec3> = a.chunks_exact(3).map(Vec3::from_slice).collect();
@@ -415,7 +439,12 @@ impl Face {
         if normal.z.abs() > normal[ax].abs() {
             ax = 2;
         }
-        Ok(Face { verts, normal, area: 0.5 * len, ax })
+        Ok(Face {
+            verts,
+            normal,
+            area: 0.5 * len,
+            ax,
+        })
     }
 
     /// Whether `p` (assumed in the plane) is inside, edges included: a
@@ -461,7 +490,7 @@ fn dist2_line(p: Vec3, a: Vec3, b: Vec3) -> f64 {
     d1 - 0.25 * d2 * d2 / d
 }
 
-fn polygon_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
+fn polygon_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
     let f = Face::new(o)?;
     if f.area == 0.0 {
         return Err(obj_error("zero source area", o));
@@ -471,11 +500,15 @@ fn polygon_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>) 
     if !f.contains(center) {
         return Err(obj_error("cannot hit source center", o));
     }
-    let mut src = LightSource::new(i, m, SourceFlags::FLAT, 1);
+    let mut src = LightSource::new(SourceFlags::FLAT, 1);
     src.center = center;
     src.axes[2] = f.normal;
     src.area = f32r(f.area);
-    let r2 = f.verts.iter().map(|v| v.distance_squared(center)).fold(0.0, f64::max);
+    let r2 = f
+        .verts
+        .iter()
+        .map(|v| v.distance_squared(center))
+        .fold(0.0, f64::max);
     src.radius = f32r(r2.sqrt());
     let v = &f.verts;
     if nv == 4 {
@@ -493,7 +526,10 @@ fn polygon_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>) 
             }
         }
         if dmin < 0.08 * f.area {
-            warning(format!("triangular source with poor aspect for {}", o.describe()));
+            warning(format!(
+                "triangular source with poor aspect for {}",
+                o.describe()
+            ));
         }
         let u = normalize(v[(near0 + 1) % 3] - v[near0]).0 * dmin.sqrt();
         src.axes[0] = u;
@@ -504,12 +540,9 @@ fn polygon_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>) 
     Ok(src)
 }
 
-fn distant_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
-    let a = &o.rargs;
-    if a.len() != 4 {
-        return Err(obj_error("bad arguments", o));
-    }
-    let mut src = LightSource::new(i, m, SourceFlags::DISTANT | SourceFlags::CIRCULAR, 1);
+fn distant_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
+    let a = real_args(o, 4, "bad arguments")?;
+    let mut src = LightSource::new(SourceFlags::DISTANT | SourceFlags::CIRCULAR, 1);
     let (dir, len) = normalize(Vec3::new(a[0], a[1], a[2]));
     if len == 0.0 {
         return Err(obj_error("zero direction", o));
@@ -527,15 +560,12 @@ fn distant_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>) 
     Ok(src)
 }
 
-fn sphere_source(i: ObjIndex, m: ObjIndex, o: &Object) -> Result<LightSource> {
-    let a = &o.rargs;
-    if a.len() != 4 {
-        return Err(obj_error("bad # arguments", o));
-    }
+fn sphere_source(o: &Object) -> Result<LightSource> {
+    let a = real_args(o, 4, "bad # arguments")?;
     if a[3] <= FTINY {
         return Err(obj_error("illegal source radius", o));
     }
-    let mut src = LightSource::new(i, m, SourceFlags::CIRCULAR, 1);
+    let mut src = LightSource::new(SourceFlags::CIRCULAR, 1);
     src.center = Vec3::new(a[0], a[1], a[2]);
     src.radius = f32r(a[3]);
     src.area = f32r(PI * src.radius * src.radius);
@@ -555,11 +585,8 @@ fn radius_sign(r: f64) -> f64 {
     }
 }
 
-fn ring_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
-    let a = &o.rargs;
-    if a.len() != 8 {
-        return Err(obj_error("bad # arguments", o));
-    }
+fn ring_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
+    let a = real_args(o, 8, "bad # arguments")?;
     let illegal = || obj_error("illegal source", o);
     let (s0, s1) = (radius_sign(a[6]), radius_sign(a[7]));
     if s0 + s1 == 0.0 || s0 < 0.0 || s1 < 0.0 {
@@ -583,7 +610,7 @@ fn ring_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>) -> 
     if r0 > 0.0 {
         return Err(obj_error("cannot hit source center", o));
     }
-    let mut src = LightSource::new(i, m, SourceFlags::FLAT | SourceFlags::CIRCULAR, 1);
+    let mut src = LightSource::new(SourceFlags::FLAT | SourceFlags::CIRCULAR, 1);
     src.center = Vec3::new(a[0], a[1], a[2]);
     src.axes[2] = normal;
     src.radius = f32r(r1);
@@ -592,11 +619,8 @@ fn ring_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>) -> 
     Ok(src)
 }
 
-fn cylinder_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
-    let a = &o.rargs;
-    if a.len() != 7 {
-        return Err(obj_error("bad # arguments", o));
-    }
+fn cylinder_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
+    let a = real_args(o, 7, "bad # arguments")?;
     // A negative radius makes a tube, but the source keeps the cylinder's
     // sampling with the radius made positive, as Radiance's does.
     let r = a[6].abs();
@@ -611,7 +635,7 @@ fn cylinder_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>)
     if r > 0.2 * len {
         warning(format!("source aspect too small for {}", o.describe()));
     }
-    let mut src = LightSource::new(i, m, SourceFlags::CYLINDER, 3);
+    let mut src = LightSource::new(SourceFlags::CYLINDER, 3);
     src.center = 0.5 * (p1 + p0);
     src.radius = f32r(0.5 * len);
     src.area = f32r(2.0 * r * len);
@@ -625,22 +649,13 @@ fn cylinder_source(i: ObjIndex, m: ObjIndex, o: &Object, rand: PerpRand<'_, '_>)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Location;
-
-    fn obj(otype: ObjType, name: &str, modifier: Option<ObjIndex>, rargs: &[f64]) -> Object {
-        Object {
-            otype,
-            name: name.into(),
-            modifier,
-            sargs: vec![],
-            rargs: rargs.to_vec(),
-            loc: Location { file: "test".into(), line: 1 },
-        }
-    }
+    use crate::light::test_object as obj;
 
     /// A scene of one material and one surface modified by it.
     fn one(mat: Object, surf: Object) -> Result<Vec<LightSource>> {
-        let scene = Scene { objects: vec![mat, surf] };
+        let scene = Scene {
+            objects: vec![mat, surf],
+        };
         collect_sources(&scene, &|i| scene.objects[i].modifier)
     }
 
@@ -657,7 +672,10 @@ mod tests {
         let s = &s[0];
         assert_eq!(s.flags, SourceFlags::FLAT);
         assert_eq!(s.center, Vec3::new(0.5, 0.5, 0.0));
-        assert_eq!(s.axes, [Vec3::new(0.5, 0.0, 0.0), Vec3::new(0.0, 0.5, 0.0), Vec3::Z]);
+        assert_eq!(
+            s.axes,
+            [Vec3::new(0.5, 0.0, 0.0), Vec3::new(0.0, 0.5, 0.0), Vec3::Z]
+        );
         assert_eq!(s.area, 1.0);
         assert_eq!(s.radius, f32r(0.5f64.sqrt()));
         assert_eq!((s.obj, s.material), (1, 0));
@@ -693,7 +711,11 @@ mod tests {
         let p = [0., 0., 0., 0.5, 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0.];
         let s = one(light(), obj(ObjType::Polygon, "p", Some(0), &p)).unwrap();
         let s = &s[0];
-        assert!((s.axes[0] - Vec3::new(0.5, 0.0, 0.0)).length() < 1e-15, "{:?}", s.axes);
+        assert!(
+            (s.axes[0] - Vec3::new(0.5, 0.0, 0.0)).length() < 1e-15,
+            "{:?}",
+            s.axes
+        );
         assert!((s.axes[1] - Vec3::new(0.0, 0.5, 0.0)).length() < 1e-15);
     }
 
@@ -701,8 +723,8 @@ mod tests {
     fn concave_polygon_with_outside_centre_is_an_error() {
         // A thin "U": the vertex mean lies in the notch.
         let u = [
-            0., 0., 0., 3., 0., 0., 3., 3., 0., 2., 3., 0., 2., 0.2, 0., 1., 0.2, 0., 1., 3., 0., 0.,
-            3., 0.,
+            0., 0., 0., 3., 0., 0., 3., 3., 0., 2., 3., 0., 2., 0.2, 0., 1., 0.2, 0., 1., 3., 0.,
+            0., 3., 0.,
         ];
         let e = one(light(), obj(ObjType::Polygon, "u", Some(0), &u)).unwrap_err();
         assert_eq!(e.message, "cannot hit source center for polygon \"u\"");
@@ -722,12 +744,25 @@ mod tests {
 
     #[test]
     fn sphere_ring_cylinder_distant_geometry() {
-        let s = one(light(), obj(ObjType::Sphere, "s", Some(0), &[1., 2., 3., 0.2])).unwrap();
+        let s = one(
+            light(),
+            obj(ObjType::Sphere, "s", Some(0), &[1., 2., 3., 0.2]),
+        )
+        .unwrap();
         assert_eq!(s[0].flags, SourceFlags::CIRCULAR);
         assert_eq!(s[0].area, f32r(PI * f32r(0.2) * f32r(0.2)));
         assert_eq!(s[0].axes[1], Vec3::new(0.0, 0.7236 * 0.2, 0.0));
 
-        let r = one(light(), obj(ObjType::Ring, "r", Some(0), &[0., 0., 2., 0., 0., -2., 0.3, 0.])).unwrap();
+        let r = one(
+            light(),
+            obj(
+                ObjType::Ring,
+                "r",
+                Some(0),
+                &[0., 0., 2., 0., 0., -2., 0.3, 0.],
+            ),
+        )
+        .unwrap();
         assert_eq!(r[0].flags, SourceFlags::FLAT | SourceFlags::CIRCULAR);
         assert_eq!(r[0].normal(), Vec3::new(0.0, 0.0, -1.0));
         // U = perpendicular ((0,1,0) × n = -x) × ½√A; V = n × U.
@@ -735,7 +770,16 @@ mod tests {
         assert_eq!(r[0].axes[0], Vec3::new(-h, 0.0, 0.0));
         assert_eq!(r[0].axes[1], Vec3::new(0.0, h, 0.0));
 
-        let c = one(light(), obj(ObjType::Cylinder, "c", Some(0), &[-0.5, 0., 2., 0.5, 0., 2., 0.05])).unwrap();
+        let c = one(
+            light(),
+            obj(
+                ObjType::Cylinder,
+                "c",
+                Some(0),
+                &[-0.5, 0., 2., 0.5, 0., 2., 0.05],
+            ),
+        )
+        .unwrap();
         assert_eq!(c[0].flags, SourceFlags::CYLINDER);
         assert_eq!(c[0].center, Vec3::new(0.0, 0.0, 2.0));
         assert_eq!(c[0].axes[0], Vec3::new(0.5, 0.0, 0.0));
@@ -744,7 +788,11 @@ mod tests {
         assert!((c[0].axes[2] - Vec3::new(0.0, 0.8559 * 0.05, 0.0)).length() < 1e-15);
         assert!((c[0].axes[1] - Vec3::new(0.0, 0.0, -0.8559 * 0.05)).length() < 1e-15);
 
-        let d = one(light(), obj(ObjType::Source, "sun", Some(0), &[0., 0., 2., 0.5])).unwrap();
+        let d = one(
+            light(),
+            obj(ObjType::Source, "sun", Some(0), &[0., 0., 2., 0.5]),
+        )
+        .unwrap();
         assert_eq!(d[0].flags, SourceFlags::DISTANT | SourceFlags::CIRCULAR);
         assert_eq!(d[0].center, Vec3::Z);
         assert_eq!(d[0].area, f32r(2.0 * PI * (1.0 - (PI / 720.0).cos())));
@@ -754,11 +802,20 @@ mod tests {
     #[test]
     fn randomised_perpendiculars_stay_perpendicular() {
         let scene = Scene {
-            objects: vec![light(), obj(ObjType::Ring, "r", Some(0), &[0., 0., 0., 1., 2., 3., 0., 1.])],
+            objects: vec![
+                light(),
+                obj(
+                    ObjType::Ring,
+                    "r",
+                    Some(0),
+                    &[0., 0., 0., 1., 2., 3., 0., 1.],
+                ),
+            ],
         };
         let mut seq = [0.9, 0.1, 0.4, 0.7].into_iter().cycle();
         let mut rand = move || seq.next().unwrap_or(0.0);
-        let s = collect_sources_with(&scene, &|i| scene.objects[i].modifier, Some(&mut rand)).unwrap();
+        let s =
+            collect_sources_with(&scene, &|i| scene.objects[i].modifier, Some(&mut rand)).unwrap();
         let s = &s[0];
         assert!(s.axes[0].dot(s.normal()).abs() < 1e-12);
         assert!((s.axes[0].length() - 0.5 * s.area.sqrt()).abs() < 1e-12);
@@ -773,7 +830,10 @@ mod tests {
         assert!(one(glow0.clone(), sph(0)).unwrap().is_empty());
         let sun = obj(ObjType::Source, "sky", Some(0), &[0., 0., 1., 180.]);
         let g = one(glow0, sun).unwrap();
-        assert_eq!(g[0].flags, SourceFlags::DISTANT | SourceFlags::CIRCULAR | SourceFlags::PROX | SourceFlags::SKIP);
+        assert_eq!(
+            g[0].flags,
+            SourceFlags::DISTANT | SourceFlags::CIRCULAR | SourceFlags::PROX | SourceFlags::SKIP
+        );
 
         let glow5 = obj(ObjType::Glow, "g5", None, &[1., 1., 1., 5.]);
         let g = one(glow5, sph(0)).unwrap();
@@ -784,7 +844,11 @@ mod tests {
         assert!(one(black, sph(0)).unwrap().is_empty());
         let plastic = obj(ObjType::Plastic, "p", None, &[1., 1., 1., 0., 0.]);
         assert!(one(plastic, sph(0)).unwrap().is_empty());
-        assert!(one(light(), obj(ObjType::Sphere, "v", None, &[0., 0., 0., 1.])).unwrap().is_empty());
+        assert!(
+            one(light(), obj(ObjType::Sphere, "v", None, &[0., 0., 0., 1.]))
+                .unwrap()
+                .is_empty()
+        );
 
         let illum = obj(ObjType::Illum, "i", None, &[1., 1., 1.]);
         assert!(one(illum, sph(0)).unwrap()[0].transparent_illum);
@@ -795,39 +859,50 @@ mod tests {
 
     #[test]
     fn errors_name_the_object() {
-        let bad = obj(ObjType::Light, "l", None, &[1., 1.]);
-        let e = one(bad, obj(ObjType::Sphere, "s", Some(0), &[0., 0., 0., 1.])).unwrap_err();
-        assert_eq!(e.message, "bad # arguments for light \"l\"");
-        let e = one(light(), obj(ObjType::Cone, "c", Some(0), &[0., 0., 0., 0., 0., 1., 1., 0.5])).unwrap_err();
-        assert_eq!(e.message, "illegal material for cone \"c\"");
-        let e = one(light(), obj(ObjType::Bubble, "b", Some(0), &[0., 0., 0., 1.])).unwrap_err();
-        assert_eq!(e.message, "illegal material for bubble \"b\"");
-        let e = one(light(), obj(ObjType::Ring, "r", Some(0), &[0., 0., 0., 0., 0., 1., 0.5, 1.])).unwrap_err();
-        assert_eq!(e.message, "cannot hit source center for ring \"r\"");
-        let e = one(light(), obj(ObjType::Sphere, "s", Some(0), &[0., 0., 0., -1.])).unwrap_err();
-        assert_eq!(e.message, "illegal source radius for sphere \"s\"");
-        let e = one(light(), obj(ObjType::Polygon, "p", Some(0), &[0.; 9])).unwrap_err();
-        assert_eq!(e.message, "zero source area for polygon \"p\"");
-        let e = one(light(), obj(ObjType::Polygon, "p", Some(0), &[0.; 8])).unwrap_err();
-        assert_eq!(e.message, "bad # arguments for polygon \"p\"");
-        let e = one(light(), obj(ObjType::Source, "d", Some(0), &[0., 0., 1.])).unwrap_err();
-        assert_eq!(e.message, "bad arguments for source \"d\"");
-        let e = one(light(), obj(ObjType::Source, "d", Some(0), &[0., 0., 1., 0.])).unwrap_err();
-        assert_eq!(e.message, "zero size for source \"d\"");
-        let spot = obj(ObjType::Spotlight, "sp", None, &[1., 1., 1., 30., 0., 0., 0.]);
-        let e = one(spot, obj(ObjType::Sphere, "s", Some(0), &[0., 0., 0., 1.])).unwrap_err();
-        assert_eq!(e.message, "zero focus vector for spotlight \"sp\"");
+        use ObjType::*;
+        let spot = [1., 1., 1., 30., 0., 0., 0.];
+        #[rustfmt::skip]
+        let cases: [(ObjType, &[f64], ObjType, &[f64], &str); 11] = [
+            (Light, &[1., 1.], Sphere, &[0., 0., 0., 1.], "bad # arguments for light \"m\""),
+            (Light, &[1.; 3], Cone, &[0., 0., 0., 0., 0., 1., 1., 0.5], "illegal material for cone \"s\""),
+            (Light, &[1.; 3], Bubble, &[0., 0., 0., 1.], "illegal material for bubble \"s\""),
+            (Light, &[1.; 3], Ring, &[0., 0., 0., 0., 0., 1., 0.5, 1.], "cannot hit source center for ring \"s\""),
+            (Light, &[1.; 3], Ring, &[0., 0., 0., 0., 0., 1., 0.5, 0.5], "illegal source for ring \"s\""),
+            (Light, &[1.; 3], Sphere, &[0., 0., 0., -1.], "illegal source radius for sphere \"s\""),
+            (Light, &[1.; 3], Polygon, &[0.; 9], "zero source area for polygon \"s\""),
+            (Light, &[1.; 3], Polygon, &[0.; 8], "bad # arguments for polygon \"s\""),
+            (Light, &[1.; 3], Source, &[0., 0., 1.], "bad arguments for source \"s\""),
+            (Light, &[1.; 3], Source, &[0., 0., 1., 0.], "zero size for source \"s\""),
+            (Spotlight, &spot, Sphere, &[0., 0., 0., 1.], "zero focus vector for spotlight \"m\""),
+        ];
+        for (mtype, margs, stype, sargs, msg) in cases {
+            let e = one(
+                obj(mtype, "m", None, margs),
+                obj(stype, "s", Some(0), sargs),
+            );
+            assert_eq!(e.unwrap_err().message, msg);
+        }
     }
 
     #[test]
     fn spotlight_geometry_and_direction_check() {
-        let spot = obj(ObjType::Spotlight, "sp", None, &[1., 1., 1., 90., 0., 0., -2.]);
+        let spot = obj(
+            ObjType::Spotlight,
+            "sp",
+            None,
+            &[1., 1., 1., 90., 0., 0., -2.],
+        );
         // SQUARE faces +z. Radiance's check only compares the cone with the
         // horizon, so aiming straight behind passes [measured: rtrace gives
         // no warning], while aiming along the plane fails.
         let s = one(spot.clone(), obj(ObjType::Polygon, "p", Some(0), &SQUARE)).unwrap();
         assert_eq!(s[0].flags, SourceFlags::FLAT | SourceFlags::SPOT);
-        let sideways = obj(ObjType::Spotlight, "sp", None, &[1., 1., 1., 90., 1., 0., 0.]);
+        let sideways = obj(
+            ObjType::Spotlight,
+            "sp",
+            None,
+            &[1., 1., 1., 90., 1., 0., 0.],
+        );
         let s2 = one(sideways, obj(ObjType::Polygon, "p", Some(0), &SQUARE)).unwrap();
         assert!(s2[0].flags.contains(SourceFlags::SPOT | SourceFlags::SKIP));
         let sp = s[0].spot.as_ref().unwrap();
