@@ -861,8 +861,9 @@ mod tests {
     fn errors_name_the_object() {
         use ObjType::*;
         let spot = [1., 1., 1., 30., 0., 0., 0.];
+        type Case<'a> = (ObjType, &'a [f64], ObjType, &'a [f64], &'a str);
         #[rustfmt::skip]
-        let cases: [(ObjType, &[f64], ObjType, &[f64], &str); 11] = [
+        let cases: [Case; 11] = [
             (Light, &[1., 1.], Sphere, &[0., 0., 0., 1.], "bad # arguments for light \"m\""),
             (Light, &[1.; 3], Cone, &[0., 0., 0., 0., 0., 1., 1., 0.5], "illegal material for cone \"s\""),
             (Light, &[1.; 3], Bubble, &[0., 0., 0., 1.], "illegal material for bubble \"s\""),
