@@ -1,18 +1,13 @@
 //! rtrace: trace rays given on standard input through an octree.
 
-use radiance::render::RenderOptions;
 use radiance::rtrace::{Opened, RtraceSetup};
-use radiance::{Error, Result};
+use radiance::Result;
 
-/// Open the octree and build the renderer. The lead replaces this at merge
-/// with `radiance::render::open_tracer(octree_path, options)` (and the
-/// octree reader's header lines).
-fn open_tracer_placeholder(_octree_path: &str, _options: &RenderOptions) -> Result<Opened> {
-    Err(Error::unsupported("rendering is not built yet"))
-}
-
+/// Open the octree (ours or real oconv's) and prepare the renderer.
 fn open(setup: &RtraceSetup) -> Result<Opened> {
-    open_tracer_placeholder(&setup.octree, &setup.options.render)
+    let renderer = radiance::render::open_tracer(&setup.octree, &setup.options.render)?;
+    let octree_header = renderer.scene.header.clone();
+    Ok(Opened { tracer: Box::new(renderer), octree_header })
 }
 
 fn main() {

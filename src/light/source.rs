@@ -75,7 +75,7 @@ pub struct Spot {
 
 impl Spot {
     /// The spot of a `spotlight` material: `r g b angle ax ay az`.
-    fn from_material(m: &Object) -> Result<Spot> {
+    pub fn from_material(m: &Object) -> Result<Spot> {
         let a = &m.rargs;
         if a[3] <= FTINY {
             return Err(obj_error("zero angle", m));

@@ -1,12 +1,12 @@
 //! light, glow, illum and spotlight: what a ray sees when it meets an
 //! emitting surface (`scene-language.md` §3.9; source.c `m_light`).
 
-use std::f64::consts::PI;
-
+use crate::error::{Error, Result};
+use crate::light::Spot;
 use crate::render::ray::{rtype, Ray};
 use crate::render::trace::Tracer;
-use crate::scene::{ObjIndex, ObjType};
-use crate::{Color, Vec3, FTINY};
+use crate::scene::{ObjIndex, ObjType, Object};
+use crate::{Color, FTINY};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EmitterKind {
@@ -14,22 +14,6 @@ pub enum EmitterKind {
     Glow,
     Illum,
     Spotlight,
-}
-
-/// A spotlight's cone (srcsupp.c `makespot`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SpotCone {
-    /// Solid angle of the cone, 2π(1 − cos(angle/2)).
-    pub solid_angle: f64,
-    pub aim: Vec3,
-    pub focal_length: f64,
-}
-
-impl SpotCone {
-    /// Is a ray leaving `org` in `dir` outside the cone (`spotout`)?
-    pub fn outside(&self, dir: Vec3) -> bool {
-        self.solid_angle < 2.0 * PI * (1.0 + self.aim.dot(dir))
-    }
 }
 
 /// What stands in for an illum (or mirror) to rays that do not sample it.
@@ -49,45 +33,30 @@ pub struct Emitter {
     pub color: Color,
     /// glow: radius within which it acts as a source.
     pub max_radius: f64,
-    pub spot: Option<SpotCone>,
+    pub spot: Option<Spot>,
     /// illum: its alternate material.
     pub alternate: Alternate,
 }
 
 impl Emitter {
-    /// Build from a material's arguments; `Err` holds the message.
-    pub fn new(otype: ObjType, rargs: &[f64], alternate: Alternate) -> Result<Emitter, &'static str> {
-        let (kind, n) = match otype {
+    /// Build from an emitting material object.
+    pub fn new(m: &Object, alternate: Alternate) -> Result<Emitter> {
+        let (kind, n) = match m.otype {
             ObjType::Light => (EmitterKind::Light, 3),
             ObjType::Illum => (EmitterKind::Illum, 3),
             ObjType::Glow => (EmitterKind::Glow, 4),
             ObjType::Spotlight => (EmitterKind::Spotlight, 7),
-            _ => return Err("not an emitter"),
+            _ => return Err(Error::user(format!("{} is not an emitter", m.describe()))),
         };
-        if rargs.len() != n {
-            return Err("bad number of arguments");
+        let a = &m.rargs;
+        if a.len() != n {
+            return Err(Error::user(format!("bad number of arguments for {}", m.describe())));
         }
-        let spot = if kind == EmitterKind::Spotlight {
-            if rargs[3] <= FTINY {
-                return Err("zero angle");
-            }
-            let aim = Vec3::new(rargs[4], rargs[5], rargs[6]);
-            let flen = aim.length();
-            if flen == 0.0 {
-                return Err("zero focus vector");
-            }
-            Some(SpotCone {
-                solid_angle: 2.0 * PI * (1.0 - (PI / 180.0 / 2.0 * rargs[3]).cos()),
-                aim: aim / flen,
-                focal_length: flen,
-            })
-        } else {
-            None
-        };
+        let spot = if kind == EmitterKind::Spotlight { Some(Spot::from_material(m)?) } else { None };
         Ok(Emitter {
             kind,
-            color: Color::new(rargs[0], rargs[1], rargs[2]),
-            max_radius: if kind == EmitterKind::Glow { rargs[3] } else { 0.0 },
+            color: Color::new(a[0], a[1], a[2]),
+            max_radius: if kind == EmitterKind::Glow { a[3] } else { 0.0 },
             spot,
             alternate,
         })
@@ -139,7 +108,7 @@ impl Emitter {
             return true;
         }
         if let Some(spot) = &self.spot {
-            if spot.outside(r.dir) {
+            if spot.outside(r.org, r.dir) {
                 return true;
             }
         }

@@ -3,7 +3,7 @@
 //! §3.11; Radiance's source.c `direct`).
 
 use crate::color::{bright, mean};
-use crate::light::{source_samples, SourceSample};
+use crate::light::{source_samples, SourceFlags, SourceSample};
 use crate::render::ray::{rtype, Ray, Target};
 use crate::render::trace::{DirectCoefficient, Tracer};
 use crate::{Color, FTINY};
@@ -114,7 +114,7 @@ impl Tracer<'_> {
                 sr.coef = c.coef;
                 let src = &rs.sources[c.source];
                 let hit_other = self.local_hit(&mut sr)
-                    && (sr.target != Target::Surface(src.obj) || src.flags.follows());
+                    && (sr.target != Target::Surface(src.obj) || src.flags.contains(SourceFlags::FOLLOW));
                 let mut value = c.value;
                 if hit_other {
                     self.raycont(&mut sr);
@@ -152,7 +152,7 @@ impl Tracer<'_> {
         let rs = self.rs;
         let Some(s) = sr.source else { return };
         let src = &rs.sources[s];
-        if src.flags.distant() {
+        if src.flags.contains(SourceFlags::DISTANT) {
             if !self.source_hit(sr) {
                 return;
             }

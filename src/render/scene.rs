@@ -255,7 +255,7 @@ impl Preparer<'_> {
             }
             ObjType::Light | ObjType::Glow | ObjType::Illum | ObjType::Spotlight => {
                 let alt = if o.otype == ObjType::Illum { alternate(self.names)? } else { Alternate::None };
-                Model::Emitter(Emitter::new(o.otype, &o.rargs, alt).map_err(|e| object_error(o, e))?)
+                Model::Emitter(Emitter::new(o, alt).map_err(|e| e.context(&o.loc))?)
             }
             t => return Err(not_built(o, t.name())),
         };
