@@ -5,6 +5,8 @@
 
 pub mod color;
 pub mod error;
+pub mod io;
+pub mod oconv;
 pub mod render;
 pub mod scene;
 

@@ -1,0 +1,71 @@
+//! `oconv [-f] [-w] [-n N] [-r R] [-b x y z s] [-i old.oct] input ...`:
+//! write an octree of the scene inputs to standard output.
+
+use std::io::Write;
+
+use radiance::error::{exit_with, set_progname, set_warnings, Error, Result};
+use radiance::oconv::{oconv, Options};
+
+/// C `atoi`: leading blanks, sign, digits; anything else ends it.
+fn atoi(s: &str) -> i64 {
+    let t = s.trim_start();
+    let (neg, digits) = match t.as_bytes().first() {
+        Some(b'-') => (true, &t[1..]),
+        Some(b'+') => (false, &t[1..]),
+        _ => (false, t),
+    };
+    let n = digits
+        .bytes()
+        .take_while(u8::is_ascii_digit)
+        .fold(0i64, |a, d| a.saturating_mul(10).saturating_add((d - b'0') as i64));
+    if neg { -n } else { n }
+}
+
+fn run(argv: &[String]) -> Result<()> {
+    let mut opts = Options::default();
+    let mut i = 1;
+    let value = |i: usize| -> Result<&String> {
+        argv.get(i).ok_or_else(|| Error::user(format!("missing argument for '{}'", argv[i - 1])))
+    };
+    while i < argv.len() && argv[i].starts_with('-') {
+        let a = &argv[i];
+        match a.as_bytes().get(1) {
+            None => break,
+            Some(b'i') => {
+                i += 1;
+                opts.input = Some(value(i)?.clone());
+            }
+            Some(b'b') => {
+                let mut b = [0.0; 4];
+                for v in &mut b {
+                    i += 1;
+                    *v = radiance::io::octree::atof(value(i)?);
+                }
+                opts.bounds = Some(b);
+            }
+            Some(b'n') => {
+                i += 1;
+                opts.objlim = atoi(value(i)?);
+            }
+            Some(b'r') => {
+                i += 1;
+                opts.resolu = atoi(value(i)?);
+            }
+            Some(b'f') => opts.freeze = true,
+            Some(b'w') => set_warnings(false),
+            Some(_) => return Err(Error::user(format!("unknown option: '{a}'"))),
+        }
+        i += 1;
+    }
+    let bytes = oconv(argv, &opts, &argv[i..])?;
+    let mut out = std::io::stdout().lock();
+    out.write_all(&bytes)
+        .and_then(|_| out.flush())
+        .map_err(|e| Error::io("write error in writeoct", &e))
+}
+
+fn main() {
+    let argv: Vec<String> = std::env::args().collect();
+    set_progname(argv.first().map_or("oconv", String::as_str));
+    exit_with(run(&argv));
+}

@@ -1,0 +1,476 @@
+//! The Radiance octree file (`.oct`, octree-file.md): header, magic, cube,
+//! scene file list, object count, the pre-order tree and, for frozen
+//! octrees, the scene itself. Reading and byte-exact writing.
+
+use std::io::BufRead;
+use std::sync::Arc;
+
+use super::cformat::format_g;
+use super::header::{read_header, write_header};
+use super::portable::{put_int, put_real, put_str, ByteReader};
+use crate::error::{warning, Error, Result};
+use crate::scene::{Location, ObjIndex, ObjType, Object, Scene};
+use crate::Vec3;
+
+/// The FORMAT value of octree headers.
+pub const OCTREE_FORMAT: &str = "Radiance_octree";
+
+/// `OCTMAGIC`: the magic number is this plus the object-index width.
+const OCTMAGIC: i64 = 283;
+
+/// Object-index width oconv writes.
+const WRITE_WIDTH: usize = 4;
+
+/// Most members a leaf set may have (`MAXSET`).
+pub const MAXSET: usize = 511;
+
+/// Node codes of the tree stream.
+const OT_EMPTY: u8 = 0;
+const OT_FULL: u8 = 1;
+const OT_TREE: u8 = 2;
+
+/// The scene's bounding cube: minimum corner and edge length, with the
+/// four strings the file stores (`%.12g` when oconv wrote them).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cube {
+    pub origin: Vec3,
+    pub size: f64,
+    pub strings: [String; 4],
+}
+
+impl Cube {
+    /// A cube with oconv's `%.12g` strings for its exact values.
+    pub fn new(origin: Vec3, size: f64) -> Cube {
+        let strings = [origin.x, origin.y, origin.z, size].map(|v| format_g(v, 12));
+        Cube { origin, size, strings }
+    }
+
+    /// The cube as a reader sees it: the values parsed from `strings`.
+    pub fn from_strings(strings: [String; 4]) -> Cube {
+        let v = strings.clone().map(|s| atof(&s));
+        Cube { origin: Vec3::new(v[0], v[1], v[2]), size: v[3], strings }
+    }
+
+    /// Child `i` (bit 0 = upper x, bit 1 = upper y, bit 2 = upper z).
+    pub fn child(&self, i: usize) -> (Vec3, f64) {
+        child_cube(self.origin, self.size, i)
+    }
+}
+
+/// Origin and size of child `i` of the cube (origin `o`, size `s`).
+pub fn child_cube(o: Vec3, s: f64, i: usize) -> (Vec3, f64) {
+    let h = s * 0.5;
+    let mut c = o;
+    if i & 1 != 0 {
+        c.x += h;
+    }
+    if i & 2 != 0 {
+        c.y += h;
+    }
+    if i & 4 != 0 {
+        c.z += h;
+    }
+    (c, h)
+}
+
+/// A node of the octree: empty, a leaf set of object indices (ascending),
+/// or eight children in the order of [`child_cube`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum OctNode {
+    Empty,
+    Full(Arc<[ObjIndex]>),
+    Tree(Box<[OctNode; 8]>),
+}
+
+impl Default for OctNode {
+    fn default() -> OctNode {
+        OctNode::Empty
+    }
+}
+
+/// A whole octree file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Octree {
+    /// Header lines without the FORMAT line (and without newlines).
+    pub header: Vec<String>,
+    pub cube: Cube,
+    /// The scene files of a non-frozen octree, as given to oconv.
+    pub files: Vec<String>,
+    pub scene: Scene,
+    pub tree: OctNode,
+    /// True when the file carried its scene (empty file list).
+    pub frozen: bool,
+}
+
+/// C `atof`: the longest leading prefix that is a number, else 0.
+pub fn atof(s: &str) -> f64 {
+    let s = s.trim_start_matches(super::header::is_c_space);
+    let b = s.as_bytes();
+    let mut i = 0;
+    if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
+        i += 1;
+    }
+    let digits_start = i;
+    while i < b.len() && b[i].is_ascii_digit() {
+        i += 1;
+    }
+    let mut ndig = i - digits_start;
+    if i < b.len() && b[i] == b'.' {
+        i += 1;
+        let f = i;
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        ndig += i - f;
+    }
+    if ndig == 0 {
+        // inf/nan and hex floats are not used by Radiance files.
+        return 0.0;
+    }
+    let mut end = i;
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        let mut j = i + 1;
+        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+            j += 1;
+        }
+        let e = j;
+        while j < b.len() && b[j].is_ascii_digit() {
+            j += 1;
+        }
+        if j > e {
+            end = j;
+        }
+    }
+    s[..end].parse().unwrap_or(0.0)
+}
+
+/// Read an octree file; `-` is standard input and `!command` the output
+/// of a shell command. A non-frozen octree's scene files are re-read.
+pub fn read_octree(path: &str) -> Result<Octree> {
+    if path == "-" {
+        let stdin = std::io::stdin();
+        return read_octree_from(stdin.lock(), "standard input");
+    }
+    if let Some(cmd) = path.strip_prefix('!') {
+        let out = std::process::Command::new("sh")
+            .arg("-c")
+            .arg(cmd)
+            .stderr(std::process::Stdio::inherit())
+            .output()
+            .map_err(|e| Error::system(format!("cannot execute \"{path}\": {e}")))?;
+        let oct = read_octree_from(&out.stdout[..], path)?;
+        if !out.status.success() {
+            warning(format!("bad status from \"{path}\""));
+        }
+        return Ok(oct);
+    }
+    let file = std::fs::File::open(path)
+        .map_err(|e| Error::system(format!("cannot open octree file \"{path}\": {e}")))?;
+    read_octree_from(std::io::BufReader::new(file), path)
+}
+
+/// Read an octree from any stream; `name` appears in error messages.
+pub fn read_octree_from(mut reader: impl BufRead, name: &str) -> Result<Octree> {
+    let err = |msg: &str| Error::user(format!("({name}): {msg}"));
+    let ioerr = |e: std::io::Error| Error::system(format!("({name}): read error: {e}"));
+    let header = match read_header(&mut reader).map_err(ioerr)? {
+        Some(h) if h.format_is(OCTREE_FORMAT) => h,
+        _ => return Err(err("not an octree")),
+    };
+    let mut data = Vec::new();
+    reader.read_to_end(&mut data).map_err(ioerr)?;
+    let body = OctreeBody::decode(&data, name)?;
+    if body.files.is_empty() {
+        body.check_tree(name)?;
+        return Ok(body.into_octree(header.lines, Scene::default(), true));
+    }
+    let scene = load_scene_files(&body.files)?;
+    if scene.len() as i64 != body.nobjects {
+        return Err(err("bad object count; octree stale?"));
+    }
+    let oct = body.into_octree(header.lines, scene, false);
+    let n = oct.scene.len();
+    let nonsurface = |i: ObjIndex| i >= n || !oct.scene.objects[i].otype.is_geometry();
+    if tree_has(&oct.tree, &nonsurface) {
+        return Err(err("modifier in tree; octree stale?"));
+    }
+    Ok(oct)
+}
+
+/// Re-read the scene files a non-frozen octree lists.
+fn load_scene_files(files: &[String]) -> Result<Scene> {
+    crate::scene::reader::read_scene(files)
+}
+
+/// Does some leaf hold a member for which `f` is true?
+fn tree_has(node: &OctNode, f: &dyn Fn(ObjIndex) -> bool) -> bool {
+    match node {
+        OctNode::Empty => false,
+        OctNode::Full(set) => set.iter().any(|&i| f(i)),
+        OctNode::Tree(kids) => kids.iter().any(|k| tree_has(k, f)),
+    }
+}
+
+/// Everything after the header, decoded.
+struct OctreeBody {
+    cube: Cube,
+    files: Vec<String>,
+    nobjects: i64,
+    tree: OctNode,
+    scene: Scene,
+}
+
+impl OctreeBody {
+    fn decode(data: &[u8], name: &str) -> Result<OctreeBody> {
+        let mut d = Decoder { r: ByteReader::new(data), name, width: 0 };
+        let magic = d.int(2)?;
+        let width = magic - OCTMAGIC;
+        if !(1..=8).contains(&width) {
+            return Err(d.err("incompatible octree format"));
+        }
+        d.width = width as usize;
+        let strings = [d.string()?, d.string()?, d.string()?, d.string()?];
+        let cube = Cube::from_strings(strings);
+        let mut files = Vec::new();
+        loop {
+            let f = d.string()?;
+            if f.is_empty() {
+                break;
+            }
+            files.push(f);
+        }
+        let nobjects = d.int(d.width)?;
+        if nobjects < 0 {
+            return Err(d.err("too many objects"));
+        }
+        let tree = d.tree(0)?;
+        let mut scene = Scene::default();
+        if files.is_empty() {
+            scene = d.scene()?;
+        }
+        Ok(OctreeBody { cube, files, nobjects, tree, scene })
+    }
+
+    /// Frozen octrees: every member must be a surface of the stored scene.
+    fn check_tree(&self, name: &str) -> Result<()> {
+        let n = self.scene.len();
+        let bad = |i: ObjIndex| i >= n || !self.scene.objects[i].otype.is_geometry();
+        if tree_has(&self.tree, &bad) {
+            return Err(Error::user(format!("({name}): bad object reference in octree")));
+        }
+        Ok(())
+    }
+
+    fn into_octree(self, header: Vec<String>, scene: Scene, frozen: bool) -> Octree {
+        let scene = if frozen { self.scene } else { scene };
+        Octree { header, cube: self.cube, files: self.files, scene, tree: self.tree, frozen }
+    }
+}
+
+/// Reading state of one octree body.
+struct Decoder<'a> {
+    r: ByteReader<'a>,
+    name: &'a str,
+    width: usize,
+}
+
+/// Tree nesting beyond this is certainly damage (cubes would be < 2^-200).
+const MAX_DEPTH: usize = 200;
+
+impl Decoder<'_> {
+    fn err(&self, msg: &str) -> Error {
+        Error::user(format!("({}): {msg}", self.name))
+    }
+
+    fn int(&mut self, n: usize) -> Result<i64> {
+        self.r.int(n).ok_or_else(|| self.err("truncated octree"))
+    }
+
+    fn string(&mut self) -> Result<String> {
+        match self.r.string() {
+            Some(s) => Ok(String::from_utf8_lossy(s).into_owned()),
+            None => Err(self.err("truncated octree")),
+        }
+    }
+
+    fn index(&mut self) -> Result<ObjIndex> {
+        let v = self.int(self.width)?;
+        usize::try_from(v).map_err(|_| self.err("bad object index in octree"))
+    }
+
+    fn tree(&mut self, depth: usize) -> Result<OctNode> {
+        if depth > MAX_DEPTH {
+            return Err(self.err("damaged octree"));
+        }
+        match self.r.byte() {
+            None => Err(self.err("truncated octree")),
+            Some(OT_EMPTY) => Ok(OctNode::Empty),
+            Some(OT_FULL) => {
+                let k = self.int(self.width)?;
+                if !(0..=MAXSET as i64).contains(&k) {
+                    return Err(self.err("bad set in getfullnode"));
+                }
+                let mut set = Vec::with_capacity(k as usize);
+                for _ in 0..k {
+                    set.push(self.index()?);
+                }
+                Ok(OctNode::Full(set.into()))
+            }
+            Some(OT_TREE) => {
+                let mut kids = Vec::with_capacity(8);
+                for _ in 0..8 {
+                    kids.push(self.tree(depth + 1)?);
+                }
+                let kids: [OctNode; 8] = kids.try_into().map_err(|_| self.err("damaged octree"))?;
+                Ok(OctNode::Tree(Box::new(kids)))
+            }
+            Some(_) => Err(self.err("damaged octree")),
+        }
+    }
+
+    /// The frozen scene section: type table, records, 0xFF.
+    fn scene(&mut self) -> Result<Scene> {
+        let mut table: Vec<Option<ObjType>> = Vec::new();
+        loop {
+            let t = self.string()?;
+            if t.is_empty() {
+                break;
+            }
+            let ot = ObjType::from_name(&t);
+            if ot.is_none() {
+                warning(format!("({}): unknown type \"{t}\"", self.name));
+            }
+            table.push(ot);
+        }
+        let loc = Location { file: Arc::from(self.name), line: 0 };
+        let mut scene = Scene::default();
+        loop {
+            let code = self.int(1)?;
+            if code < 0 {
+                break;
+            }
+            let otype = table
+                .get(code as usize)
+                .copied()
+                .flatten()
+                .ok_or_else(|| self.err("reference to unknown type"))?;
+            let m = self.int(self.width)?;
+            let modifier = match m {
+                -1 => None,
+                m if m >= 0 && (m as usize) < scene.len() => Some(m as usize),
+                _ => return Err(self.err("bad modifier index")),
+            };
+            let name = self.string()?;
+            let ns = self.int(2)?;
+            let mut sargs = Vec::new();
+            for _ in 0..ns.max(0) {
+                sargs.push(self.string()?);
+            }
+            let nr = self.int(2)?;
+            let mut rargs = Vec::new();
+            for _ in 0..nr.max(0) {
+                rargs.push(self.r.real().ok_or_else(|| self.err("truncated octree"))?);
+            }
+            scene.objects.push(Object { otype, name, modifier, sargs, rargs, loc: loc.clone() });
+        }
+        Ok(scene)
+    }
+}
+
+/// What [`encode_octree`] writes.
+pub struct OctreeOut<'a> {
+    /// Header lines before the FORMAT line (`#?RADIANCE`, command lines).
+    pub header: &'a [String],
+    /// The exact in-memory cube; its strings are written.
+    pub cube: &'a Cube,
+    /// Scene files, written unless `frozen` (which writes the scene
+    /// instead). Like oconv, a non-frozen octree of no files has neither.
+    pub files: &'a [String],
+    pub scene: &'a Scene,
+    pub tree: &'a OctNode,
+    pub frozen: bool,
+}
+
+/// The bytes of an octree file, as oconv writes them.
+pub fn encode_octree(o: &OctreeOut) -> Vec<u8> {
+    let mut out = Vec::new();
+    write_header(&mut out, o.header, OCTREE_FORMAT);
+    put_int(&mut out, OCTMAGIC + WRITE_WIDTH as i64, 2);
+    for s in &o.cube.strings {
+        put_str(&mut out, s);
+    }
+    if !o.frozen {
+        for f in o.files {
+            put_str(&mut out, f);
+        }
+    }
+    put_str(&mut out, "");
+    put_int(&mut out, o.scene.len() as i64, WRITE_WIDTH);
+    put_tree(&mut out, o.tree);
+    if o.frozen {
+        put_scene(&mut out, o.scene);
+    }
+    out
+}
+
+fn put_tree(out: &mut Vec<u8>, node: &OctNode) {
+    match node {
+        OctNode::Empty => out.push(OT_EMPTY),
+        OctNode::Full(set) => {
+            out.push(OT_FULL);
+            put_int(out, set.len() as i64, WRITE_WIDTH);
+            for &i in set.iter() {
+                put_int(out, i as i64, WRITE_WIDTH);
+            }
+        }
+        OctNode::Tree(kids) => {
+            out.push(OT_TREE);
+            for k in kids.iter() {
+                put_tree(out, k);
+            }
+        }
+    }
+}
+
+/// The frozen scene section with the 6.0a type table.
+fn put_scene(out: &mut Vec<u8>, scene: &Scene) {
+    for t in crate::scene::types::TYPE_TABLE {
+        put_str(out, t.name());
+    }
+    put_str(out, "");
+    for o in &scene.objects {
+        put_int(out, o.otype.code() as i64, 1);
+        put_int(out, o.modifier.map_or(-1, |m| m as i64), WRITE_WIDTH);
+        put_str(out, &o.name);
+        put_int(out, o.sargs.len() as i64, 2);
+        for s in &o.sargs {
+            put_str(out, s);
+        }
+        put_int(out, o.rargs.len() as i64, 2);
+        for &r in &o.rargs {
+            put_real(out, r);
+        }
+    }
+    put_int(out, -1, 1);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atof_takes_the_numeric_prefix() {
+        assert_eq!(atof("-1.00001"), -1.00001);
+        assert_eq!(atof("2e-05"), 2e-5);
+        assert_eq!(atof(" 3.5xyz"), 3.5);
+        assert_eq!(atof("1e"), 1.0);
+        assert_eq!(atof("abc"), 0.0);
+        assert_eq!(atof(".5"), 0.5);
+    }
+
+    #[test]
+    fn children_split_on_bits() {
+        let (o, s) = child_cube(Vec3::ZERO, 2.0, 5);
+        assert_eq!((o, s), (Vec3::new(1.0, 0.0, 1.0), 1.0));
+    }
+}

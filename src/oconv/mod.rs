@@ -1,0 +1,180 @@
+//! `oconv`: read scene inputs, find the bounding cube, insert every surface
+//! into an octree exactly as Radiance's oconv does, and encode the file
+//! (octree-file.md §6).
+
+pub mod bounds;
+pub mod overlap;
+pub mod tree;
+
+use crate::error::{warning, Error, Result};
+use crate::io::header::{command_line, RADIANCE_ID};
+use crate::io::octree::{encode_octree, read_octree, Cube, OctNode, OctreeOut};
+use crate::scene::{ObjType, Object, Scene, SceneReader};
+use crate::{Vec3, FTINY};
+
+use bounds::{BBox, OMARGIN};
+use overlap::{cone_setup, face_setup, sphere_args, sphere_setup};
+use tree::{combine, Geom, TreeBuilder};
+
+/// Most scene files an octree may list.
+const MAXOBJFIL: usize = 255;
+
+/// oconv's options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    /// `-n`: objects in a leaf before it splits.
+    pub objlim: i64,
+    /// `-r`: resolution; the smallest cube is `size/resolu`.
+    pub resolu: i64,
+    /// `-b x y z s`: the cube as given (the margin is added here).
+    pub bounds: Option<[f64; 4]>,
+    /// `-f`: store the scene in the octree.
+    pub freeze: bool,
+    /// `-i old.oct`: add to an existing octree.
+    pub input: Option<String>,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options { objlim: 6, resolu: 16384, bounds: None, freeze: false, input: None }
+    }
+}
+
+/// Convert `inputs` (file names, `!commands`, `-` for stdin) to the bytes
+/// of an octree file; `argv` is the whole command line for the header.
+pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u8>> {
+    let (mut org, mut size) = match opts.bounds {
+        Some([x, y, z, s]) => {
+            (Vec3::new(x - OMARGIN, y - OMARGIN, z - OMARGIN), s + 2.0 * OMARGIN)
+        }
+        None => (Vec3::ZERO, 0.0),
+    };
+    let mut header = Vec::new();
+    let mut files = Vec::new();
+    let mut scene = Scene::default();
+    let mut root = OctNode::Empty;
+    let mut in_frozen = false;
+    if let Some(old) = &opts.input {
+        if size > FTINY {
+            return Err(Error::user("only one of '-b' or '-i'"));
+        }
+        let oct = read_octree(old)?;
+        header = oct.header;
+        files = oct.files;
+        scene = oct.scene;
+        root = oct.tree;
+        in_frozen = oct.frozen;
+        (org, size) = (oct.cube.origin, oct.cube.size);
+    } else {
+        header.push(RADIANCE_ID.to_string());
+    }
+    header.push(command_line(argv));
+
+    let start = scene.len();
+    let mut freeze = opts.freeze;
+    let mut reader = SceneReader::with_scene(scene);
+    for input in inputs {
+        if input == "-" {
+            freeze = true;
+        } else {
+            if files.len() >= MAXOBJFIL {
+                return Err(Error::user("too many scene files"));
+            }
+            files.push(input.clone());
+        }
+        reader.read_input(input)?;
+    }
+    let mut scene = reader.finish();
+    if in_frozen && !freeze {
+        warning("frozen octree");
+        freeze = true;
+    }
+
+    let mut geoms = prepare_old(&mut scene.objects[..start]);
+    let mut bbox = BBox::default();
+    for o in &mut scene.objects[start..] {
+        geoms.push(bound_object(o, &mut bbox)?);
+    }
+    if size == 0.0 {
+        (org, size) = bbox.cube();
+    } else if !bbox.is_empty() && !bbox.inside_cube(org, size) {
+        return Err(Error::user("boundary does not encompass scene"));
+    }
+    let mincusize = size / opts.resolu as f64 - FTINY;
+    for (i, o) in scene.objects.iter_mut().enumerate().skip(start) {
+        geoms[i] = first_test_setup(o, std::mem::replace(&mut geoms[i], Geom::None))?;
+    }
+
+    let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
+    let builder = TreeBuilder { geoms: &geoms, names: &names, objlim: opts.objlim, mincusize };
+    for i in start..scene.len() {
+        builder.add(&mut root, org, size, i)?;
+    }
+    let tree = combine(root);
+    let cube = Cube::new(org, size);
+    Ok(encode_octree(&OctreeOut { header: &header, cube: &cube, files: &files, scene: &scene, tree: &tree, frozen: freeze }))
+}
+
+/// Geometry of the objects of an `-i` octree, set up without warnings.
+fn prepare_old(objects: &mut [Object]) -> Vec<Geom> {
+    objects
+        .iter_mut()
+        .map(|o| {
+            let g = match o.otype {
+                ObjType::Sphere | ObjType::Bubble => sphere_setup(o, false).ok().flatten().map(|(c, r)| Geom::Sphere(c, r)),
+                ObjType::Polygon => face_setup(o, false).ok().map(Geom::Face),
+                ObjType::Cone | ObjType::Cup | ObjType::Cylinder | ObjType::Tube | ObjType::Ring => {
+                    cone_setup(o, false).ok().flatten().map(Geom::Cone)
+                }
+                _ => None,
+            };
+            g.unwrap_or(Geom::None)
+        })
+        .collect()
+}
+
+/// oconv's bounding-box pass over one new object: checks its arguments,
+/// sets up polygons and cones (with their warnings) and grows `bbox`.
+fn bound_object(o: &mut Object, bbox: &mut BBox) -> Result<Geom> {
+    use ObjType::*;
+    Ok(match o.otype {
+        Sphere | Bubble => {
+            let (c, r) = sphere_args(o)?;
+            bbox.add_sphere(c, r);
+            Geom::Sphere(c, r)
+        }
+        Polygon => {
+            let f = face_setup(o, true)?;
+            bbox.add_face(&f);
+            Geom::Face(f)
+        }
+        Cone | Cup | Cylinder | Tube | Ring => match cone_setup(o, true)? {
+            Some(c) => {
+                bbox.add_cone(&c);
+                Geom::Cone(c)
+            }
+            None => Geom::None,
+        },
+        Instance | Mesh => {
+            return Err(Error::unsupported(format!("cannot place {} in an octree yet", o.describe())));
+        }
+        _ => Geom::None,
+    })
+}
+
+/// What oconv's first overlap test of a new object does before testing:
+/// spheres check their radius (and may turn into bubbles), a degenerate
+/// cone is set up, and warned about, once more.
+fn first_test_setup(o: &mut Object, g: Geom) -> Result<Geom> {
+    use ObjType::*;
+    Ok(match (o.otype, g) {
+        (Sphere | Bubble, _) => match sphere_setup(o, true)? {
+            Some((c, r)) => Geom::Sphere(c, r),
+            None => Geom::None,
+        },
+        (Cone | Cup | Cylinder | Tube | Ring, Geom::None) => {
+            cone_setup(o, true)?.map_or(Geom::None, Geom::Cone)
+        }
+        (_, g) => g,
+    })
+}

@@ -1,0 +1,168 @@
+//! Building the octree: inserting objects one by one and splitting full
+//! leaves (octree-file.md §6.5), then combining identical children.
+
+use std::sync::Arc;
+
+use super::overlap::{cone_overlap, face_overlap, sphere_overlap, Cone, Face, Overlap};
+use crate::error::{Error, Result};
+use crate::io::octree::{child_cube, OctNode, MAXSET};
+use crate::scene::ObjIndex;
+use crate::Vec3;
+
+/// What an object looks like to the tree builder.
+#[derive(Clone, Debug)]
+pub enum Geom {
+    /// Not in the tree (materials, sources, degenerate surfaces).
+    None,
+    Sphere(Vec3, f64),
+    Face(Face),
+    Cone(Cone),
+}
+
+/// The builder's settings and the prepared geometry of every object.
+pub struct TreeBuilder<'a> {
+    pub geoms: &'a [Geom],
+    /// Names, for the set-overflow message.
+    pub names: &'a [String],
+    /// `-n`: set size before a leaf splits.
+    pub objlim: i64,
+    /// `size/resolu − ε`.
+    pub mincusize: f64,
+}
+
+impl TreeBuilder<'_> {
+    fn test(&self, obj: ObjIndex, org: Vec3, size: f64) -> Overlap {
+        match &self.geoms[obj] {
+            Geom::None => Overlap::Miss,
+            Geom::Sphere(c, r) => sphere_overlap(*c, *r, org, size),
+            Geom::Face(f) => face_overlap(f, org, size),
+            Geom::Cone(c) => cone_overlap(c, org, size, self.mincusize),
+        }
+    }
+
+    /// Add `obj` to the tree under the cube (`org`, `size`).
+    pub fn add(&self, node: &mut OctNode, org: Vec3, size: f64, obj: ObjIndex) -> Result<()> {
+        let inc = self.test(obj, org, size);
+        if inc == Overlap::Miss {
+            return Ok(());
+        }
+        match node {
+            OctNode::Tree(kids) => {
+                for (i, kid) in kids.iter_mut().enumerate() {
+                    let (ko, ks) = child_cube(org, size, i);
+                    self.add(kid, ko, ks, obj)?;
+                }
+                Ok(())
+            }
+            OctNode::Empty => {
+                *node = OctNode::Full(Arc::from([obj]));
+                Ok(())
+            }
+            OctNode::Full(set) => {
+                let set = set.clone();
+                *node = self.add_to_full(&set, org, size, obj, inc)?;
+                Ok(())
+            }
+        }
+    }
+
+    fn add_to_full(
+        &self,
+        set: &[ObjIndex],
+        org: Vec3,
+        size: f64,
+        obj: ObjIndex,
+        inc: Overlap,
+    ) -> Result<OctNode> {
+        let k = set.len();
+        let half = size * 0.5;
+        let limit = if k < MAXSET { self.mincusize } else { self.mincusize / 256.0 };
+        if inc == Overlap::In || (k as i64) < self.objlim || half < limit {
+            if k >= MAXSET {
+                let name = self.names.get(obj).map_or("", String::as_str);
+                return Err(Error::user(format!("set overflow in addobject ({name})")));
+            }
+            let mut v = set.to_vec();
+            if let Err(pos) = v.binary_search(&obj) {
+                v.insert(pos, obj);
+            }
+            return Ok(OctNode::Full(v.into()));
+        }
+        // Surfaces only (volumes are not built): split into eight children,
+        // old members first, then the new object.
+        let mut kids: [OctNode; 8] = Default::default();
+        for (i, kid) in kids.iter_mut().enumerate() {
+            let (ko, ks) = child_cube(org, size, i);
+            for &m in set {
+                self.add(kid, ko, ks, m)?;
+            }
+            self.add(kid, ko, ks, obj)?;
+        }
+        Ok(OctNode::Tree(Box::new(kids)))
+    }
+}
+
+/// Replace every tree whose eight (combined) children are the same leaf or
+/// all empty by that child.
+pub fn combine(node: OctNode) -> OctNode {
+    match node {
+        OctNode::Tree(kids) => {
+            let kids = (*kids).map(combine);
+            if !matches!(kids[0], OctNode::Tree(_)) && kids.iter().all(|k| *k == kids[0]) {
+                let [first, ..] = kids;
+                return first;
+            }
+            OctNode::Tree(Box::new(kids))
+        }
+        leaf => leaf,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two_spheres() -> Vec<Geom> {
+        vec![
+            Geom::None,
+            Geom::Sphere(Vec3::new(-1.0, 0.0, 0.0), 0.5),
+            Geom::Sphere(Vec3::new(1.0, 0.0, 0.0), 0.5),
+        ]
+    }
+
+    fn build(geoms: &[Geom], objlim: i64, org: Vec3, size: f64) -> OctNode {
+        let names = vec![String::new(); geoms.len()];
+        let b = TreeBuilder { geoms, names: &names, objlim, mincusize: size / 16384.0 - 1e-6 };
+        let mut root = OctNode::Empty;
+        for i in 0..geoms.len() {
+            b.add(&mut root, org, size, i).unwrap();
+        }
+        combine(root)
+    }
+
+    #[test]
+    fn two_spheres_split_by_x_with_n1() {
+        let g = two_spheres();
+        let t = build(&g, 1, Vec3::splat(-1.50001), 3.00002);
+        let OctNode::Tree(kids) = t else { panic!("expected a tree") };
+        for (i, k) in kids.iter().enumerate() {
+            let want: &[usize] = if i & 1 == 1 { &[2] } else { &[1] };
+            assert_eq!(*k, OctNode::Full(want.into()), "child {i}");
+        }
+        let t6 = build(&g, 6, Vec3::splat(-1.50001), 3.00002);
+        assert_eq!(t6, OctNode::Full([1usize, 2].as_slice().into()));
+    }
+
+    #[test]
+    fn combine_merges_equal_leaves_only() {
+        let leaf = OctNode::Full([3usize].as_slice().into());
+        let t = OctNode::Tree(Box::new(std::array::from_fn(|_| leaf.clone())));
+        assert_eq!(combine(t), leaf);
+        let mut mixed: [OctNode; 8] = std::array::from_fn(|_| leaf.clone());
+        mixed[7] = OctNode::Empty;
+        let t = OctNode::Tree(Box::new(mixed.clone()));
+        assert_eq!(combine(t), OctNode::Tree(Box::new(mixed)));
+        let empty = OctNode::Tree(Box::new(Default::default()));
+        assert_eq!(combine(OctNode::Tree(Box::new(std::array::from_fn(|_| empty.clone())))), OctNode::Empty);
+    }
+}
