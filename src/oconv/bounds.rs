@@ -1,7 +1,7 @@
 //! Bounding boxes of scene objects and the global cube oconv puts around
 //! them (octree-file.md §6.2–6.3).
 
-use super::overlap::{cross, normalize, Cone, Face};
+use super::overlap::{Cone, Face};
 use crate::{Vec3, FTINY};
 
 /// `OMARGIN`: the margin around the global cube.
@@ -56,18 +56,17 @@ impl BBox {
         }
     }
 
-    /// A circle (centre, unit normal, radius): for each coordinate axis,
-    /// the two points at ±r along normal × axis.
+    /// A circle (centre, unit normal, radius): along axis i it reaches
+    /// `±r·√(1 − n_i²)` from its centre (6.0a; 5.x used cross products).
     pub fn add_circle(&mut self, cent: Vec3, norm: Vec3, rad: f64) {
         for i in 0..3 {
-            let mut e = Vec3::ZERO;
-            e[i] = 1.0;
-            let mut v = cross(norm, e);
-            if normalize(&mut v) == 0.0 {
-                continue;
+            let d = rad * (1.0 - norm[i] * norm[i]).sqrt();
+            if cent[i] - d < self.min[i] {
+                self.min[i] = cent[i] - d;
             }
-            self.add_point(Vec3::new(cent.x + rad * v.x, cent.y + rad * v.y, cent.z + rad * v.z));
-            self.add_point(Vec3::new(cent.x - rad * v.x, cent.y - rad * v.y, cent.z - rad * v.z));
+            if cent[i] + d > self.max[i] {
+                self.max[i] = cent[i] + d;
+            }
         }
     }
 

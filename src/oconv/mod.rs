@@ -9,7 +9,9 @@ pub mod tree;
 use crate::error::{warning, Error, Result};
 use crate::io::header::{command_line, RADIANCE_ID};
 use crate::io::octree::{encode_octree, read_octree, Cube, OctNode, OctreeOut};
-use crate::scene::{ObjType, Object, Scene, SceneReader};
+use std::cell::{OnceCell, RefCell};
+
+use crate::scene::{ObjIndex, ObjType, Object, Scene, SceneReader};
 use crate::{Vec3, FTINY};
 
 use bounds::{BBox, OMARGIN};
@@ -90,7 +92,7 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
         freeze = true;
     }
 
-    let mut geoms = prepare_old(&mut scene.objects[..start]);
+    let mut geoms: Vec<Geom> = Vec::with_capacity(scene.len());
     let mut bbox = BBox::default();
     for o in &mut scene.objects[start..] {
         geoms.push(bound_object(o, &mut bbox)?);
@@ -101,36 +103,54 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
         return Err(Error::user("boundary does not encompass scene"));
     }
     let mincusize = size / opts.resolu as f64 - FTINY;
-    for (i, o) in scene.objects.iter_mut().enumerate().skip(start) {
-        geoms[i] = first_test_setup(o, std::mem::replace(&mut geoms[i], Geom::None))?;
+    let mut cells: Vec<OnceCell<Geom>> = (0..start).map(|_| OnceCell::new()).collect();
+    for (o, g) in scene.objects[start..].iter_mut().zip(geoms) {
+        cells.push(OnceCell::from(first_test_setup(o, g)?));
     }
 
     let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
-    let builder = TreeBuilder { geoms: &geoms, names: &names, objlim: opts.objlim, mincusize };
+    // Old objects set up late keep oconv's normalisations (type swaps) in
+    // memory, which a frozen output shows; collect them and apply after.
+    let old = &scene.objects;
+    let changed: RefCell<Vec<(ObjIndex, Object)>> = RefCell::new(Vec::new());
+    let late = |i: ObjIndex| {
+        let mut o = old[i].clone();
+        let g = old_object_setup(&mut o);
+        if o != old[i] {
+            changed.borrow_mut().push((i, o));
+        }
+        g
+    };
+    let builder = TreeBuilder {
+        geoms: &cells,
+        late_setup: &late,
+        names: &names,
+        objlim: opts.objlim,
+        mincusize,
+    };
     for i in start..scene.len() {
         builder.add(&mut root, org, size, i)?;
+    }
+    drop(builder);
+    for (i, o) in changed.into_inner() {
+        scene.objects[i] = o;
     }
     let tree = combine(root);
     let cube = Cube::new(org, size);
     Ok(encode_octree(&OctreeOut { header: &header, cube: &cube, files: &files, scene: &scene, tree: &tree, frozen: freeze }))
 }
 
-/// Geometry of the objects of an `-i` octree, set up without warnings.
-fn prepare_old(objects: &mut [Object]) -> Vec<Geom> {
-    objects
-        .iter_mut()
-        .map(|o| {
-            let g = match o.otype {
-                ObjType::Sphere | ObjType::Bubble => sphere_setup(o, false).ok().flatten().map(|(c, r)| Geom::Sphere(c, r)),
-                ObjType::Polygon => face_setup(o, false).ok().map(Geom::Face),
-                ObjType::Cone | ObjType::Cup | ObjType::Cylinder | ObjType::Tube | ObjType::Ring => {
-                    cone_setup(o, false).ok().flatten().map(Geom::Cone)
-                }
-                _ => None,
-            };
-            g.unwrap_or(Geom::None)
-        })
-        .collect()
+/// Geometry of an object of an `-i` octree, set up (with its warnings)
+/// when a split first tests it.
+fn old_object_setup(o: &mut Object) -> Geom {
+    use ObjType::*;
+    let g = match o.otype {
+        Sphere | Bubble => sphere_setup(o, true).ok().flatten().map(|(c, r)| Geom::Sphere(c, r)),
+        Polygon => face_setup(o, true).ok().map(Geom::Face),
+        Cone | Cup | Cylinder | Tube | Ring => cone_setup(o, true).ok().flatten().map(Geom::Cone),
+        _ => None,
+    };
+    g.unwrap_or(Geom::None)
 }
 
 /// oconv's bounding-box pass over one new object: checks its arguments,

@@ -409,7 +409,9 @@ pub fn cone_setup(o: &mut Object, warn: bool) -> Result<Option<Cone>> {
         }
         if s0 < 0.0 || s1 < 0.0 {
             if t == Ring {
-                return Err(obj_error(o, "negative radii"));
+                // 6.0a: a ring with a negative radius is degenerate.
+                warn_obj(o, "illegal radii", warn);
+                return Ok(None);
             }
             warn_obj(o, "negative radii", warn);
             o.otype = if t == ObjType::Cone { Cup } else { ObjType::Cone };
@@ -566,7 +568,7 @@ mod tests {
         cone_setup(&mut t, false).unwrap().unwrap();
         assert_eq!(t.otype, ObjType::Tube);
         let mut r = obj(ObjType::Ring, &[0., 0., 0., 0., 0., 1., -1., -2.]);
-        assert!(cone_setup(&mut r, false).is_err());
+        assert!(cone_setup(&mut r, false).unwrap().is_none());
         let mut r = obj(ObjType::Ring, &[0., 0., 0., 0., 0., 1., 1., 1.]);
         assert!(cone_setup(&mut r, false).unwrap().is_none());
         let mut z = obj(ObjType::Cone, &[1., 1., 1., 1., 1., 1., 0., 1.]);

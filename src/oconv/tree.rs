@@ -1,6 +1,7 @@
 //! Building the octree: inserting objects one by one and splitting full
 //! leaves (octree-file.md §6.5), then combining identical children.
 
+use std::cell::OnceCell;
 use std::sync::Arc;
 
 use super::overlap::{cone_overlap, face_overlap, sphere_overlap, Cone, Face, Overlap};
@@ -21,7 +22,10 @@ pub enum Geom {
 
 /// The builder's settings and the prepared geometry of every object.
 pub struct TreeBuilder<'a> {
-    pub geoms: &'a [Geom],
+    /// Geometry by object; an unset entry (objects of an `-i` octree) is
+    /// set up by `late_setup` when first tested, as oconv does.
+    pub geoms: &'a [OnceCell<Geom>],
+    pub late_setup: &'a dyn Fn(ObjIndex) -> Geom,
     /// Names, for the set-overflow message.
     pub names: &'a [String],
     /// `-n`: set size before a leaf splits.
@@ -32,7 +36,7 @@ pub struct TreeBuilder<'a> {
 
 impl TreeBuilder<'_> {
     fn test(&self, obj: ObjIndex, org: Vec3, size: f64) -> Overlap {
-        match &self.geoms[obj] {
+        match self.geoms[obj].get_or_init(|| (self.late_setup)(obj)) {
             Geom::None => Overlap::Miss,
             Geom::Sphere(c, r) => sphere_overlap(*c, *r, org, size),
             Geom::Face(f) => face_overlap(f, org, size),
@@ -132,7 +136,14 @@ mod tests {
 
     fn build(geoms: &[Geom], objlim: i64, org: Vec3, size: f64) -> OctNode {
         let names = vec![String::new(); geoms.len()];
-        let b = TreeBuilder { geoms, names: &names, objlim, mincusize: size / 16384.0 - 1e-6 };
+        let cells: Vec<OnceCell<Geom>> = geoms.iter().cloned().map(OnceCell::from).collect();
+        let b = TreeBuilder {
+            geoms: &cells,
+            late_setup: &|_| Geom::None,
+            names: &names,
+            objlim,
+            mincusize: size / 16384.0 - 1e-6,
+        };
         let mut root = OctNode::Empty;
         for i in 0..geoms.len() {
             b.add(&mut root, org, size, i).unwrap();

@@ -1,0 +1,196 @@
+//! Octree files against real Radiance: golden octrees written by the real
+//! oconv (tests/data/octree, see regenerate.sh) must come out of our oconv
+//! byte for byte, and our reader must read them back.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use proptest::prelude::*;
+use radiance::io::octree::{encode_octree, read_octree, read_octree_from, Cube, OctNode, OctreeOut};
+use radiance::scene::ObjType;
+
+fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/octree")
+}
+
+fn golden_cases() -> Vec<(String, Vec<String>)> {
+    let text = std::fs::read_to_string(data_dir().join("cases.txt")).unwrap();
+    text.lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map(|l| {
+            let mut w = l.split_whitespace().map(String::from);
+            let out = w.next().unwrap();
+            (out, w.collect())
+        })
+        .collect()
+}
+
+fn warnings(text: &str) -> Vec<&str> {
+    text.lines().filter(|l| l.contains("warning - ")).collect()
+}
+
+#[test]
+fn our_oconv_writes_real_oconvs_bytes() {
+    let cases = golden_cases();
+    assert!(cases.len() >= 15);
+    for (out, args) in cases {
+        let run = Command::new(env!("CARGO_BIN_EXE_oconv"))
+            .args(&args)
+            .current_dir(data_dir())
+            .output()
+            .unwrap();
+        let want = std::fs::read(data_dir().join(&out)).unwrap();
+        let want_err = std::fs::read_to_string(data_dir().join(format!("{out}.err"))).unwrap();
+        let got_err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(warnings(&got_err), warnings(&want_err), "warnings of oconv {args:?}");
+        if let Some(fatal) = want_err.lines().find_map(|l| l.split_once("fatal - ")) {
+            assert_eq!(run.status.code(), Some(1), "oconv {args:?}");
+            assert!(got_err.contains(fatal.1), "oconv {args:?}: {got_err}");
+            continue;
+        }
+        assert!(run.status.success(), "oconv {args:?}: {got_err}");
+        assert!(run.stdout == want, "oconv {args:?} differs from {out}");
+    }
+}
+
+#[test]
+fn spec_test_vectors_are_the_golden_files() {
+    // octree-file.md §9: 112, 646 and 177 bytes.
+    let s = std::fs::read(data_dir().join("s.oct")).unwrap();
+    assert_eq!(s.len(), 112);
+    assert_eq!(&s[0x58..0x62], b"scene.rad\0");
+    assert_eq!(&s[0x62..], [0, 0, 0, 0, 2, 1, 0, 0, 0, 1, 0, 0, 0, 1]);
+    assert_eq!(std::fs::read(data_dir().join("f.oct")).unwrap().len(), 646);
+    assert_eq!(std::fs::read(data_dir().join("t.oct")).unwrap().len(), 177);
+}
+
+#[test]
+fn frozen_octrees_read_and_rewrite_identically() {
+    for name in ["f.oct", "spheres_f.oct", "polys_f.oct", "cones_f.oct", "mixed_f.oct", "added_f.oct"] {
+        let path = data_dir().join(name);
+        let bytes = std::fs::read(&path).unwrap();
+        let oct = read_octree(path.to_str().unwrap()).unwrap();
+        assert!(oct.frozen);
+        let again = encode_octree(&OctreeOut {
+            header: &oct.header,
+            cube: &oct.cube,
+            files: &oct.files,
+            scene: &oct.scene,
+            tree: &oct.tree,
+            frozen: true,
+        });
+        assert!(again == bytes, "{name} does not round-trip");
+    }
+    let f = read_octree(data_dir().join("f.oct").to_str().unwrap()).unwrap();
+    assert_eq!(f.header, ["#?RADIANCE", "oconv -f scene.rad"]);
+    assert_eq!(f.cube.strings, ["-1.00001", "-1.00001", "-1.00001", "2.00002"]);
+    assert_eq!(f.cube.size, 2.00002);
+    assert_eq!(f.scene.len(), 2);
+    assert_eq!(f.scene.objects[1].otype, ObjType::Sphere);
+    assert_eq!(f.scene.objects[1].modifier, Some(0));
+    assert_eq!(f.scene.objects[0].name, "red");
+    assert!((f.scene.objects[0].rargs[0] - 0.8).abs() < 1e-9);
+    assert_eq!(f.tree, OctNode::Full([1usize].as_slice().into()));
+}
+
+#[test]
+fn negative_spheres_are_stored_as_bubbles() {
+    let oct = read_octree(data_dir().join("spheres_f.oct").to_str().unwrap()).unwrap();
+    let s0 = &oct.scene.objects[1];
+    assert_eq!((s0.name.as_str(), s0.otype), ("s0", ObjType::Bubble));
+    assert!(s0.rargs[3] > 0.0);
+}
+
+/// A non-frozen octree naming `files` (relative to the crate root).
+fn unfrozen(files: &[String], nobjects: usize, tree: OctNode) -> Vec<u8> {
+    let f = read_octree(data_dir().join("f.oct").to_str().unwrap()).unwrap();
+    let mut scene = f.scene.clone();
+    scene.objects.truncate(nobjects.min(2));
+    while scene.len() < nobjects {
+        scene.objects.push(f.scene.objects[0].clone());
+    }
+    encode_octree(&OctreeOut {
+        header: &f.header,
+        cube: &Cube::new(f.cube.origin, f.cube.size),
+        files,
+        scene: &scene,
+        tree: &tree,
+        frozen: false,
+    })
+}
+
+#[test]
+fn unfrozen_octrees_reread_their_scene() {
+    let files = vec!["tests/data/octree/scene.rad".to_string()];
+    let ball = OctNode::Full([1usize].as_slice().into());
+    let good = unfrozen(&files, 2, ball.clone());
+    let oct = read_octree_from(&good[..], "mem.oct").unwrap();
+    assert!(!oct.frozen);
+    assert_eq!(oct.files, files);
+    assert_eq!(oct.scene.objects[1].name, "ball");
+    let stale = unfrozen(&files, 3, ball);
+    let e = read_octree_from(&stale[..], "mem.oct").unwrap_err();
+    assert_eq!(e.message, "(mem.oct): bad object count; octree stale?");
+    let modifier = unfrozen(&files, 2, OctNode::Full([0usize].as_slice().into()));
+    let e = read_octree_from(&modifier[..], "mem.oct").unwrap_err();
+    assert_eq!(e.message, "(mem.oct): modifier in tree; octree stale?");
+}
+
+#[test]
+fn commands_and_errors_name_the_octree() {
+    let f = data_dir().join("f.oct");
+    let oct = read_octree(&format!("!cat '{}'", f.display())).unwrap();
+    assert_eq!(oct.scene.len(), 2);
+    let e = read_octree("/nonexistent/x.oct").unwrap_err();
+    assert!(e.message.starts_with("cannot open octree file \"/nonexistent/x.oct\""));
+    assert_eq!(e.exit_code(), 2);
+    let e = read_octree_from(&b"#?RADIANCE\nFORMAT=Radiance_pic\n\n"[..], "p.oct").unwrap_err();
+    assert_eq!(e.message, "(p.oct): not an octree");
+    let e = read_octree_from(&b"FORMAT=Radiance_octree\n\n\x01\x30"[..], "w.oct").unwrap_err();
+    assert_eq!(e.message, "(w.oct): incompatible octree format");
+}
+
+#[test]
+fn octrees_without_format_line_or_with_other_widths_read() {
+    // W = 2: magic 285, count and set members two bytes wide; the minimal
+    // type table of the spec's hand-built example.
+    let mut v = b"no format here\n\n\x01\x1d0\x000\x000\x001\x00\x00\x00\x02\x01\x00\x01\x00\x01".to_vec();
+    v.extend_from_slice(b"plastic\0sphere\0\0");
+    v.extend_from_slice(b"\x00\xff\xffred\0\x00\x00\x00\x00");
+    v.extend_from_slice(b"\x01\x00\x00ball\0\x00\x00\x00\x04");
+    for _ in 0..3 {
+        v.extend_from_slice(&[0, 0, 0, 0, 0]);
+    }
+    v.extend_from_slice(&[0x3f, 0xff, 0xff, 0xff, 0x01, 0xff]);
+    let oct = read_octree_from(&v[..], "w2.oct").unwrap();
+    assert_eq!(oct.scene.objects[1].otype, ObjType::Sphere);
+    assert!((oct.scene.objects[1].rargs[3] - 1.0).abs() < 1e-9);
+    assert_eq!(oct.cube.size, 1.0);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn truncated_octrees_are_errors(cut in 0usize..646) {
+        let bytes = std::fs::read(data_dir().join("f.oct")).unwrap();
+        let e = read_octree_from(&bytes[..cut], "cut.oct").unwrap_err();
+        prop_assert!(e.message.starts_with("(cut.oct): "), "{}", e.message);
+    }
+
+    #[test]
+    fn mutated_octrees_never_panic(
+        which in 0usize..3,
+        edits in proptest::collection::vec((any::<usize>(), any::<u8>()), 1..6),
+    ) {
+        let name = ["f.oct", "t.oct", "mixed_f.oct"][which];
+        let mut bytes = std::fs::read(data_dir().join(name)).unwrap();
+        for (at, b) in edits {
+            let i = at % bytes.len();
+            bytes[i] = b;
+        }
+        if let Err(e) = read_octree_from(&bytes[..], "bad.oct") {
+            prop_assert!(e.message.contains("bad.oct") || e.message.contains("scene"), "{}", e.message);
+        }
+    }
+}
