@@ -41,7 +41,7 @@ impl Error {
 
     /// An I/O failure on `what` (a file name or a description).
     pub fn io(what: &str, err: &std::io::Error) -> Error {
-        Error::system(format!("{what}: {err}"))
+        Error::system(format!("{what}: {}", strerror(err)))
     }
 
     /// Prefix the message with more context (`file:line: ...`).
@@ -65,6 +65,16 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
+
+/// An I/O error's text as C's `strerror` gives it, without Rust's
+/// ` (os error N)` tail.
+pub fn strerror(err: &std::io::Error) -> String {
+    let text = err.to_string();
+    match text.find(" (os error") {
+        Some(k) => text[..k].to_string(),
+        None => text,
+    }
+}
 
 static PROGNAME: OnceLock<String> = OnceLock::new();
 static WARNINGS: AtomicBool = AtomicBool::new(true);
@@ -95,9 +105,15 @@ pub fn warning(message: impl fmt::Display) {
     }
 }
 
-/// Report a fatal error the way every tool does and give its exit code.
+/// Report a fatal error the way every tool does (`prog: fatal - msg`, or
+/// `system - ` for system errors, as Radiance prints them) and give its
+/// exit code.
 pub fn report(err: &Error) -> i32 {
-    eprintln!("{}: {}", progname(), err.message);
+    let kind = match err.kind {
+        Kind::System => "system",
+        Kind::User | Kind::Unsupported => "fatal",
+    };
+    eprintln!("{}: {kind} - {}", progname(), err.message);
     err.exit_code()
 }
 

@@ -83,12 +83,11 @@ fn octree_argument_errors_match_real_rtrace() {
         let got = our_rtrace(&words);
         let err = String::from_utf8_lossy(&got.stderr).to_string();
         let rc = got.status.code().unwrap_or(-1);
-        // Cases that get as far as opening the octree reach our placeholder
-        // renderer; everything printed before that must match.
+        // Real rtrace fails to open the missing octree; so must we, with the
+        // same warnings before it, the same message and exit code.
         if case.stderr.contains("cannot open octree file") {
-            let before: String = case.stderr.lines().filter(|l| !l.contains("cannot open octree")).map(|l| format!("{l}\n")).collect();
-            if !err.starts_with(&before) || !err.contains("rendering is not built yet") {
-                failures.push(format!("{}: want prefix {before:?}, got {err:?}", case.words));
+            if err != case.stderr || rc != case.rc {
+                failures.push(format!("{}: want rc={} {:?}, got rc={rc} {err:?}", case.words, case.rc, case.stderr));
             }
         } else if err != case.stderr || rc != case.rc || String::from_utf8_lossy(&got.stdout) != case.stdout {
             failures.push(format!("{}: want rc={} {:?}, got rc={rc} {err:?}", case.words, case.rc, case.stderr));

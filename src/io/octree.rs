@@ -165,7 +165,7 @@ pub fn read_octree(path: &str) -> Result<Octree> {
         return Ok(oct);
     }
     let file = std::fs::File::open(path)
-        .map_err(|e| Error::system(format!("cannot open octree file \"{path}\": {e}")))?;
+        .map_err(|e| Error::io(&format!("cannot open octree file \"{path}\""), &e))?;
     read_octree_from(std::io::BufReader::new(file), path)
 }
 

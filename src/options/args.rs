@@ -5,7 +5,7 @@ use crate::{Error, Result};
 
 /// `fatal - command line error at 'WORD'`.
 pub fn command_line_error(word: &str) -> Error {
-    Error::user(format!("fatal - command line error at '{word}'"))
+    Error::user(format!("command line error at '{word}'"))
 }
 
 /// Optional sign, then one or more digits.

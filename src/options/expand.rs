@@ -9,13 +9,7 @@ use crate::{Error, Result};
 pub const MAX_EXPANSION_WORDS: usize = 4096;
 
 /// The C `strerror` text of an I/O error (without Rust's ` (os error N)`).
-pub fn strerror(err: &std::io::Error) -> String {
-    let text = err.to_string();
-    match text.find(" (os error") {
-        Some(k) => text[..k].to_string(),
-        None => text,
-    }
-}
+pub use crate::error::strerror;
 
 /// Whitespace-separated words; no quoting, no comments.
 pub fn split_words(text: &str) -> Vec<String> {
@@ -49,7 +43,7 @@ pub fn expand_at(words: &mut Vec<String>, at: usize) -> Result<()> {
 }
 
 fn cannot_expand(word: &str, reason: &str) -> Error {
-    Error::system(format!("system - cannot expand '{word}': {reason}"))
+    Error::system(format!("cannot expand '{word}': {reason}"))
 }
 
 /// The directories of `RAYPATH` (Radiance's default when unset).
@@ -105,7 +99,7 @@ mod tests {
         assert_eq!(w, words(&["rtrace", "oct"]));
         let mut w = words(&["rtrace", "$RTCLI_EXPAND_UNSET"]);
         let err = expand_at(&mut w, 1).unwrap_err();
-        assert_eq!(err.message, "system - cannot expand '$RTCLI_EXPAND_UNSET': No such file or directory");
+        assert_eq!(err.message, "cannot expand '$RTCLI_EXPAND_UNSET': No such file or directory");
         assert_eq!(err.exit_code(), 2);
     }
 
@@ -113,7 +107,7 @@ mod tests {
     fn missing_file_reports_strerror() {
         let mut w = words(&["rtrace", "@/nonexistent/rtcli"]);
         let err = expand_at(&mut w, 1).unwrap_err();
-        assert_eq!(err.message, "system - cannot expand '@/nonexistent/rtcli': No such file or directory");
+        assert_eq!(err.message, "cannot expand '@/nonexistent/rtcli': No such file or directory");
     }
 
     #[test]

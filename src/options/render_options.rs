@@ -73,12 +73,12 @@ pub fn parse_render_option(
         }
         (b'a', b'm') => {
             if float(&mut opts.photon_max_radius).is_err() {
-                return Err(Error::user("fatal - invalid max photon search radius"));
+                return Err(Error::user("invalid max photon search radius"));
             }
             Ok(Some(1))
         }
         (b'a', b'p') if b.len() == 3 => Err(Error::unsupported(
-            "fatal - photon maps (-ap) are not supported",
+            "photon maps (-ap) are not supported",
         )),
         (b'm', b'e') => color(&mut opts.mist_extinction),
         (b'm', b'a') => color(&mut opts.mist_albedo),
@@ -100,7 +100,7 @@ pub fn modifier_list_option(words: &[String], at: usize, what: &str, list: &mut 
         let which = if include { "include" } else { "exclude" };
         word_file(file).ok_or_else(|| {
             Error::system(format!(
-                "system - cannot open {what} {which} file \"{file}\": No such file or directory"
+                "cannot open {what} {which} file \"{file}\": No such file or directory"
             ))
         })?
     } else {
@@ -153,7 +153,7 @@ mod tests {
     fn bad_words_are_command_line_errors() {
         for bad in [&["-ab2"][..], &["-abx", "2"], &["-ab", "1.5"], &["-av", "1", "2"], &["-dt", "inf"], &["-uy"]] {
             let err = parse(bad).unwrap_err();
-            assert_eq!(err.message, format!("fatal - command line error at '{}'", bad[0]));
+            assert_eq!(err.message, format!("command line error at '{}'", bad[0]));
         }
     }
 

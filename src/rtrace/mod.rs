@@ -108,7 +108,7 @@ pub fn run_with(
 fn write_or_quiet(out: &mut dyn Write, bytes: &[u8]) -> Result<()> {
     match out.write_all(bytes).and_then(|_| out.flush()) {
         Err(e) if e.kind() != io::ErrorKind::BrokenPipe => {
-            Err(Error::system(format!("system - write error: {}", crate::options::expand::strerror(&e))))
+            Err(Error::system(format!("write error: {}", crate::options::expand::strerror(&e))))
         }
         _ => Ok(()),
     }
@@ -119,11 +119,11 @@ fn write_or_quiet(out: &mut dyn Write, bytes: &[u8]) -> Result<()> {
 pub fn output_setup(o: &RtraceOptions) -> Result<(OutputSpec, Format)> {
     let spec_text = &o.output_spec;
     if spec_text.is_empty() {
-        return Err(Error::user("fatal - empty output specification"));
+        return Err(Error::user("empty output specification"));
     }
     let format = Format::from_letter(o.output_format).unwrap_or(Format::Ascii);
     if format == Format::Rgbe && !matches!(spec_text.as_str(), "v" | "r" | "x") {
-        return Err(Error::user("fatal - color format only with -ov, -or, -ox"));
+        return Err(Error::user("color format only with -ov, -or, -ox"));
     }
     let r = &o.render;
     let accuracy_matters = r.ambient_bounces > 0 && (r.ambient_accuracy > crate::FTINY || r.ambient_super_samples > 0);
@@ -135,7 +135,7 @@ pub fn output_setup(o: &RtraceOptions) -> Result<(OutputSpec, Format)> {
     let spec = OutputSpec::parse(spec_text)?;
     let irradiance = o.irradiance_at_point || r.irradiance;
     if irradiance && spec.cast_only {
-        return Err(Error::user("fatal - -I+ and -i+ options require some value output"));
+        return Err(Error::user("-I+ and -i+ options require some value output"));
     }
     use output::Field::*;
     for field in &spec.primary {
@@ -156,7 +156,7 @@ fn redirect_stderr(file: &str, setup: &RtraceSetup) -> Result<()> {
         .append(true)
         .create(true)
         .open(file)
-        .map_err(|e| Error::system(format!("system - cannot open error file \"{file}\": {}", crate::options::expand::strerror(&e))))?;
+        .map_err(|e| Error::system(format!("cannot open error file \"{file}\": {}", crate::options::expand::strerror(&e))))?;
     let mut words = setup.command.clone();
     words.push(setup.octree.clone());
     let banner = format!(
@@ -167,7 +167,7 @@ fn redirect_stderr(file: &str, setup: &RtraceSetup) -> Result<()> {
     f.write_all(banner.as_bytes()).map_err(|e| Error::io(file, &e))?;
     // SAFETY: dup2 on two valid descriptors; stderr is unbuffered in Rust.
     if unsafe { libc::dup2(f.as_raw_fd(), 2) } < 0 {
-        return Err(Error::system(format!("system - cannot redirect diagnostics to \"{file}\"")));
+        return Err(Error::system(format!("cannot redirect diagnostics to \"{file}\"")));
     }
     Ok(())
 }

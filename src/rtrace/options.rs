@@ -142,7 +142,7 @@ impl RtraceOptions {
             b'n' => {
                 self.processes = int(2)?;
                 if self.processes <= 0 {
-                    return Err(Error::user("fatal - bad number of processes"));
+                    return Err(Error::user("bad number of processes"));
                 }
                 Ok(1)
             }
@@ -178,7 +178,7 @@ impl RtraceOptions {
             b'f' => {
                 let input = match b.get(2) {
                     Some(&c @ (b'a' | b'f' | b'd')) => c,
-                    None => return Err(Error::unsupported("fatal - function files (-f) are not supported")),
+                    None => return Err(Error::unsupported("function files (-f) are not supported")),
                     Some(_) => return Err(bad()),
                 };
                 self.output_format = match b.get(3) {
@@ -218,20 +218,20 @@ impl RtraceOptions {
                     if int(3)? == 3 {
                         Ok(1)
                     } else {
-                        Err(Error::unsupported("fatal - spectral sampling (-cs) is not supported"))
+                        Err(Error::unsupported("spectral sampling (-cs) is not supported"))
                     }
                 }
-                Some(b'w' | b'o') => Err(Error::unsupported("fatal - spectral options are not supported")),
+                Some(b'w' | b'o') => Err(Error::unsupported("spectral options are not supported")),
                 _ => Err(bad()),
             },
-            b'P' => Err(Error::unsupported("fatal - persistent processes (-P) are not supported")),
+            b'P' => Err(Error::unsupported("persistent processes (-P) are not supported")),
             _ => Err(bad()),
         }
     }
 }
 
 fn only_rgb() -> Error {
-    Error::unsupported("fatal - only -pRGB colour output is supported")
+    Error::unsupported("only -pRGB colour output is supported")
 }
 
 /// Parse rtrace's arguments (`args[0]` is the program name).
@@ -269,7 +269,7 @@ pub fn parse_command_line(mut args: Vec<String>) -> Result<Parsed> {
         return Err(command_line_error(&args[at]));
     }
     let Some(octree) = args.get(at).cloned() else {
-        return Err(Error::user("fatal - missing octree argument"));
+        return Err(Error::user("missing octree argument"));
     };
     args.truncate(at);
     Ok(Parsed::Run(RtraceSetup { options: opts, octree, command: args }))
@@ -301,13 +301,13 @@ mod tests {
     #[test]
     fn errors() {
         let msg = |l: &str| parse(l).unwrap_err().message;
-        assert_eq!(msg("rtrace"), "fatal - missing octree argument");
-        assert_eq!(msg("rtrace a.oct b"), "fatal - command line error at 'a.oct'");
-        assert_eq!(msg("rtrace -fab a.oct"), "fatal - command line error at '-fab'");
-        assert_eq!(msg("rtrace -n 0 a.oct"), "fatal - bad number of processes");
-        assert_eq!(msg("rtrace --threads 0 a.oct"), "fatal - command line error at '--threads'");
-        assert_eq!(msg("rtrace -- a.oct"), "fatal - command line error at '--'");
-        assert_eq!(msg("rtrace -pXYZ a.oct").split(' ').nth(2), Some("only"));
+        assert_eq!(msg("rtrace"), "missing octree argument");
+        assert_eq!(msg("rtrace a.oct b"), "command line error at 'a.oct'");
+        assert_eq!(msg("rtrace -fab a.oct"), "command line error at '-fab'");
+        assert_eq!(msg("rtrace -n 0 a.oct"), "bad number of processes");
+        assert_eq!(msg("rtrace --threads 0 a.oct"), "command line error at '--threads'");
+        assert_eq!(msg("rtrace -- a.oct"), "command line error at '--'");
+        assert!(msg("rtrace -pXYZ a.oct").starts_with("only -pRGB"));
     }
 
     #[test]

@@ -132,7 +132,7 @@ impl OutputSpec {
     /// as the last letter is ignored, a later `t` restarts the trace list.
     pub fn parse(spec: &str) -> Result<OutputSpec> {
         if spec.is_empty() {
-            return Err(Error::user("fatal - empty output specification"));
+            return Err(Error::user("empty output specification"));
         }
         let mut out = OutputSpec { cast_only: true, ..OutputSpec::default() };
         let mut in_trace = false;
@@ -148,7 +148,7 @@ impl OutputSpec {
                 continue;
             }
             let field = Field::of(letter).ok_or_else(|| {
-                Error::user(format!("fatal - unrecognized output option '{letter}'"))
+                Error::user(format!("unrecognized output option '{letter}'"))
             })?;
             out.cast_only &= !field.needs_shading();
             if in_trace { out.trace.push(field) } else { out.primary.push(field) }
@@ -350,7 +350,7 @@ mod tests {
         assert_eq!(OutputSpec::parse("ovtotd").unwrap().trace, vec![Field::Direction]);
         assert_eq!(
             OutputSpec::parse("vq").unwrap_err().message,
-            "fatal - unrecognized output option 'q'"
+            "unrecognized output option 'q'"
         );
         assert_eq!(OutputSpec::parse("vodVwWlLcpnNsmMrRxX~").unwrap().ncomp(), 40);
     }

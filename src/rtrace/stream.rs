@@ -73,7 +73,7 @@ pub fn stream_rays(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(plan.threads)
         .build()
-        .map_err(|e| Error::system(format!("system - cannot start threads: {e}")))?;
+        .map_err(|e| Error::system(format!("cannot start threads: {e}")))?;
     let window = (plan.threads * 64).max(256);
     let (answers_tx, answers) = channel::<(u64, Answer)>();
     let (permits_tx, permits) = sync_channel::<()>(window);
@@ -81,10 +81,10 @@ pub fn stream_rays(
     std::thread::Builder::new()
         .name("rtrace-input".into())
         .spawn(move || read_rays(reader_plan, input, tracer, pool, answers_tx, permits_tx))
-        .map_err(|e| Error::system(format!("system - cannot start input thread: {e}")))?;
+        .map_err(|e| Error::system(format!("cannot start input thread: {e}")))?;
     match write_answers(plan, out, tracer, &answers, &permits) {
         Err(WriteStop::Pipe) => Ok(()),
-        Err(WriteStop::Io(e)) => Err(Error::system(format!("system - write error: {}", crate::options::expand::strerror(&e)))),
+        Err(WriteStop::Io(e)) => Err(Error::system(format!("write error: {}", crate::options::expand::strerror(&e)))),
         Err(WriteStop::Input(e)) => Err(e),
         Ok(()) => Ok(()),
     }

@@ -51,15 +51,6 @@ fn text(word: &[u8]) -> String {
     String::from_utf8_lossy(word).into_owned()
 }
 
-/// An I/O error's text without Rust's ` (os error N)` tail, as `perror`
-/// would print it.
-fn os_message(err: &std::io::Error) -> String {
-    let s = err.to_string();
-    match s.find(" (os error ") {
-        Some(i) => s[..i].to_string(),
-        None => s,
-    }
-}
 
 impl SceneReader {
     pub fn new() -> SceneReader {
@@ -81,13 +72,13 @@ impl SceneReader {
             let mut buf = Vec::new();
             std::io::stdin()
                 .read_to_end(&mut buf)
-                .map_err(|e| Error::system(format!("(standard input): error reading scene: {}", os_message(&e))))?;
+                .map_err(|e| Error::system(format!("(standard input): error reading scene: {}", crate::error::strerror(&e))))?;
             self.read_bytes(&buf, "standard input")
         } else if name.starts_with('!') {
             self.run_command(name.as_bytes())
         } else {
             let buf = std::fs::read(name).map_err(|e| {
-                Error::system(format!("cannot open scene file \"{name}\": {}", os_message(&e)))
+                Error::system(format!("cannot open scene file \"{name}\": {}", crate::error::strerror(&e)))
             })?;
             self.read_bytes(&buf, name)
         }
@@ -123,7 +114,7 @@ impl SceneReader {
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .output()
-            .map_err(|e| Error::system(format!("cannot execute \"{name}\": {}", os_message(&e))))?;
+            .map_err(|e| Error::system(format!("cannot execute \"{name}\": {}", crate::error::strerror(&e))))?;
         let before = self.scene.len();
         self.parse(&output.stdout, &Arc::from(name.as_str()))?;
         if !output.status.success() {
