@@ -6,7 +6,8 @@
 //! docs/oracle.md.
 //!
 //! ORACLE_SELF_TEST=1 (with real Radiance installed) runs real Radiance in
-//! place of ours: a check that the goldens match what the harness runs.
+//! place of ours: a check that the goldens match what the harness runs;
+//! ORACLE_OURS_BIN=DIR tests DIR/oconv and DIR/rtrace instead (see ours()).
 
 #[path = "oracle/common.rs"]
 mod common;
@@ -19,8 +20,12 @@ fn golden_dir(scene: &Scene) -> PathBuf {
 }
 
 fn read_golden(path: &Path) -> Vec<[f64; 3]> {
-    let text = std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("golden file {} is missing ({e}); run tests/golden/regenerate.sh", path.display()));
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| {
+        panic!(
+            "golden file {} is missing ({e}); run tests/golden/regenerate.sh",
+            path.display()
+        )
+    });
     parse_values(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -33,15 +38,7 @@ fn ray_count(path: &Path) -> usize {
 }
 
 fn tools_under_test() -> Tools {
-    if std::env::var("ORACLE_SELF_TEST").is_ok_and(|v| v == "1") {
-        let real = oracle().expect("ORACLE_SELF_TEST=1 needs real Radiance installed");
-        println!("ORACLE_SELF_TEST=1: real Radiance stands in for ours");
-        return Tools { label: "real-as-ours", ..real };
-    }
-    match ours() {
-        Ok(t) => t,
-        Err(e) => panic!("{e}"),
-    }
+    ours().unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Every case of every scene has a golden with one value per ray, and every
@@ -51,11 +48,23 @@ fn tools_under_test() -> Tools {
 fn goldens_cover_every_case() {
     for scene in scenes() {
         let g = golden_dir(&scene);
-        assert!(g.join("real.oct").is_file(), "{}: no real.oct in {}", scene.name, g.display());
+        assert!(
+            g.join("real.oct").is_file(),
+            "{}: no real.oct in {}",
+            scene.name,
+            g.display()
+        );
         for case in cases(&scene) {
             let values = read_golden(&g.join(format!("{}.txt", case.label)));
             let n = ray_count(case.kind.rays(&scene));
-            assert_eq!(values.len(), n, "{} {}: golden has {} values for {n} rays", scene.name, case.label, values.len());
+            assert_eq!(
+                values.len(),
+                n,
+                "{} {}: golden has {} values for {n} rays",
+                scene.name,
+                case.label,
+                values.len()
+            );
             assert!(
                 values.iter().flatten().any(|v| *v > 0.0),
                 "{} {}: golden is all zero — a scene that is black tests nothing",
@@ -94,7 +103,14 @@ fn our_rtrace_matches_goldens() {
             if our_oct_ok {
                 match rtrace(&ours, &scene, &case, &our_oct, &fwd) {
                     Ok(v) => {
-                        table.add(sn, c, "ours (our oct) vs golden", &reference, &v, Criterion::Accept);
+                        table.add(
+                            sn,
+                            c,
+                            "ours (our oct) vs golden",
+                            &reference,
+                            &v,
+                            Criterion::Accept,
+                        );
                         on_ours = Some(v);
                     }
                     Err(e) => table.error(sn, c, "our rtrace (our oct)", &e),
@@ -102,9 +118,23 @@ fn our_rtrace_matches_goldens() {
             }
             match rtrace(&ours, &scene, &case, &real_oct, &fwd) {
                 Ok(v) => {
-                    table.add(sn, c, "ours (real oct) vs golden", &reference, &v, Criterion::Accept);
+                    table.add(
+                        sn,
+                        c,
+                        "ours (real oct) vs golden",
+                        &reference,
+                        &v,
+                        Criterion::Accept,
+                    );
                     if let Some(o) = &on_ours {
-                        table.add(sn, c, "our rtrace: real oct = our oct", o, &v, Criterion::Identical);
+                        table.add(
+                            sn,
+                            c,
+                            "our rtrace: real oct = our oct",
+                            o,
+                            &v,
+                            Criterion::Identical,
+                        );
                     }
                 }
                 Err(e) => table.error(sn, c, "our rtrace (real oct)", &e),
@@ -114,7 +144,12 @@ fn our_rtrace_matches_goldens() {
         failures.extend(table.failures);
     }
     let _ = std::fs::remove_dir_all(&tmp);
-    assert!(failures.is_empty(), "{} comparison(s) failed:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} comparison(s) failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
 
 /// Our oconv writes the same bytes as real oconv for every scene (the
@@ -132,7 +167,11 @@ fn our_octrees_equal_real_octrees() {
             Ok(()) => {
                 let mine = std::fs::read(&out).unwrap();
                 if mine != real {
-                    let at = mine.iter().zip(&real).position(|(a, b)| a != b).unwrap_or(mine.len().min(real.len()));
+                    let at = mine
+                        .iter()
+                        .zip(&real)
+                        .position(|(a, b)| a != b)
+                        .unwrap_or(mine.len().min(real.len()));
                     bad.push(format!(
                         "{}: octrees differ from byte {at} (ours {} bytes, real {} bytes)",
                         scene.name,
@@ -158,11 +197,28 @@ fn relative_error_uses_the_floor_near_zero() {
     let (e, floor) = rel_errors(&reference, &test).unwrap();
     assert_eq!(floor, 0.01);
     assert!((e[0] - 0.01).abs() < 1e-12, "{}", e[0]);
-    assert!((e[1] - 0.1).abs() < 1e-12, "0.001 above zero is 10 % of the floor: {}", e[1]);
-    assert!((e[2] - 0.2).abs() < 1e-12, "worst component counts: {}", e[2]);
-    assert!(rel_errors(&reference, &test[..2]).is_err(), "ray counts must match");
+    assert!(
+        (e[1] - 0.1).abs() < 1e-12,
+        "0.001 above zero is 10 % of the floor: {}",
+        e[1]
+    );
+    assert!(
+        (e[2] - 0.2).abs() < 1e-12,
+        "worst component counts: {}",
+        e[2]
+    );
+    assert!(
+        rel_errors(&reference, &test[..2]).is_err(),
+        "ray counts must match"
+    );
     let nan = [[f64::NAN, 0.0, 0.0]; 3];
-    assert!(rel_errors(&reference, &nan).unwrap().0.iter().all(|e| e.is_infinite()));
+    assert!(
+        rel_errors(&reference, &nan)
+            .unwrap()
+            .0
+            .iter()
+            .all(|e| e.is_infinite())
+    );
 }
 
 #[test]

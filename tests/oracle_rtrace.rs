@@ -15,8 +15,8 @@
 //!     octree, our rtrace on real octree = our rtrace on our octree.
 //! It prints a table per scene. See docs/oracle.md.
 //!
-//! ORACLE_SELF_TEST=1 puts real Radiance in place of ours: a check of the
-//! harness itself (every comparison must then be exact).
+//! ORACLE_SELF_TEST=1 puts real Radiance in place of ours, ORACLE_OURS_BIN=DIR
+//! the oconv and rtrace of DIR: checks of the harness itself (see ours()).
 //!
 //!   cargo test --release --test oracle_rtrace -- --nocapture
 
@@ -31,15 +31,9 @@ fn rtrace_matches_real_radiance() {
         println!("skipping: real Radiance not installed");
         return;
     };
-    let self_test = std::env::var("ORACLE_SELF_TEST").is_ok_and(|v| v == "1");
-    let ours = if self_test {
-        println!("ORACLE_SELF_TEST=1: comparing real Radiance with itself");
-        Tools { label: "real-as-ours", ..real.clone() }
-    } else {
-        match ours() {
-            Ok(t) => t,
-            Err(e) => panic!("real Radiance is installed but {e}"),
-        }
+    let ours = match ours() {
+        Ok(t) => t,
+        Err(e) => panic!("real Radiance is installed but {e}"),
     };
     println!(
         "oracle: {}\nours:   {}\nrelative error per ray = max over RGB of |x-ref|/max(|ref|, floor), \
@@ -81,7 +75,14 @@ fn rtrace_matches_real_radiance() {
             match rtrace(&real, &scene, &case, &real_oct, &rev) {
                 Ok(mut v) => {
                     v.reverse();
-                    table.add(sn, c, "real: reversed ray order", &reference, &v, Criterion::Identical);
+                    table.add(
+                        sn,
+                        c,
+                        "real: reversed ray order",
+                        &reference,
+                        &v,
+                        Criterion::Identical,
+                    );
                 }
                 Err(e) => table.error(sn, c, "real rtrace, reversed", &e),
             }
@@ -89,7 +90,14 @@ fn rtrace_matches_real_radiance() {
             if our_oct_ok {
                 match rtrace(&ours, &scene, &case, &our_oct, &fwd) {
                     Ok(v) => {
-                        table.add(sn, c, "ours (our oct) vs real", &reference, &v, Criterion::Accept);
+                        table.add(
+                            sn,
+                            c,
+                            "ours (our oct) vs real",
+                            &reference,
+                            &v,
+                            Criterion::Accept,
+                        );
                         ours_on_ours = Some(v);
                     }
                     Err(e) => table.error(sn, c, "our rtrace (our oct)", &e),
@@ -108,9 +116,23 @@ fn rtrace_matches_real_radiance() {
             }
             match rtrace(&ours, &scene, &case, &real_oct, &fwd) {
                 Ok(v) => {
-                    table.add(sn, c, "ours (real oct) vs real", &reference, &v, Criterion::Accept);
+                    table.add(
+                        sn,
+                        c,
+                        "ours (real oct) vs real",
+                        &reference,
+                        &v,
+                        Criterion::Accept,
+                    );
                     if let Some(o) = &ours_on_ours {
-                        table.add(sn, c, "our rtrace: real oct = our oct", o, &v, Criterion::Identical);
+                        table.add(
+                            sn,
+                            c,
+                            "our rtrace: real oct = our oct",
+                            o,
+                            &v,
+                            Criterion::Identical,
+                        );
                     }
                 }
                 Err(e) => table.error(sn, c, "our rtrace (real oct)", &e),

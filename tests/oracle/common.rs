@@ -110,7 +110,10 @@ pub fn scenes() -> Vec<Scene> {
             }
         })
         .collect();
-    assert!(out.len() >= 4, "expected at least 4 scenes in radiance-scenes/");
+    assert!(
+        out.len() >= 4,
+        "expected at least 4 scenes in radiance-scenes/"
+    );
     match shared_dir().map(|s| s.join("radiance-tests/cornell_box")) {
         Some(dir) if dir.join("cornell.rad").is_file() => {
             let rays = root.join("tests/oracle/cornell");
@@ -186,7 +189,11 @@ pub fn cases(scene: &Scene) -> Vec<Case> {
             }
             o.extend(opts.iter().cloned());
             o.extend(scene.extra.iter().cloned());
-            out.push(Case { label: format!("{name}.{}", kind.name()), kind, opts: o });
+            out.push(Case {
+                label: format!("{name}.{}", kind.name()),
+                kind,
+                opts: o,
+            });
         }
     }
     out
@@ -214,7 +221,9 @@ pub fn oracle() -> Option<Tools> {
                 None => {
                     let cache = std::env::var_os("XDG_CACHE_HOME")
                         .map(PathBuf::from)
-                        .or_else(|| std::env::var_os("HOME").map(|h| Path::new(&h).join(".cache")))?;
+                        .or_else(|| {
+                            std::env::var_os("HOME").map(|h| Path::new(&h).join(".cache"))
+                        })?;
                     cache.join("radiance-oracle")
                 }
             };
@@ -223,7 +232,10 @@ pub fn oracle() -> Option<Tools> {
     };
     if !bin.join("rtrace").is_file() || !bin.join("oconv").is_file() {
         if std::env::var_os("RADIANCE_ORACLE_BIN").is_some() {
-            panic!("RADIANCE_ORACLE_BIN={} holds no rtrace and oconv", bin.display());
+            panic!(
+                "RADIANCE_ORACLE_BIN={} holds no rtrace and oconv",
+                bin.display()
+            );
         }
         return None;
     }
@@ -236,9 +248,35 @@ pub fn oracle() -> Option<Tools> {
     })
 }
 
-/// Our oconv and rtrace, as Cargo built them for this test; `None` (with the
-/// reason) while either binary is not part of the package yet.
+/// The tools under test. Normally our oconv and rtrace as Cargo built them
+/// for this test (an error, with the reason, while either binary is not part
+/// of the package yet). Two overrides, for checking the harness itself:
+/// `ORACLE_SELF_TEST=1` uses real Radiance (every comparison must then be
+/// exact), and `ORACLE_OURS_BIN=DIR` uses DIR/oconv and DIR/rtrace (e.g. a
+/// build of another branch, or wrappers that perturb the results).
 pub fn ours() -> Result<Tools, String> {
+    if std::env::var("ORACLE_SELF_TEST").is_ok_and(|v| v == "1") {
+        let real = oracle().ok_or("ORACLE_SELF_TEST=1 needs real Radiance installed")?;
+        println!("ORACLE_SELF_TEST=1: real Radiance stands in for ours");
+        return Ok(Tools {
+            label: "real-as-ours",
+            ..real
+        });
+    }
+    if let Some(dir) = std::env::var_os("ORACLE_OURS_BIN") {
+        let dir = PathBuf::from(dir);
+        println!(
+            "ORACLE_OURS_BIN: testing {}/oconv and rtrace",
+            dir.display()
+        );
+        let env = oracle().map(|o| o.env).unwrap_or_default();
+        return Ok(Tools {
+            label: "ours-bin",
+            oconv: dir.join("oconv"),
+            rtrace: dir.join("rtrace"),
+            env,
+        });
+    }
     let oconv = option_env!("CARGO_BIN_EXE_oconv");
     let rtrace = option_env!("CARGO_BIN_EXE_rtrace");
     match (oconv, rtrace) {
@@ -251,8 +289,16 @@ pub fn ours() -> Result<Tools, String> {
         _ => Err(format!(
             "our binaries are not built: oconv {}, rtrace {} (they must be [[bin]] targets \
              named oconv and rtrace in Cargo.toml)",
-            if oconv.is_some() { "present" } else { "MISSING" },
-            if rtrace.is_some() { "present" } else { "MISSING" }
+            if oconv.is_some() {
+                "present"
+            } else {
+                "MISSING"
+            },
+            if rtrace.is_some() {
+                "present"
+            } else {
+                "MISSING"
+            }
         )),
     }
 }
@@ -280,7 +326,9 @@ pub fn run(
     let writer = std::thread::spawn(move || {
         let _ = pipe.write_all(&input);
     });
-    let out = child.wait_with_output().map_err(|e| format!("{}: {e}", describe()))?;
+    let out = child
+        .wait_with_output()
+        .map_err(|e| format!("{}: {e}", describe()))?;
     let _ = writer.join();
     if !out.status.success() {
         return Err(format!(
@@ -298,7 +346,10 @@ pub fn run(
 pub fn oconv(tools: &Tools, scene: &Scene, out: &Path) -> Result<(), String> {
     let bytes = run(&tools.oconv, &scene.rad_files, &scene.dir, &tools.env, b"")?;
     if bytes.is_empty() {
-        return Err(format!("{} oconv wrote an empty octree for {}", tools.label, scene.name));
+        return Err(format!(
+            "{} oconv wrote an empty octree for {}",
+            tools.label, scene.name
+        ));
     }
     std::fs::write(out, bytes).map_err(|e| format!("{}: {e}", out.display()))
 }
@@ -328,11 +379,18 @@ pub fn parse_values(text: &str) -> Result<Vec<[f64; 3]>, String> {
         .map(|(i, l)| {
             let v: Vec<f64> = l
                 .split_whitespace()
-                .map(|w| w.parse::<f64>().map_err(|_| format!("line {}: bad number {w:?}", i + 1)))
+                .map(|w| {
+                    w.parse::<f64>()
+                        .map_err(|_| format!("line {}: bad number {w:?}", i + 1))
+                })
                 .collect::<Result<_, _>>()?;
             match v[..] {
                 [a, b, c] => Ok([a, b, c]),
-                _ => Err(format!("line {}: expected 3 values, got {}: {l:?}", i + 1, v.len())),
+                _ => Err(format!(
+                    "line {}: expected 3 values, got {}: {l:?}",
+                    i + 1,
+                    v.len()
+                )),
             }
         })
         .collect()
@@ -365,9 +423,18 @@ pub fn rel_errors(reference: &[[f64; 3]], test: &[[f64; 3]]) -> Result<(Vec<f64>
             test.len()
         ));
     }
-    let mut pos: Vec<f64> = reference.iter().flatten().copied().filter(|v| *v > 0.0).collect();
+    let mut pos: Vec<f64> = reference
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| *v > 0.0)
+        .collect();
     pos.sort_by(f64::total_cmp);
-    let floor = if pos.is_empty() { 1e-9 } else { (FLOOR_FRACTION * pos[pos.len() / 2]).max(1e-9) };
+    let floor = if pos.is_empty() {
+        1e-9
+    } else {
+        (FLOOR_FRACTION * pos[pos.len() / 2]).max(1e-9)
+    };
     let errs = reference
         .iter()
         .zip(test)
@@ -410,11 +477,11 @@ pub fn stats(reference: &[[f64; 3]], test: &[[f64; 3]]) -> Result<Stats, String>
     let (errs, floor) = rel_errors(reference, test)?;
     let mut sorted = errs.clone();
     sorted.sort_by(f64::total_cmp);
-    let (worst, max) = errs
-        .iter()
-        .copied()
-        .enumerate()
-        .fold((0, 0.0), |(wi, wm), (i, e)| if e > wm { (i, e) } else { (wi, wm) });
+    let (worst, max) =
+        errs.iter().copied().enumerate().fold(
+            (0, 0.0),
+            |(wi, wm), (i, e)| if e > wm { (i, e) } else { (wi, wm) },
+        );
     Ok(Stats {
         n: errs.len(),
         floor,
@@ -522,7 +589,8 @@ impl Table {
 
 /// A scratch folder for one test's octrees, under Cargo's target tmp dir.
 pub fn scratch(test: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{test}-{}", std::process::id()));
+    let d =
+        PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{test}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
