@@ -11,7 +11,8 @@
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
 if [ -n "${RADIANCE_ORACLE_BIN:-}" ]; then bin="$RADIANCE_ORACLE_BIN"
-else bin="$(bash "$repo/../shared/tools/radiance-oracle")"; fi
+elif [ -f "$repo/../shared/tools/radiance-oracle" ]; then bin="$(bash "$repo/../shared/tools/radiance-oracle")"
+else bin="${XDG_CACHE_HOME:-$HOME/.cache}/radiance-oracle/${PYRADIANCE_VERSION:-1.3.1}/pyradiance/bin"; fi
 export RAYPATH=".:$(cd "$bin/../lib" && pwd)"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 if [ $# -eq 0 ]; then
