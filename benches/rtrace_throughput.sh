@@ -35,12 +35,20 @@ else
 fi
 
 opts="-h- -ab 0"
-best() { # command... ; prints the best wall time of $reps runs, in seconds
-  local b="" t0 t1 t
+best() { # expected-lines command... ; prints the best wall time of $reps runs,
+  # in seconds, or "failed" if a run fails or prints the wrong number of lines
+  local want="$1" b="" t0 t1 t got
+  shift
   for _ in $(seq "$reps"); do
     t0=$(date +%s.%N)
-    "$@" > /dev/null
+    if ! "$@" > "$work/out" 2> "$work/err"; then
+      echo "rtrace failed: $(head -3 "$work/err")" >&2; echo failed; return
+    fi
     t1=$(date +%s.%N)
+    got=$(wc -l < "$work/out")
+    if [ "$got" != "$want" ]; then
+      echo "rtrace printed $got lines for $want rays" >&2; echo failed; return
+    fi
     t=$(awk -v a="$t0" -v b="$t1" 'BEGIN{print b-a}')
     if [ -z "$b" ] || awk -v t="$t" -v b="$b" 'BEGIN{exit !(t<b)}'; then b=$t; fi
   done
@@ -55,12 +63,15 @@ bench() { # name dir radfile viewfile
   local n
   n=$(wc -l < "$work/$name.rays")
   # shellcheck disable=SC2086
-  local tr; tr=$(cd "$dir" && best sh -c "'$bin/rtrace' -n 2 $opts '$work/$name.oct' < '$work/$name.rays'")
+  local tr; tr=$(cd "$dir" && best "$n" sh -c "'$bin/rtrace' -n 2 $opts '$work/$name.oct' < '$work/$name.rays'")
   local line="| $name | $n | $tr |"
   if [ -n "$ours" ]; then
     # shellcheck disable=SC2086
-    local to; to=$(cd "$dir" && best sh -c "'$ours' $opts '$work/$name.oct' < '$work/$name.rays'")
-    local ratio; ratio=$(awk -v a="$tr" -v b="$to" 'BEGIN{printf "%.2f", a/b}')
+    local to; to=$(cd "$dir" && best "$n" sh -c "'$ours' $opts '$work/$name.oct' < '$work/$name.rays'")
+    local ratio=—
+    if [ "$tr" != failed ] && [ "$to" != failed ]; then
+      ratio=$(awk -v a="$tr" -v b="$to" 'BEGIN{printf "%.2f", a/b}')
+    fi
     line="$line $to | $ratio |"
   else
     line="$line — | — |"
@@ -88,7 +99,10 @@ if [ -n "$ours" ]; then
     echo "Rays: a 500 x 400 grid of primary rays from \`vwrays\` of each scene's view;"
     echo "options \`$opts\` (other settings default); both tools read real oconv's"
     echo "octree. Real rtrace runs with \`-n 2\`, ours with its default threads."
-    echo "Times are the best wall time of $reps runs, output sent to /dev/null."
+    echo "Times are the best wall time of $reps runs (each run's output is checked to"
+    echo "have one line per ray; \`failed\` means a run exited non-zero or did not)."
+    echo "Load average when the run ended: $(cut -d' ' -f1-3 /proc/loadavg) — the machine is"
+    echo "shared, so repeat on an idle one before drawing fine conclusions."
     echo
     echo "| scene | rays | real rtrace -n 2 (s) | ours (s) | speed-up (real/ours) |"
     echo "|---|---|---|---|---|"
