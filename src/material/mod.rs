@@ -1,10 +1,14 @@
 //! Materials: how a surface answers a ray. Each kind lives in its own file.
 
+pub mod dielectric;
 pub mod emitter;
+pub mod glass;
 pub mod mirror;
 pub mod normal;
 
+pub use dielectric::Dielectric;
 pub use emitter::{Alternate, Emitter, EmitterKind};
+pub use glass::Glass;
 pub use mirror::Mirror;
 pub use normal::{Normal, NormalKind};
 
@@ -18,6 +22,8 @@ pub enum Model {
     Normal(Normal),
     Mirror(Mirror),
     Emitter(Emitter),
+    Glass(Glass),
+    Dielectric(Dielectric),
 }
 
 /// A material ready to shade: the object that defines it (named by `-oM`),
@@ -37,6 +43,8 @@ impl Material {
             Model::Normal(m) => m.shade(tracer, r, self.omod),
             Model::Mirror(m) => m.shade(tracer, r, self.omod),
             Model::Emitter(m) => m.shade(tracer, r, self.omod),
+            Model::Glass(m) => m.shade(tracer, r, self.omod),
+            Model::Dielectric(m) => m.shade(tracer, r, self.omod),
         }
     }
 

@@ -129,6 +129,7 @@ impl Tracer<'_> {
                         sn += 1;
                         continue; // blocked
                     }
+                    crate::render::trace::participate(&mut sr);
                     value = sr.value * sr.coef;
                 }
                 r.value += value;
@@ -167,5 +168,6 @@ impl Tracer<'_> {
         }
         let m = rs.scene.objects[src.obj].modifier;
         self.rayshade(sr, m);
+        crate::render::trace::participate(sr);
     }
 }

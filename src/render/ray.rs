@@ -89,6 +89,8 @@ pub struct Ray {
     pub unmirrored_length: f64,
     /// Depth in the tree, for trace output.
     pub depth: u32,
+    /// Extinction coefficient of the medium the ray travels in (`cext`).
+    pub extinction: Color,
 }
 
 impl Ray {
@@ -120,6 +122,7 @@ impl Ray {
             mirrored_length: FHUGE,
             unmirrored_length: FHUGE,
             depth: 0,
+            extinction: Color::ZERO,
         };
         r.clear();
         r
@@ -190,7 +193,13 @@ impl Ray {
             mirrored_length: FHUGE,
             unmirrored_length: FHUGE,
             depth: self.depth + 1,
+            extinction: self.extinction,
         };
+        // Estimate the parent's extinction for the weight (`rayorigin`).
+        let re = self.extinction.min_element() * self.t;
+        if re > 0.1 {
+            r.weight = if re > 92.0 { 0.0 } else { r.weight * (-re).exp() };
+        }
         r.clear();
         Some(r)
     }

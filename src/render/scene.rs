@@ -5,7 +5,7 @@ use crate::accel::Bvh;
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
 use crate::light::{collect_sources, LightSource};
-use crate::material::{Alternate, Emitter, Material, Mirror, Model, Normal};
+use crate::material::{Alternate, Dielectric, Emitter, Glass, Material, Mirror, Model, Normal};
 use crate::render::RenderOptions;
 use crate::scene::modifiers::ModifierTable;
 use crate::scene::{Class, ObjIndex, ObjType, Object, Scene};
@@ -239,6 +239,10 @@ impl Preparer<'_> {
                     return Err(bad());
                 }
                 Model::Normal(Normal::new(o.otype, &o.rargs).ok_or_else(bad)?)
+            }
+            ObjType::Glass => Model::Glass(Glass::new(&o.rargs).ok_or_else(bad)?),
+            ObjType::Dielectric | ObjType::Interface => {
+                Model::Dielectric(Dielectric::new(o.otype, &o.rargs).ok_or_else(bad)?)
             }
             ObjType::Mirror => {
                 if o.rargs.len() != 3 {

@@ -106,6 +106,7 @@ impl<'a> Tracer<'a> {
             let m = r.target.object().and_then(|o| self.rs.scene.objects[o].modifier);
             self.rayshade(r, m);
         }
+        participate(r);
         if self.trace_log.is_some() {
             let rec = self.record_of(r);
             if let Some(log) = self.trace_log.as_mut() {
@@ -251,6 +252,20 @@ impl<'a> Tracer<'a> {
         }
         u.normalize()
     }
+}
+
+/// Attenuate a ray's value by the medium it crossed (`rayparticipate`;
+/// only absorbing media are built, so there is no in-scattering).
+pub fn participate(r: &mut Ray) {
+    let ext = r.extinction;
+    if crate::color::max_channel(ext) <= 1.0 / crate::render::record::FHUGE {
+        return;
+    }
+    let att = |k: f64| {
+        let e = r.t * k;
+        if e <= FTINY { 1.0 } else if e > 92.0 { 0.0 } else { (-e).exp() }
+    };
+    r.value *= Color::new(att(ext.x), att(ext.y), att(ext.z));
 }
 
 /// Coincident-hit tie-break (raytrace.c `rayreject`, §2.1): should the
