@@ -155,7 +155,7 @@ fn samples(srcs: &[LightSource], point: Vec3, ds: f64) -> Vec<SourceSample> {
         ..RenderOptions::rtrace_defaults()
     };
     let mut out = Vec::new();
-    source_samples(srcs, point, 1.0, &options, &mut || 0.5, &mut out);
+    source_samples(srcs, point, 1.0, &options, &mut || 0.5, &mut Vec::new(), &mut out);
     out
 }
 

@@ -43,23 +43,25 @@ pub fn skip_source(src: &LightSource, point: Vec3) -> bool {
 /// All samples for a point, in Radiance's order (sources in order, each
 /// source's cells depth-first), pushed to `out` (cleared first). `weight`
 /// is the ray weight; `rand` gives uniform numbers in [0,1) for `-dj`.
+/// `cells` is scratch space, kept by the caller so the ray loop does not
+/// allocate.
 pub fn source_samples(
     sources: &[LightSource],
     point: Vec3,
     weight: f64,
     options: &RenderOptions,
     rand: &mut dyn FnMut() -> f64,
+    cells: &mut Vec<Cell>,
     out: &mut Vec<SourceSample>,
 ) {
     out.clear();
-    let mut cells = Vec::with_capacity(MAXSPART as usize);
     for (sn, src) in sources.iter().enumerate() {
         if skip_source(src, point) {
             continue;
         }
-        partition(src, point, weight, options.source_subdivision, &mut cells);
+        partition(src, point, weight, options.source_subdivision, cells);
         let whole = cells.len() == 1;
-        for cell in &cells {
+        for cell in cells.iter() {
             out.extend(sample_cell(
                 src,
                 sn,
@@ -258,7 +260,7 @@ mod tests {
 
     fn samples(s: &[LightSource], p: Vec3, o: &RenderOptions) -> Vec<SourceSample> {
         let mut out = vec![];
-        source_samples(s, p, 1.0, o, &mut || 0.5, &mut out);
+        source_samples(s, p, 1.0, o, &mut || 0.5, &mut Vec::new(), &mut out);
         out
     }
 
@@ -355,7 +357,7 @@ mod tests {
         let s = sources(vec![light(), mk(ObjType::Polygon, Some(0), &LAMP)]);
         let mut out = vec![];
         let mut zero = || 0.0;
-        source_samples(&s, Vec3::ZERO, 1.0, &opts(0.0, 1.0), &mut zero, &mut out);
+        source_samples(&s, Vec3::ZERO, 1.0, &opts(0.0, 1.0), &mut zero, &mut Vec::new(), &mut out);
         // ξ = 0 moves the sample by +U +V: to the corner (0.5, 0.5, 2).
         assert!((out[0].dir - Vec3::new(0.5, 0.5, 2.0).normalize()).length() < 1e-12);
     }

@@ -4,7 +4,7 @@
 
 use std::f64::consts::PI;
 use std::ops::{BitOr, BitOrAssign};
-use std::sync::atomic::{AtomicI64, AtomicU64, Ordering::Relaxed};
+use std::sync::atomic::{AtomicI64, Ordering::Relaxed};
 
 use super::{f32r, normalize};
 use crate::error::{Error, Result, warning};
@@ -116,64 +116,52 @@ impl Spot {
     }
 }
 
-/// Shadow-test statistics of a source, shared between threads. They start
-/// at Radiance's 1 hit in 2 tests (an initial hit probability of ½).
-#[derive(Debug)]
+/// Shadow-test statistics of a source. They start at Radiance's 1 hit in
+/// 2 tests (an initial hit probability of ½). Each rendering thread keeps
+/// its own, so shadow tests never contend for a shared counter.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HitStats {
-    ntests: AtomicU64,
-    nhits: AtomicU64,
+    ntests: u64,
+    nhits: u64,
 }
 
 impl HitStats {
     pub fn new() -> HitStats {
-        HitStats {
-            ntests: AtomicU64::new(2),
-            nhits: AtomicU64::new(1),
-        }
+        HitStats { ntests: 2, nhits: 1 }
     }
 
     /// Count one shadow test; both counts are halved when the test count
     /// would pass Radiance's 0xfffffff0 limit.
-    pub fn record_test(&self) {
-        if self.ntests.fetch_add(1, Relaxed) > 0xffff_fff0 {
-            let t = self.ntests.load(Relaxed);
-            self.ntests.store(t >> 1, Relaxed);
-            let h = self.nhits.load(Relaxed);
-            self.nhits.store(h >> 1, Relaxed);
+    pub fn record_test(&mut self) {
+        if self.ntests > 0xffff_fff0 {
+            self.ntests >>= 1;
+            self.nhits >>= 1;
         }
+        self.ntests += 1;
     }
 
     /// Count one shadow test that reached the source.
-    pub fn record_hit(&self) {
-        self.nhits.fetch_add(1, Relaxed);
+    pub fn record_hit(&mut self) {
+        self.nhits += 1;
     }
 
     pub fn tests(&self) -> u64 {
-        self.ntests.load(Relaxed)
+        self.ntests
     }
 
     pub fn hits(&self) -> u64 {
-        self.nhits.load(Relaxed)
+        self.nhits
     }
 
     /// hits / tests, the weight `direct()` gives untested samples.
     pub fn hit_ratio(&self) -> f64 {
-        self.hits() as f64 / self.tests() as f64
+        self.nhits as f64 / self.ntests as f64
     }
 }
 
 impl Default for HitStats {
     fn default() -> HitStats {
         HitStats::new()
-    }
-}
-
-impl Clone for HitStats {
-    fn clone(&self) -> HitStats {
-        HitStats {
-            ntests: AtomicU64::new(self.tests()),
-            nhits: AtomicU64::new(self.hits()),
-        }
     }
 }
 
@@ -238,7 +226,6 @@ pub struct LightSource {
     pub spot: Option<Spot>,
     /// The material is an `illum` with no (or a `void`) alternate.
     pub transparent_illum: bool,
-    pub hit_stats: HitStats,
     pub aim_stats: AimStats,
 }
 
@@ -257,7 +244,6 @@ impl LightSource {
             max_radius: 0.0,
             spot: None,
             transparent_illum: false,
-            hit_stats: HitStats::new(),
             aim_stats: AimStats::new(leniency),
         }
     }
@@ -679,7 +665,6 @@ mod tests {
         assert_eq!(s.area, 1.0);
         assert_eq!(s.radius, f32r(0.5f64.sqrt()));
         assert_eq!((s.obj, s.material), (1, 0));
-        assert_eq!((s.hit_stats.tests(), s.hit_stats.hits()), (2, 1));
     }
 
     #[test]
@@ -921,7 +906,8 @@ mod tests {
 
     #[test]
     fn hit_and_aim_statistics() {
-        let h = HitStats::new();
+        let mut h = HitStats::new();
+        assert_eq!((h.tests(), h.hits()), (2, 1));
         h.record_test();
         h.record_hit();
         assert_eq!((h.tests(), h.hits()), (3, 2));

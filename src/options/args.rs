@@ -72,6 +72,9 @@ pub fn atoi(s: &str) -> i32 {
 
 /// C `atof` on a word already checked by [`is_float`].
 pub fn atof(s: &str) -> f64 {
+    if let Ok(v) = s.parse::<f64>() {
+        return v; // every word `is_float` accepts
+    }
     let t = s.strip_prefix('+').unwrap_or(s);
     let t = if t.starts_with('.') || t.starts_with("-.") {
         t.replacen('.', "0.", 1)

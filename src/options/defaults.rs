@@ -6,16 +6,36 @@ use crate::render::RenderOptions;
 /// C `%.{prec}e`: mantissa correctly rounded, exponent with sign and at
 /// least two digits; `inf`, `-inf`, `nan`, `-nan` as glibc prints them.
 pub fn c_exp(x: f64, prec: usize) -> String {
+    let mut out = Vec::with_capacity(16);
+    write_c_exp(&mut out, x, prec);
+    String::from_utf8(out).unwrap_or_default()
+}
+
+/// Append C `%.{prec}e` of `x` to `out` without allocating (the ray loop's
+/// output path).
+pub fn write_c_exp(out: &mut Vec<u8>, x: f64, prec: usize) {
+    use std::io::Write;
     if let Some(s) = non_finite(x) {
-        return s;
+        out.extend_from_slice(s.as_bytes());
+        return;
     }
-    let rust = format!("{x:.prec$e}");
-    let (mantissa, exponent) = rust.split_once('e').unwrap_or((&rust, "0"));
-    let (sign, digits) = match exponent.strip_prefix('-') {
-        Some(d) => ('-', d),
-        None => ('+', exponent),
-    };
-    format!("{mantissa}e{sign}{digits:0>2}")
+    let start = out.len();
+    let _ = write!(out, "{x:.prec$e}");
+    // Rust writes `7.0e-1`; C wants a signed exponent of at least 2 digits.
+    let Some(e) = out[start..].iter().position(|&b| b == b'e') else { return };
+    let e = start + e;
+    let negative = out.get(e + 1) == Some(&b'-');
+    let digits_at = if negative { e + 2 } else { e + 1 };
+    let ndigits = out.len() - digits_at;
+    let mut exp = [0u8; 4];
+    let n = ndigits.min(4);
+    exp[..n].copy_from_slice(&out[digits_at..digits_at + n]);
+    out.truncate(e + 1);
+    out.push(if negative { b'-' } else { b'+' });
+    if n < 2 {
+        out.push(b'0');
+    }
+    out.extend_from_slice(&exp[..n]);
 }
 
 /// C `%.{prec}f`.

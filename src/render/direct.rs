@@ -3,7 +3,7 @@
 //! §3.11; Radiance's source.c `direct`).
 
 use crate::color::{bright, mean};
-use crate::light::{source_samples, SourceFlags, SourceSample};
+use crate::light::{source_samples, Cell, HitStats, SourceFlags, SourceSample};
 use crate::render::ray::{rtype, Ray, Target};
 use crate::render::trace::{DirectCoefficient, Tracer};
 use crate::{Color, FTINY};
@@ -29,6 +29,10 @@ struct Contribution {
 pub struct DirectBuffers {
     levels: Vec<(Vec<SourceSample>, Vec<Contribution>)>,
     depth: usize,
+    /// This thread's shadow-test statistics, one per source.
+    stats: Vec<HitStats>,
+    /// Scratch for source partitions.
+    cells: Vec<Cell>,
 }
 
 impl Tracer<'_> {
@@ -58,10 +62,15 @@ impl Tracer<'_> {
             return;
         }
         {
+            let mut cells = std::mem::take(&mut self.buffers.cells);
             let mut rand = || self.uniform();
-            source_samples(&rs.sources, r.point, r.weight, &rs.options, &mut rand, samples);
+            source_samples(&rs.sources, r.point, r.weight, &rs.options, &mut rand, &mut cells, samples);
+            self.buffers.cells = cells;
         }
         contribs.clear();
+        if self.buffers.stats.len() != rs.sources.len() {
+            self.buffers.stats = vec![HitStats::new(); rs.sources.len()];
+        }
         // 1. Potential contributions, unoccluded.
         for s in samples.iter() {
             let coef = material.coefficient(s.dir, s.omega);
@@ -105,8 +114,7 @@ impl Tracer<'_> {
                 break;
             }
             let c = contribs[sn];
-            let stats = &rs.sources[c.source].hit_stats;
-            stats.record_test();
+            self.buffers.stats[c.source].record_test();
             let rt = if r.through(c.dir) { rtype::TSHADOW } else { rtype::RSHADOW };
             if let Some(mut sr) = r.spawn(rt, None) {
                 sr.aim(c.dir);
@@ -125,7 +133,7 @@ impl Tracer<'_> {
                         }
                     }
                     if mean(sr.value) <= FTINY {
-                        hwt += stats.hit_ratio();
+                        hwt += self.buffers.stats[c.source].hit_ratio();
                         sn += 1;
                         continue; // blocked
                     }
@@ -134,15 +142,15 @@ impl Tracer<'_> {
                 }
                 r.value += value;
                 nhits += 1;
-                stats.record_hit();
+                self.buffers.stats[c.source].record_hit();
             }
-            hwt += stats.hit_ratio();
+            hwt += self.buffers.stats[c.source].hit_ratio();
             sn += 1;
         }
         // 4. The untested rest, scaled by the sources' hit rates.
         let hwt = if hwt > FTINY { nhits as f64 / hwt } else { 0.5 };
         for c in &contribs[sn..] {
-            let prob = hwt * rs.sources[c.source].hit_stats.hit_ratio();
+            let prob = hwt * self.buffers.stats[c.source].hit_ratio();
             r.value += if prob < 1.0 { c.value * prob } else { c.value };
         }
     }

@@ -25,6 +25,31 @@ pub enum Input {
     End,
 }
 
+/// A buffered ray source that can tell how much it holds unread, so the
+/// streamer knows when the next read would wait for the client.
+pub trait RayInput: BufRead + Send {
+    fn buffered(&self) -> usize;
+}
+
+impl<R: Read + Send> RayInput for io::BufReader<R> {
+    fn buffered(&self) -> usize {
+        self.buffer().len()
+    }
+}
+
+impl<T: AsRef<[u8]> + Send> RayInput for io::Cursor<T> {
+    fn buffered(&self) -> usize {
+        let len = self.get_ref().as_ref().len() as u64;
+        len.saturating_sub(self.position()) as usize
+    }
+}
+
+impl<R: RayInput + ?Sized> RayInput for Box<R> {
+    fn buffered(&self) -> usize {
+        (**self).buffered()
+    }
+}
+
 /// Longest ascii word (Radiance reads words into 32-byte buffers).
 const MAX_WORD: usize = 31;
 
@@ -34,11 +59,17 @@ pub struct RayReader<R> {
     format: InputFormat,
     /// Current line (1-based) for error messages.
     line: usize,
+    /// The word being read (reused between words).
+    word: Vec<u8>,
 }
 
 impl<R: BufRead> RayReader<R> {
     pub fn new(inner: R, format: InputFormat) -> RayReader<R> {
-        RayReader { inner, format, line: 1 }
+        RayReader { inner, format, line: 1, word: Vec::with_capacity(MAX_WORD + 1) }
+    }
+
+    pub fn get_ref(&self) -> &R {
+        &self.inner
     }
 
     /// The next record; a malformed ascii word is `bad input at line N: "word"`.
@@ -64,11 +95,15 @@ impl<R: BufRead> RayReader<R> {
 
     fn next_value(&mut self) -> io::Result<Value> {
         match self.format {
-            InputFormat::Ascii => Ok(match self.next_word()? {
-                None => Value::End,
-                Some((w, _)) if is_float(&w) => Value::Number(atof(&w)),
-                Some((w, line)) => Value::Bad(w, line),
-            }),
+            InputFormat::Ascii => {
+                let Some(line) = self.read_word()? else { return Ok(Value::End) };
+                let w = std::str::from_utf8(&self.word).unwrap_or("");
+                Ok(if !w.is_empty() && is_float(w) {
+                    Value::Number(atof(w))
+                } else {
+                    Value::Bad(String::from_utf8_lossy(&self.word).into_owned(), line)
+                })
+            }
             InputFormat::Float => {
                 let mut b = [0u8; 4];
                 Ok(if read_full(&mut self.inner, &mut b)? {
@@ -88,51 +123,59 @@ impl<R: BufRead> RayReader<R> {
         }
     }
 
-    fn byte(&mut self) -> io::Result<Option<u8>> {
-        let buf = self.inner.fill_buf()?;
-        let Some(&b) = buf.first() else { return Ok(None) };
-        self.inner.consume(1);
-        if b == b'\n' {
-            self.line += 1;
-        }
-        Ok(Some(b))
-    }
-
     /// A word as Radiance's fgetword reads it: quotes group and are dropped,
     /// at most 31 characters (the character past the limit is lost).
     /// Returns the word and the line it started on.
+    #[cfg(test)]
     fn next_word(&mut self) -> io::Result<Option<(String, usize)>> {
-        let mut c = self.byte()?;
-        while c.is_some_and(|b| b.is_ascii_whitespace() || b == 0x0b) {
-            c = self.byte()?;
-        }
-        let line = self.line;
+        let line = self.read_word()?;
+        Ok(line.map(|l| (String::from_utf8_lossy(&self.word).into_owned(), l)))
+    }
+
+    /// Read the next word into `self.word`; the line it started on, or
+    /// `None` at end of input. Scans the buffer in place (the hot path of
+    /// reading millions of rays).
+    fn read_word(&mut self) -> io::Result<Option<usize>> {
+        let mut word = std::mem::take(&mut self.word);
+        word.clear();
+        let (mut line, mut word_line) = (self.line, self.line);
+        let (mut started, mut finished) = (false, false);
         let mut quote = None;
-        if let Some(q @ (b'"' | b'\'')) = c {
-            quote = Some(q);
-            c = self.byte()?;
-        }
-        let mut word = Vec::new();
-        while let Some(b) = c {
-            if Some(b) == quote {
-                quote = None;
-            } else if quote.is_none() && (b == b'"' || b == b'\'') {
-                quote = Some(b);
-            } else {
-                if quote.is_none() && (b.is_ascii_whitespace() || b == 0x0b) {
-                    break;
-                }
-                if word.len() >= MAX_WORD {
-                    break;
-                }
-                word.push(b);
+        while !finished {
+            let buf = self.inner.fill_buf()?;
+            if buf.is_empty() {
+                break;
             }
-            c = self.byte()?;
+            let mut used = 0;
+            for &b in buf {
+                used += 1;
+                let space = b.is_ascii_whitespace() || b == 0x0b;
+                if !started {
+                    if space {
+                        line += (b == b'\n') as usize;
+                        continue;
+                    }
+                    started = true;
+                    word_line = line;
+                }
+                line += (b == b'\n') as usize;
+                if Some(b) == quote {
+                    quote = None;
+                } else if quote.is_none() && (b == b'"' || b == b'\'') {
+                    quote = Some(b);
+                } else if (quote.is_none() && space) || word.len() >= MAX_WORD {
+                    finished = true; // the terminating character is consumed (lost)
+                    break;
+                } else {
+                    word.push(b);
+                }
+            }
+            self.inner.consume(used);
         }
-        if c.is_none() && word.is_empty() {
-            return Ok(None);
-        }
-        Ok(Some((String::from_utf8_lossy(&word).into_owned(), line)))
+        self.line = line;
+        let end = !finished && word.is_empty();
+        self.word = word;
+        Ok(if end { None } else { Some(word_line) })
     }
 }
 

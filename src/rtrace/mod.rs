@@ -8,7 +8,7 @@ pub mod options;
 pub mod output;
 pub mod stream;
 
-use std::io::{self, BufRead, Write};
+use std::io::{self, Write};
 use std::time::SystemTime;
 
 use crate::render::{RayTracer, Request};
@@ -40,7 +40,7 @@ pub fn run(args: Vec<String>, open: impl FnOnce(&RtraceSetup) -> Result<Opened>)
 /// (worker threads hold it).
 pub fn run_with(
     args: Vec<String>,
-    input: Box<dyn BufRead + Send>,
+    input: Box<dyn input::RayInput>,
     out: &mut dyn Write,
     output_offset: Option<u64>,
     open: impl FnOnce(&RtraceSetup) -> Result<Opened>,

@@ -1,7 +1,7 @@
 //! rtrace's output specification (`-o` letters) and the writing of one
 //! record in the a/f/d/c formats (`rtrace-rpict-cli.md` §3.2–§3.3).
 
-use crate::options::defaults::c_exp;
+use crate::options::defaults::write_c_exp;
 use crate::render::RayRecord;
 use crate::render::options::ModifierList;
 use crate::scene::Scene;
@@ -288,7 +288,7 @@ impl RecordWriter {
         for &v in values {
             match self.format {
                 Format::Ascii => {
-                    out.extend_from_slice(c_exp(v, 6).as_bytes());
+                    write_c_exp(out, v, 6);
                     out.push(b'\t');
                 }
                 Format::Float => out.extend_from_slice(&(v as f32).to_ne_bytes()),

@@ -8,14 +8,14 @@
 //! rays are read but not yet written.
 
 use std::collections::BTreeMap;
-use std::io::{self, BufRead, Write};
+use std::io::{self, Write};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, RecvError, SyncSender, TryRecvError, channel, sync_channel};
 
 use crate::render::{RayRecord, RayTracer, Request};
 use crate::{Error, Result, Vec3};
 
-use super::input::{Input, InputFormat, RayReader};
+use super::input::{Input, InputFormat, RayInput, RayReader};
 use super::output::RecordWriter;
 
 /// How a run streams: formats, request, limits.
@@ -42,7 +42,11 @@ impl StreamPlan {
 
     /// Radiance's flush interval: every `x` rays unless a picture is made.
     fn flush_interval(&self) -> i64 {
-        if self.y_resolution == 0 || self.x_resolution <= 1 { self.x_resolution as i64 } else { 0 }
+        if self.y_resolution == 0 || self.x_resolution <= 1 {
+            self.x_resolution as i64
+        } else {
+            0
+        }
     }
 
     fn is_picture(&self) -> bool {
@@ -50,10 +54,17 @@ impl StreamPlan {
     }
 }
 
+/// A batch's answers, in input order, with the formatted bytes of all its rays.
+struct Batch {
+    bytes: Vec<u8>,
+    answers: Vec<Answer>,
+}
+
 /// One answer, in input order.
 enum Answer {
-    /// A traced ray: its formatted bytes and its record's origin/direction.
-    Ray(Vec<u8>, Vec3, Vec3),
+    /// A traced ray: where its formatted bytes end in the batch's, and its
+    /// record's origin/direction.
+    Ray(usize, Vec3, Vec3),
     /// A zero-direction flush request.
     Flush,
     /// End of input; `early` when `-y` asked for more.
@@ -62,11 +73,15 @@ enum Answer {
     Failed(Error),
 }
 
+/// Most rays handed to one worker job: enough to amortise the hand-off,
+/// few enough to keep all cores busy.
+const BATCH: usize = 128;
+
 /// Trace every input ray with `tracer`, writing answers to `out` in order.
 /// A closed output (broken pipe) ends quietly with `Ok`.
 pub fn stream_rays(
     plan: &StreamPlan,
-    input: Box<dyn BufRead + Send>,
+    input: Box<dyn RayInput>,
     out: &mut dyn Write,
     tracer: &'static dyn RayTracer,
 ) -> Result<()> {
@@ -74,8 +89,8 @@ pub fn stream_rays(
         .num_threads(plan.threads)
         .build()
         .map_err(|e| Error::system(format!("cannot start threads: {e}")))?;
-    let window = (plan.threads * 64).max(256);
-    let (answers_tx, answers) = channel::<(u64, Answer)>();
+    let window = plan.threads * 4;
+    let (answers_tx, answers) = channel::<(u64, Batch)>();
     let (permits_tx, permits) = sync_channel::<()>(window);
     let reader_plan = plan.clone();
     std::thread::Builder::new()
@@ -84,58 +99,110 @@ pub fn stream_rays(
         .map_err(|e| Error::system(format!("cannot start input thread: {e}")))?;
     match write_answers(plan, out, tracer, &answers, &permits) {
         Err(WriteStop::Pipe) => Ok(()),
-        Err(WriteStop::Io(e)) => Err(Error::system(format!("write error: {}", crate::options::expand::strerror(&e)))),
+        Err(WriteStop::Io(e)) => Err(Error::system(format!(
+            "write error: {}",
+            crate::error::strerror(&e)
+        ))),
         Err(WriteStop::Input(e)) => Err(e),
         Ok(()) => Ok(()),
     }
 }
 
-/// The reader: parse records, hand rays to the pool, never more than the
-/// window ahead of the writer.
+/// One input record of a batch.
+enum Item {
+    Ray {
+        origin: Vec3,
+        direction: Vec3,
+        seed: u64,
+    },
+    Flush,
+}
+
+/// The reader: parse records into batches and hand each to the pool, never
+/// more than the window ahead of the writer. A batch ends when it is full,
+/// at a flush request, or when no more input is buffered (so a client
+/// sending one ray at a time gets each answer at once).
 fn read_rays(
     plan: StreamPlan,
-    input: Box<dyn BufRead + Send>,
+    input: Box<dyn RayInput>,
     tracer: &'static dyn RayTracer,
     pool: rayon::ThreadPool,
-    answers: std::sync::mpsc::Sender<(u64, Answer)>,
+    answers: std::sync::mpsc::Sender<(u64, Batch)>,
     permits: SyncSender<()>,
 ) {
-    let pool = Arc::new(pool);
     let writer = Arc::new(plan.writer.clone());
     let mut reader = RayReader::new(input, plan.input_format);
     let limit = plan.record_limit();
     let mut index = 0u64;
-    loop {
+    for batch in 0u64.. {
         if permits.send(()).is_err() {
             return; // the writer has stopped
         }
-        if limit.is_some_and(|n| index >= n) {
-            let _ = answers.send((index, Answer::End { early: false }));
-            return;
-        }
-        let answer = match reader.next_input() {
-            Ok(Input::Ray { origin, direction }) => {
-                let (tx, writer, request) = (answers.clone(), writer.clone(), plan.request);
-                let seed = index;
-                pool.spawn(move || {
-                    let traced = tracer.trace(origin, direction, &request, seed);
-                    let mut bytes = Vec::new();
-                    writer.write_ray(&mut bytes, &traced.primary, &traced.trace, tracer.scene());
-                    let p = &traced.primary;
-                    let _ = tx.send((seed, Answer::Ray(bytes, p.origin, p.direction)));
-                });
-                index += 1;
-                continue;
+        let mut items = Vec::with_capacity(BATCH);
+        let mut last = None;
+        loop {
+            if limit.is_some_and(|n| index >= n) {
+                last = Some(Answer::End { early: false });
+                break;
             }
-            Ok(Input::Flush) => Answer::Flush,
-            Ok(Input::End) => Answer::End { early: limit.is_some() },
-            Err(e) => Answer::Failed(e),
-        };
-        let last = !matches!(answer, Answer::Flush);
-        if answers.send((index, answer)).is_err() || last {
+            match reader.next_input() {
+                Ok(Input::Ray { origin, direction }) => {
+                    items.push(Item::Ray {
+                        origin,
+                        direction,
+                        seed: index,
+                    });
+                }
+                Ok(Input::Flush) => items.push(Item::Flush),
+                Ok(Input::End) => {
+                    last = Some(Answer::End {
+                        early: limit.is_some(),
+                    })
+                }
+                Err(e) => last = Some(Answer::Failed(e)),
+            }
+            if last.is_some() {
+                break;
+            }
+            index += 1;
+            if items.len() >= BATCH
+                || matches!(items.last(), Some(Item::Flush))
+                || reader.get_ref().buffered() == 0
+            {
+                break;
+            }
+        }
+        let done = last.is_some();
+        let (tx, writer, request) = (answers.clone(), writer.clone(), plan.request);
+        pool.spawn(move || {
+            let mut bytes = Vec::with_capacity(BATCH * 64);
+            let mut out: Vec<Answer> = items
+                .into_iter()
+                .map(|item| match item {
+                    Item::Ray {
+                        origin,
+                        direction,
+                        seed,
+                    } => {
+                        let traced = tracer.trace(origin, direction, &request, seed);
+                        writer.write_ray(
+                            &mut bytes,
+                            &traced.primary,
+                            &traced.trace,
+                            tracer.scene(),
+                        );
+                        let p = &traced.primary;
+                        Answer::Ray(bytes.len(), p.origin, p.direction)
+                    }
+                    Item::Flush => Answer::Flush,
+                })
+                .collect();
+            out.extend(last);
+            let _ = tx.send((batch, Batch { bytes, answers: out }));
+        });
+        if done {
             return;
         }
-        index += 1;
     }
 }
 
@@ -146,7 +213,11 @@ enum WriteStop {
 }
 
 fn io_stop(e: io::Error) -> WriteStop {
-    if e.kind() == io::ErrorKind::BrokenPipe { WriteStop::Pipe } else { WriteStop::Io(e) }
+    if e.kind() == io::ErrorKind::BrokenPipe {
+        WriteStop::Pipe
+    } else {
+        WriteStop::Io(e)
+    }
 }
 
 /// The writer: reorder answers, apply Radiance's flush rules, and flush
@@ -155,10 +226,10 @@ fn write_answers(
     plan: &StreamPlan,
     out: &mut dyn Write,
     tracer: &'static dyn RayTracer,
-    answers: &Receiver<(u64, Answer)>,
+    answers: &Receiver<(u64, Batch)>,
     permits: &Receiver<()>,
 ) -> std::result::Result<(), WriteStop> {
-    let mut pending: BTreeMap<u64, Answer> = BTreeMap::new();
+    let mut pending: BTreeMap<u64, Batch> = BTreeMap::new();
     let mut next = 0u64;
     let mut unflushed = false;
     let mut something_to_flush = false;
@@ -166,7 +237,7 @@ fn write_answers(
     let mut until_flush = interval;
     let mut last = RayRecord::missed(Vec3::ZERO, Vec3::ZERO);
     loop {
-        let answer = match pending.remove(&next) {
+        let batch = match pending.remove(&next) {
             Some(a) => a,
             None => {
                 let got = match answers.try_recv() {
@@ -189,44 +260,50 @@ fn write_answers(
         };
         next += 1;
         let _ = permits.try_recv();
-        match answer {
-            Answer::Ray(bytes, origin, direction) => {
-                out.write_all(&bytes).map_err(io_stop)?;
-                unflushed = true;
-                last.origin = origin;
-                last.direction = direction;
-                until_flush -= 1;
-                if until_flush == 0 {
+        let Batch { bytes: batch_bytes, answers: batch } = batch;
+        let mut done_bytes = 0;
+        for answer in batch {
+            match answer {
+                Answer::Ray(end, origin, direction) => {
+                    out.write_all(&batch_bytes[done_bytes..end]).map_err(io_stop)?;
+                    done_bytes = end;
+                    unflushed = true;
+                    last.origin = origin;
+                    last.direction = direction;
+                    until_flush -= 1;
+                    if until_flush == 0 {
+                        out.flush().map_err(io_stop)?;
+                        unflushed = false;
+                        until_flush = plan.x_resolution as i64;
+                    } else {
+                        something_to_flush = true;
+                    }
+                }
+                Answer::Flush => {
+                    let bogus = RayRecord::missed(last.origin, last.direction);
+                    let mut bytes = Vec::new();
+                    plan.writer
+                        .write_ray(&mut bytes, &bogus, &[], tracer.scene());
+                    out.write_all(&bytes).map_err(io_stop)?;
+                    unflushed = true;
+                    if something_to_flush {
+                        out.flush().map_err(io_stop)?;
+                        unflushed = false;
+                        until_flush = interval;
+                        something_to_flush = false;
+                    }
+                }
+                Answer::End { early } => {
                     out.flush().map_err(io_stop)?;
-                    unflushed = false;
-                    until_flush = plan.x_resolution as i64;
-                } else {
-                    something_to_flush = true;
+                    if early {
+                        crate::error::warning("unexpected EOF on input");
+                    }
+                    return Ok(());
                 }
-            }
-            Answer::Flush => {
-                let bogus = RayRecord::missed(last.origin, last.direction);
-                let mut bytes = Vec::new();
-                plan.writer.write_ray(&mut bytes, &bogus, &[], tracer.scene());
-                out.write_all(&bytes).map_err(io_stop)?;
-                unflushed = true;
-                if something_to_flush {
+                Answer::Failed(e) => {
                     out.flush().map_err(io_stop)?;
-                    unflushed = false;
-                    until_flush = interval;
-                    something_to_flush = false;
+                    return Err(WriteStop::Input(e));
                 }
-            }
-            Answer::End { early } => {
-                out.flush().map_err(io_stop)?;
-                if early {
-                    crate::error::warning("unexpected EOF on input");
-                }
-                return Ok(());
-            }
-            Answer::Failed(e) => {
-                out.flush().map_err(io_stop)?;
-                return Err(WriteStop::Input(e));
             }
         }
     }
