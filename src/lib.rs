@@ -4,6 +4,7 @@
 //! command lines and call it.
 
 pub mod accel;
+pub mod ambient;
 pub mod color;
 pub mod error;
 pub mod geometry;
