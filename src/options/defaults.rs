@@ -13,12 +13,88 @@ pub fn c_exp(x: f64, prec: usize) -> String {
 
 /// Append C `%.{prec}e` of `x` to `out` without allocating (the ray loop's
 /// output path).
+///
+/// Scales `x` to `prec + 1` integer digits with one correctly rounded
+/// division or multiplication by an exact power of ten, so the scaled value
+/// is within 1e-9 of exact; only when its fraction is that close to ½ (a
+/// possible tie) is the exact decimal expansion formatted instead.
 pub fn write_c_exp(out: &mut Vec<u8>, x: f64, prec: usize) {
     use std::io::Write;
     if let Some(s) = non_finite(x) {
         out.extend_from_slice(s.as_bytes());
         return;
     }
+    let a = x.abs();
+    let Some((digits, exp)) = scaled_digits(a, prec) else {
+        write_c_exp_exact(out, x, prec);
+        return;
+    };
+    if x.is_sign_negative() {
+        out.push(b'-');
+    }
+    let mut buf = [b'0'; 20];
+    let mut d = digits;
+    for i in (0..=prec).rev() {
+        buf[i] = b'0' + (d % 10) as u8;
+        d /= 10;
+    }
+    out.push(buf[0]);
+    if prec > 0 {
+        out.push(b'.');
+        out.extend_from_slice(&buf[1..=prec]);
+    }
+    let _ = write!(out, "e{}{:02}", if exp < 0 { '-' } else { '+' }, exp.unsigned_abs());
+}
+
+/// Powers of ten that are exact in f64.
+const EXACT_POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// `a` ≥ 0 as `prec + 1` rounded digits and a decimal exponent, when that
+/// can be done exactly with one scaling; `None` to take the exact path.
+fn scaled_digits(a: f64, prec: usize) -> Option<(u64, i32)> {
+    if a == 0.0 {
+        return Some((0, 0));
+    }
+    if prec > 15 || a < f64::MIN_POSITIVE {
+        return None;
+    }
+    let lo = EXACT_POW10[prec];
+    let mut e10 = a.log10().floor() as i32;
+    for _ in 0..2 {
+        let k = prec as i32 - e10; // m = a · 10^k
+        let m = if k >= 0 {
+            a * *EXACT_POW10.get(k as usize)?
+        } else {
+            a / *EXACT_POW10.get((-k) as usize)?
+        };
+        if m < lo {
+            e10 -= 1;
+            continue;
+        }
+        if m >= lo * 10.0 {
+            e10 += 1;
+            continue;
+        }
+        let fraction = m - m.floor();
+        if (fraction - 0.5).abs() < 1e-6 {
+            return None; // too close to a tie to trust
+        }
+        let mut digits = m.round() as u64;
+        if digits as f64 >= lo * 10.0 {
+            digits /= 10;
+            e10 += 1;
+        }
+        return Some((digits, e10));
+    }
+    None
+}
+
+/// C `%.{prec}e` from the exact decimal value of `x` (finite `x`).
+fn write_c_exp_exact(out: &mut Vec<u8>, x: f64, prec: usize) {
+    use std::io::Write;
     let start = out.len();
     let _ = write!(out, "{x:.prec$e}");
     // Rust writes `7.0e-1`; C wants a signed exponent of at least 2 digits.
@@ -36,6 +112,39 @@ pub fn write_c_exp(out: &mut Vec<u8>, x: f64, prec: usize) {
         out.push(b'0');
     }
     out.extend_from_slice(&exp[..n]);
+}
+
+#[cfg(test)]
+mod c_exp_tests {
+    use super::*;
+
+    /// The fast path must agree with the exact one everywhere.
+    #[test]
+    fn fast_path_agrees_with_exact_formatting() {
+        let mut state = 0x2545f4914f6cdd1du64;
+        let mut check = |x: f64| {
+            for prec in [0usize, 2, 6] {
+                let (mut a, mut b) = (Vec::new(), Vec::new());
+                write_c_exp(&mut a, x, prec);
+                write_c_exp_exact(&mut b, x, prec);
+                assert_eq!(String::from_utf8(a).unwrap(), String::from_utf8(b).unwrap(), "{x:e} prec {prec}");
+            }
+        };
+        for x in [0.0, -0.0, 1.0, 9.9999995e-01, 9.9999994e-01, 0.5, 1e-300, 1e300, 5e-324, 1.2345675, 99999995.0, 0.7f32 as f64] {
+            check(x);
+            check(-x);
+        }
+        for _ in 0..200_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let x = f64::from_bits(state);
+            if x.is_finite() {
+                check(x);
+                check(x as f32 as f64);
+            }
+        }
+    }
 }
 
 /// C `%.{prec}f`.
