@@ -220,7 +220,7 @@ mod tests {
         assert_eq!(cone(ObjType::Cylinder, &[0., 0., 0., 0., 0., 1., 0.]), None);
         assert_eq!(cone(ObjType::Cylinder, &[1., 1., 1., 1., 1., 1., 1.]), None);
         let e = Cone::from_object(&obj(ObjType::Cone, "c", &[0.; 7])).unwrap_err();
-        assert_eq!(e.message, "bad # arguments for cone \"c\"");
+        assert_eq!(e.message, "test:1: bad # arguments for cone \"c\"");
         assert!(Cone::from_object(&obj(ObjType::Tube, "t", &[0.; 8])).is_err());
     }
 

@@ -43,11 +43,7 @@ impl Shape {
                 Ok(Cone::from_object(obj)?.map(Shape::Cone))
             }
             ObjType::Ring => Ok(Ring::from_object(obj)?.map(Shape::Ring)),
-            other => Err(Error::user(format!(
-                "{} \"{}\" is not a surface with geometry",
-                other.name(),
-                obj.name
-            ))),
+            _ => Err(obj.error("no surface geometry")),
         }
     }
 
@@ -92,7 +88,7 @@ impl Shape {
 
 /// `bad # arguments for polygon "p"`, Radiance's fatal message.
 pub(crate) fn bad_args(obj: &Object) -> Error {
-    Error::user(format!("bad # arguments for {}", obj.describe()))
+    obj.error("bad # arguments")
 }
 
 /// Radiance's `normalize()`: scale `v` to unit length and return the old

@@ -150,7 +150,7 @@ mod tests {
     fn degenerate_and_bad_polygons() {
         assert_eq!(Polygon::from_object(&obj(ObjType::Polygon, "z", &[0., 0., 0., 1., 0., 0., 2., 0., 0.])).unwrap(), None);
         let e = Polygon::from_object(&obj(ObjType::Polygon, "p", &[0.; 8])).unwrap_err();
-        assert_eq!(e.message, "bad # arguments for polygon \"p\"");
+        assert_eq!(e.message, "test:1: bad # arguments for polygon \"p\"");
         assert!(Polygon::from_object(&obj(ObjType::Polygon, "p", &[0.; 6])).is_err());
     }
 

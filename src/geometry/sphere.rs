@@ -84,6 +84,6 @@ mod tests {
         assert!(!s.inward);
         assert_eq!(Sphere::from_object(&obj(ObjType::Sphere, "z", &[0., 0., 0., 1e-7])).unwrap(), None);
         let e = Sphere::from_object(&obj(ObjType::Sphere, "s", &[0., 0., 0.])).unwrap_err();
-        assert_eq!(e.message, "bad # arguments for sphere \"s\"");
+        assert_eq!(e.message, "test:1: bad # arguments for sphere \"s\"");
     }
 }

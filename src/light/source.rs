@@ -7,7 +7,7 @@ use std::ops::{BitOr, BitOrAssign};
 use std::sync::atomic::{AtomicI64, Ordering::Relaxed};
 
 use super::{f32r, normalize};
-use crate::error::{Error, Result, warning};
+use crate::error::{Result, warning};
 use crate::scene::{Class, ObjIndex, ObjType, Object, Scene};
 use crate::{FTINY, Vec3};
 
@@ -78,12 +78,12 @@ impl Spot {
     pub fn from_material(m: &Object) -> Result<Spot> {
         let a = &m.rargs;
         if a[3] <= FTINY {
-            return Err(obj_error("zero angle", m));
+            return Err(m.error("zero angle"));
         }
         let solid_angle = f32r(2.0 * PI * (1.0 - (PI / 180.0 / 2.0 * a[3]).cos()));
         let (aim, len) = normalize(Vec3::new(a[4], a[5], a[6]));
         if len == 0.0 {
-            return Err(obj_error("zero focus vector", m));
+            return Err(m.error("zero focus vector"));
         }
         Ok(Spot {
             solid_angle,
@@ -306,7 +306,7 @@ pub fn collect_sources_with(
             ObjType::Sphere => sphere_source(o)?,
             ObjType::Ring => ring_source(o, rand)?,
             ObjType::Cylinder => cylinder_source(o, rand)?,
-            _ => return Err(obj_error("illegal material", o)),
+            _ => return Err(o.error("illegal material")),
         };
         (src.obj, src.material) = (i, mi);
         match m.otype {
@@ -342,16 +342,13 @@ pub fn collect_sources_with(
 }
 
 /// `msg for type "name"`, as Radiance's `objerror` words it.
-fn obj_error(msg: &str, o: &Object) -> Error {
-    Error::user(format!("{msg} for {}", o.describe()))
-}
 
 /// `o`'s real arguments, which must number `n` (else the error `msg`).
 fn real_args<'a>(o: &'a Object, n: usize, msg: &str) -> Result<&'a [f64]> {
     if o.rargs.len() == n {
         Ok(&o.rargs)
     } else {
-        Err(obj_error(msg, o))
+        Err(o.error(msg))
     }
 }
 
@@ -406,7 +403,7 @@ impl Face {
     pub fn new(o: &Object) -> Result<Face> {
         let a = &o.rargs;
         if a.len() < 9 || !a.len().is_multiple_of(3) {
-            return Err(obj_error("bad # arguments", o));
+            return Err(o.error("bad # arguments"));
         }
         let mut verts: Vec<Vec3> = a.chunks_exact(3).map(Vec3::from_slice).collect();
         let n = verts.len();
@@ -479,12 +476,12 @@ fn dist2_line(p: Vec3, a: Vec3, b: Vec3) -> f64 {
 fn polygon_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
     let f = Face::new(o)?;
     if f.area == 0.0 {
-        return Err(obj_error("zero source area", o));
+        return Err(o.error("zero source area"));
     }
     let nv = f.verts.len();
     let center = f.verts.iter().fold(Vec3::ZERO, |s, v| s + *v) / nv as f64;
     if !f.contains(center) {
-        return Err(obj_error("cannot hit source center", o));
+        return Err(o.error("cannot hit source center"));
     }
     let mut src = LightSource::new(SourceFlags::FLAT, 1);
     src.center = center;
@@ -531,11 +528,11 @@ fn distant_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
     let mut src = LightSource::new(SourceFlags::DISTANT | SourceFlags::CIRCULAR, 1);
     let (dir, len) = normalize(Vec3::new(a[0], a[1], a[2]));
     if len == 0.0 {
-        return Err(obj_error("zero direction", o));
+        return Err(o.error("zero direction"));
     }
     let theta = PI / 180.0 / 2.0 * a[3];
     if theta <= FTINY {
-        return Err(obj_error("zero size", o));
+        return Err(o.error("zero size"));
     }
     src.center = dir;
     src.area = f32r(2.0 * PI * (1.0 - theta.cos()));
@@ -549,7 +546,7 @@ fn distant_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
 fn sphere_source(o: &Object) -> Result<LightSource> {
     let a = real_args(o, 4, "bad # arguments")?;
     if a[3] <= FTINY {
-        return Err(obj_error("illegal source radius", o));
+        return Err(o.error("illegal source radius"));
     }
     let mut src = LightSource::new(SourceFlags::CIRCULAR, 1);
     src.center = Vec3::new(a[0], a[1], a[2]);
@@ -573,7 +570,7 @@ fn radius_sign(r: f64) -> f64 {
 
 fn ring_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
     let a = real_args(o, 8, "bad # arguments")?;
-    let illegal = || obj_error("illegal source", o);
+    let illegal = || o.error("illegal source");
     let (s0, s1) = (radius_sign(a[6]), radius_sign(a[7]));
     if s0 + s1 == 0.0 || s0 < 0.0 || s1 < 0.0 {
         return Err(illegal());
@@ -591,10 +588,10 @@ fn ring_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
         return Err(illegal());
     }
     if r1 <= FTINY {
-        return Err(obj_error("illegal source radius", o));
+        return Err(o.error("illegal source radius"));
     }
     if r0 > 0.0 {
-        return Err(obj_error("cannot hit source center", o));
+        return Err(o.error("cannot hit source center"));
     }
     let mut src = LightSource::new(SourceFlags::FLAT | SourceFlags::CIRCULAR, 1);
     src.center = Vec3::new(a[0], a[1], a[2]);
@@ -611,12 +608,12 @@ fn cylinder_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
     // sampling with the radius made positive, as Radiance's does.
     let r = a[6].abs();
     if r <= FTINY {
-        return Err(obj_error("illegal source", o));
+        return Err(o.error("illegal source"));
     }
     let (p0, p1) = (Vec3::new(a[0], a[1], a[2]), Vec3::new(a[3], a[4], a[5]));
     let (axis, len) = normalize(p1 - p0);
     if len == 0.0 {
-        return Err(obj_error("illegal source", o));
+        return Err(o.error("illegal source"));
     }
     if r > 0.2 * len {
         warning(format!("source aspect too small for {}", o.describe()));
@@ -712,7 +709,7 @@ mod tests {
             0., 3., 0.,
         ];
         let e = one(light(), obj(ObjType::Polygon, "u", Some(0), &u)).unwrap_err();
-        assert_eq!(e.message, "cannot hit source center for polygon \"u\"");
+        assert!(e.message.ends_with(": cannot hit source center for polygon \"u\""), "{}", e.message);
     }
 
     #[test]
@@ -866,7 +863,8 @@ mod tests {
                 obj(mtype, "m", None, margs),
                 obj(stype, "s", Some(0), sargs),
             );
-            assert_eq!(e.unwrap_err().message, msg);
+            let m = e.unwrap_err().message;
+            assert!(m.ends_with(&format!(": {msg}")), "{m}");
         }
     }
 

@@ -3,7 +3,7 @@
 //! are byte-identical with real oconv's. Also the per-type geometry set-up
 //! (with oconv's warnings and in-memory normalisations, §4).
 
-use crate::error::{warning, Error, Result};
+use crate::error::{warning, Result};
 use crate::scene::{ObjType, Object};
 use crate::{Vec3, FTINY};
 
@@ -139,16 +139,13 @@ fn warn_obj(o: &Object, what: &str, warn: bool) {
     }
 }
 
-fn obj_error(o: &Object, what: &str) -> Error {
-    Error::user(format!("{what} for {}", o.describe()))
-}
 
 // ---------------------------------------------------------------- spheres
 
 /// A sphere's centre and radius once its arguments are checked.
 pub fn sphere_args(o: &Object) -> Result<(Vec3, f64)> {
     if o.rargs.len() != 4 {
-        return Err(obj_error(o, "bad arguments"));
+        return Err(o.error("bad arguments"));
     }
     let a = &o.rargs;
     Ok((Vec3::new(a[0], a[1], a[2]), a[3]))
@@ -224,7 +221,7 @@ pub struct Face {
 pub fn face_setup(o: &Object, warn: bool) -> Result<Face> {
     let n = o.rargs.len();
     if n < 9 || n % 3 != 0 {
-        return Err(obj_error(o, "bad # arguments"));
+        return Err(o.error("bad # arguments"));
     }
     let mut verts: Vec<Vec3> =
         o.rargs.chunks(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
@@ -377,7 +374,7 @@ pub fn cone_setup(o: &mut Object, warn: bool) -> Result<Option<Cone>> {
     let (i0, i1, ir0, ir1);
     if t == Cylinder || t == Tube {
         if o.rargs.len() != 7 {
-            return Err(obj_error(o, "bad # arguments"));
+            return Err(o.error("bad # arguments"));
         }
         let r = o.rargs[6];
         if r < -FTINY {
@@ -391,7 +388,7 @@ pub fn cone_setup(o: &mut Object, warn: bool) -> Result<Option<Cone>> {
         (i0, i1, ir0, ir1) = (0, 3, 6, 6);
     } else {
         if o.rargs.len() != 8 {
-            return Err(obj_error(o, "bad # arguments"));
+            return Err(o.error("bad # arguments"));
         }
         let sgn = |r: f64| -> f64 {
             if r < -FTINY {

@@ -122,7 +122,7 @@ mod c_exp_tests {
     #[test]
     fn fast_path_agrees_with_exact_formatting() {
         let mut state = 0x2545f4914f6cdd1du64;
-        let mut check = |x: f64| {
+        let check = |x: f64| {
             for prec in [0usize, 2, 6] {
                 let (mut a, mut b) = (Vec::new(), Vec::new());
                 write_c_exp(&mut a, x, prec);

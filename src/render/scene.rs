@@ -33,11 +33,6 @@ pub struct RenderScene {
     pub header: Vec<String>,
 }
 
-/// One-line message for an object: `file:line: what (object "name")`.
-pub fn object_error(obj: &Object, what: impl std::fmt::Display) -> Error {
-    Error::user(format!("{}: {what} ({} \"{}\")", obj.loc, obj.otype.name(), obj.name))
-}
-
 fn not_built(obj: &Object, what: &str) -> Error {
     Error::unsupported(format!(
         "{}: {what} is not built yet ({} \"{}\")",
@@ -65,7 +60,7 @@ impl<'a> ModifierNames<'a> {
         }
         match self.table.last_before(&self.scene.objects, before, name) {
             Some(i) => Ok(Some(i)),
-            None => Err(object_error(&self.scene.objects[before], format!("undefined modifier \"{name}\""))),
+            None => Err(self.scene.objects[before].error(format!("undefined modifier \"{name}\""))),
         }
     }
 }
@@ -109,7 +104,7 @@ impl RenderScene {
             match o.otype {
                 ObjType::Instance | ObjType::Mesh => return Err(not_built(o, o.otype.name())),
                 t if t.is_geometry() => {
-                    if let Some(s) = Shape::from_object(o).map_err(|e| e.context(&o.loc))? {
+                    if let Some(s) = Shape::from_object(o)? {
                         shapes.push((i, s));
                     }
                 }
@@ -189,12 +184,12 @@ impl Preparer<'_> {
         match o.otype.class() {
             Class::Alias => {
                 if o.sargs.is_empty() {
-                    let target = o.modifier.ok_or_else(|| object_error(o, "bad alias"))?;
+                    let target = o.modifier.ok_or_else(|| o.error("bad alias"))?;
                     self.shaders[m] = Some(Shader::Synonym(target));
                     self.prepare_chain(Some(target))
                 } else {
                     let Some(target) = self.names.lastmod(m, &o.sargs[0])? else {
-                        return Err(object_error(o, "alias of void"));
+                        return Err(o.error("alias of void"));
                     };
                     let t = &self.scene.objects[target];
                     if t.otype.class() == Class::Alias {
@@ -214,7 +209,7 @@ impl Preparer<'_> {
                 self.prepare_chain(o.modifier)
             }
             Class::Pattern | Class::Texture | Class::Mixture => Err(not_built(o, o.otype.name())),
-            Class::Surface | Class::Volume => Err(object_error(o, "illegal modifier")),
+            Class::Surface | Class::Volume => Err(o.error("illegal modifier")),
         }
     }
 
@@ -222,7 +217,7 @@ impl Preparer<'_> {
     fn material(&mut self, obj: ObjIndex, omod: Option<ObjIndex>) -> Result<usize> {
         let o = &self.scene.objects[obj];
         crate::scene::layout::check(o).map_err(|e| e.context(&o.loc))?;
-        let bad = || object_error(o, "bad number of arguments");
+        let bad = || o.error("bad number of arguments");
         let alternate = |names: &ModifierNames| -> Result<Alternate> {
             match o.sargs.len() {
                 0 => Ok(Alternate::None),

@@ -47,6 +47,12 @@ impl Object {
     pub fn describe(&self) -> String {
         format!("{} \"{}\"", self.otype.name(), self.name)
     }
+
+    /// A user error about this object, in one line naming where it was
+    /// defined: `file.rad:12: bad number of arguments for plastic "red"`.
+    pub fn error(&self, what: impl std::fmt::Display) -> crate::Error {
+        crate::Error::user(format!("{}: {what} for {}", self.loc, self.describe()))
+    }
 }
 
 /// All objects of a scene, in input order.
