@@ -8,6 +8,7 @@
 //! `AMBVAL`, so a record read and written again keeps its bytes.
 
 use std::fs::File;
+use std::mem::ManuallyDrop;
 use std::os::unix::fs::FileExt;
 use std::os::unix::io::AsRawFd;
 use std::sync::Mutex;
@@ -678,7 +679,8 @@ fn report_tail(path: &str, tail: Tail, first_record: usize, offset: u64, size: u
 /// one stay where they are (no reader can reach them, but they are not
 /// destroyed), and new records go after them.
 pub struct AmbientFile {
-    file: File,
+    /// Closed under [`PROCESS_LOCK`] (see `Drop`).
+    file: ManuallyDrop<File>,
     path: String,
     header: AmbientHeader,
     /// File offset up to which we have read or written whole records.
@@ -699,6 +701,9 @@ impl AmbientFile {
     /// on damage, never truncating or overwriting what is in the file);
     /// create with the header if new/empty.
     pub fn open(path: &str, options: &RenderOptions, octree: &str) -> Result<(AmbientFile, Vec<AmbientRecord>)> {
+        // Held until `file` is wrapped (locals drop in reverse order), so
+        // closing it on an error path cannot drop another thread's lock.
+        let _threads = PROCESS_LOCK.lock().unwrap_or_else(|p| p.into_inner());
         let (file, read_only) = match File::options().read(true).write(true).create(true).open(path) {
             Ok(f) => (f, false),
             Err(_) => match File::open(path) {
@@ -725,10 +730,12 @@ impl AmbientFile {
                     )));
                 }
                 Err(HeaderError::Bad) => {
-                    // Radiance waits for a writer that may be creating it.
+                    // Radiance waits (twice, 2 s) for a writer that may be
+                    // creating the file, when nothing of a header is there.
                     tries -= 1;
                     drop(lock);
-                    if tries == 0 {
+                    let started = data.first().is_some_and(|b| (0x20..0x7f).contains(b));
+                    if tries == 0 || started {
                         return Err(Error::user("bad/incompatible ambient file"));
                     }
                     std::thread::sleep(std::time::Duration::from_secs(2));
@@ -744,7 +751,7 @@ impl AmbientFile {
             warning(format!("loaded {} values from read-only ambient file", records.len()));
         }
         let file = AmbientFile {
-            file,
+            file: ManuallyDrop::new(file),
             path: path.to_string(),
             header,
             known_end: aligned as u64,
@@ -835,13 +842,18 @@ impl AmbientFile {
 }
 
 impl Drop for AmbientFile {
-    /// Write what is still queued, as Radiance does at exit.
+    /// Write what is still queued, as Radiance does at exit; then close the
+    /// file while no other thread of this process holds its fcntl lock
+    /// (closing any descriptor of a file drops all the process's locks on it).
     fn drop(&mut self) {
         if self.queued > 0
             && let Err(e) = self.flush()
         {
             warning(e);
         }
+        let _threads = PROCESS_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+        // SAFETY: `file` is not used again; this is the only place it is dropped.
+        unsafe { ManuallyDrop::drop(&mut self.file) };
     }
 }
 
