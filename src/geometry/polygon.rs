@@ -29,6 +29,43 @@ fn rel_eq(a: f64, b: f64) -> bool {
     (a - b).abs() <= FTINY * 0.5 * (a.abs() + b.abs())
 }
 
+/// Radiance's point-in-polygon test (`inface`; `octree-file.md` §6.4.2):
+/// crossings of a ray along +u in the plane of the two coordinates other than
+/// the dominant normal axis `ax`, with points on an edge inside. `p` is
+/// assumed to lie in the polygon's plane. The renderer, light sources and
+/// oconv all use this one test.
+pub fn inside_polygon(vertices: &[Vec3], ax: usize, p: Vec3) -> bool {
+    let u = (ax + 1) % 3;
+    let w = (u + 1) % 3;
+    let (x, y) = (p[u], p[w]);
+    let mut crossings = 0u32;
+    let Some(&last) = vertices.last() else { return false };
+    let mut prev = last;
+    for &cur in vertices {
+        let (pu, pw, qu, qw) = (prev[u], prev[w], cur[u], cur[w]);
+        prev = cur;
+        if rel_eq(pw, y) && rel_eq(qw, y) && ((pu > x) != (qu > x)) {
+            return true; // on a horizontal edge
+        }
+        if (pw > y) != (qw > y) {
+            let right = u8::from(pu > x) + u8::from(qu > x);
+            if right == 2 {
+                crossings += 1;
+            } else if right == 1 {
+                let a = (pw - y) * (qu - x);
+                let b = (pu - x) * (qw - y);
+                if rel_eq(a, b) {
+                    return true; // on a slanted edge
+                }
+                crossings += u32::from((qw > pw) != (a > b));
+            } else if rel_eq(pu, x) && rel_eq(qu, x) {
+                return true; // on a vertical edge
+            }
+        }
+    }
+    crossings & 1 == 1
+}
+
 impl Polygon {
     /// Normalisation of §2.1: a closing vertex equal to the first is dropped
     /// (n > 3); zero area drops the polygon with a warning; vertices off the
@@ -86,38 +123,10 @@ impl Polygon {
         self.contains(org + dir * t).then_some(t)
     }
 
-    /// Radiance's inside test: crossings of a ray along +u in the plane
-    /// projected along the dominant axis, counting points on an edge as
+    /// Radiance's inside test (`inface`), counting points on an edge as
     /// inside (so seam edges of a hole leave no crack).
     pub fn contains(&self, p: Vec3) -> bool {
-        let u = (self.ax + 1) % 3;
-        let w = (u + 1) % 3;
-        let (x, y) = (p[u], p[w]);
-        let mut crossings = 0u32;
-        let mut prev = self.vertices[self.vertices.len() - 1];
-        for &cur in &self.vertices {
-            let (pu, pw, qu, qw) = (prev[u], prev[w], cur[u], cur[w]);
-            prev = cur;
-            if rel_eq(pw, y) && rel_eq(qw, y) && ((pu > x) != (qu > x)) {
-                return true; // on a horizontal edge
-            }
-            if (pw > y) != (qw > y) {
-                let right = u8::from(pu > x) + u8::from(qu > x);
-                if right == 2 {
-                    crossings += 1;
-                } else if right == 1 {
-                    let a = (pw - y) * (qu - x);
-                    let b = (pu - x) * (qw - y);
-                    if rel_eq(a, b) {
-                        return true; // on a slanted edge
-                    }
-                    crossings += u32::from((qw > pw) != (a > b));
-                } else if rel_eq(pu, x) && rel_eq(qu, x) {
-                    return true; // on a vertical edge
-                }
-            }
-        }
-        crossings & 1 == 1
+        inside_polygon(&self.vertices, self.ax, p)
     }
 
     pub fn bounds(&self) -> (Vec3, Vec3) {

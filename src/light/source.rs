@@ -430,38 +430,9 @@ impl Face {
         })
     }
 
-    /// Whether `p` (assumed in the plane) is inside, edges included: a
-    /// crossing count along +x in the plane of the two coordinates other
-    /// than `ax` (`octree-file.md` §6.4.2).
+    /// Whether `p` (assumed in the plane) is inside, edges included.
     pub fn contains(&self, p: Vec3) -> bool {
-        let xi = (self.ax + 1) % 3;
-        let yi = (xi + 1) % 3;
-        let (x, y) = (p[xi], p[yi]);
-        let eq = |a: f64, b: f64| (a - b).abs() <= FTINY;
-        let mut ncross = 0u32;
-        let mut p0 = self.verts[self.verts.len() - 1];
-        for &p1 in &self.verts {
-            if eq(p0[yi], y) && eq(p1[yi], y) && ((p0[xi] > x) ^ (p1[xi] > x)) {
-                return true;
-            }
-            if (p0[yi] > y) ^ (p1[yi] > y) {
-                let tst = u32::from(p0[xi] > x) + u32::from(p1[xi] > x);
-                if tst == 2 {
-                    ncross += 1;
-                } else if tst == 1 {
-                    let prod_a = (p0[yi] - y) * (p1[xi] - x);
-                    let prod_b = (p0[xi] - x) * (p1[yi] - y);
-                    if eq(prod_a, prod_b) {
-                        return true;
-                    }
-                    ncross += u32::from((p1[yi] > p0[yi]) ^ (prod_a > prod_b));
-                } else if eq(p0[xi], x) && eq(p1[xi], x) {
-                    return true;
-                }
-            }
-            p0 = p1;
-        }
-        ncross & 1 == 1
+        crate::geometry::polygon::inside_polygon(&self.verts, self.ax, p)
     }
 }
 

@@ -128,11 +128,6 @@ pub fn clip(p: Vec3, q: Vec3, lo: Vec3, hi: Vec3) -> bool {
     }
 }
 
-/// `FRELEQ`: equal within a relative ε.
-fn freleq(a: f64, b: f64) -> bool {
-    (a - b).abs() <= FTINY * 0.5 * (a.abs() + b.abs())
-}
-
 fn warn_obj(o: &Object, what: &str, warn: bool) {
     if warn {
         warning(format!("{what} for {}", o.describe()));
@@ -270,34 +265,7 @@ pub fn face_setup(o: &Object, warn: bool) -> Result<Face> {
 
 /// Is `p` (on the polygon's plane) inside the polygon (`inface`)?
 pub fn in_face(p: Vec3, f: &Face) -> bool {
-    let xi = (f.ax + 1) % 3;
-    let yi = (xi + 1) % 3;
-    let (x, y) = (p[xi], p[yi]);
-    let n = f.verts.len();
-    let mut ncross = 0u32;
-    let mut p0 = f.verts[n - 1];
-    for &p1 in &f.verts {
-        if freleq(p0[yi], y) && freleq(p1[yi], y) && ((p0[xi] > x) != (p1[xi] > x)) {
-            return true;
-        }
-        if (p0[yi] > y) != (p1[yi] > y) {
-            let tst = (p0[xi] > x) as u32 + (p1[xi] > x) as u32;
-            if tst == 2 {
-                ncross += 1;
-            } else if tst == 1 {
-                let a = (p0[yi] - y) * (p1[xi] - x);
-                let b = (p0[xi] - x) * (p1[yi] - y);
-                if freleq(a, b) {
-                    return true;
-                }
-                ncross += ((p1[yi] > p0[yi]) ^ (a > b)) as u32;
-            } else if freleq(p0[xi], x) && freleq(p1[xi], x) {
-                return true;
-            }
-        }
-        p0 = p1;
-    }
-    ncross & 1 == 1
+    crate::geometry::polygon::inside_polygon(&f.verts, f.ax, p)
 }
 
 /// Polygon against the cube.

@@ -168,9 +168,6 @@ impl Ray {
             rmax = if self.rmax > crate::FTINY { self.rmax - self.t } else { 0.0 };
         }
         let mut r = Ray {
-            org: self.point,
-            dir: self.dir,
-            rmax,
             rtype: rt,
             crtype: self.crtype | rt,
             level,
@@ -179,28 +176,15 @@ impl Ray {
             source,
             path_length: self.path_length + self.t,
             path_coef: self.path_coef * self.coef,
-            target: Target::Nothing,
-            t: FHUGE,
-            point: self.point,
-            normal: -self.dir,
-            rod: 1.0,
-            pert: Vec3::ZERO,
-            pcol: Color::ONE,
-            flips: 0,
-            uv: [0.0, 0.0],
-            value: Color::ZERO,
-            mirrored: Color::ZERO,
-            mirrored_length: FHUGE,
-            unmirrored_length: FHUGE,
             depth: self.depth + 1,
             extinction: self.extinction,
+            ..Ray::primary(self.point, self.dir, rmax)
         };
         // Estimate the parent's extinction for the weight (`rayorigin`).
         let re = self.extinction.min_element() * self.t;
         if re > 0.1 {
             r.weight = if re > 92.0 { 0.0 } else { r.weight * (-re).exp() };
         }
-        r.clear();
         Some(r)
     }
 
