@@ -114,6 +114,8 @@ pub struct Evaluator<'c> {
     depth: u32,
     stack_base: usize,
     file: Option<u32>,
+    calls: u64,
+    call_limit: u64,
 }
 
 fn stack_address() -> usize {
@@ -131,11 +133,21 @@ impl<'c> Evaluator<'c> {
             depth: 0,
             stack_base: 0,
             file: None,
+            calls: 0,
+            call_limit: u64::MAX,
         }
     }
 
     pub fn calc(&self) -> &'c Calc {
         self.calc
+    }
+
+    /// Limit the function calls and variable evaluations of one
+    /// evaluation (unlimited by default, as in Radiance): beyond it the
+    /// evaluation is an error. For untrusted input that could recurse
+    /// exponentially.
+    pub fn set_call_limit(&mut self, limit: u64) {
+        self.call_limit = limit;
     }
 
     /// Start a new evaluation frame (a new ray): variables are recomputed.
@@ -162,6 +174,7 @@ impl<'c> Evaluator<'c> {
         self.depth = 0;
         self.stack_base = stack_address();
         self.file = None;
+        self.calls = 0;
     }
 
     /// Evaluate an expression compiled by this evaluator's [`Calc`].
@@ -186,6 +199,14 @@ impl<'c> Evaluator<'c> {
 
     fn enter(&mut self, slot: SlotId) -> Result<()> {
         self.depth += 1;
+        self.calls += 1;
+        if self.calls > self.call_limit {
+            return Err(Error::user(format!(
+                "{}: evaluation exceeds {} calls",
+                self.calc.slot_name(slot),
+                self.call_limit
+            )));
+        }
         let used = self.stack_base.abs_diff(stack_address());
         if self.depth > MAX_DEPTH || used > STACK_BUDGET {
             return Err(Error::user(format!(
