@@ -121,9 +121,22 @@ impl Tracer<'_> {
                 sr.source = Some(c.source);
                 sr.coef = c.coef;
                 let src = &rs.sources[c.source];
-                let hit_other = self.local_hit(&mut sr)
-                    && (sr.target != Target::Surface(src.obj) || src.flags.contains(SourceFlags::FOLLOW));
+                // With -oT every source is followed, so its shadow rays are traced.
+                let follow = src.flags.contains(SourceFlags::FOLLOW) || self.follow_sources;
+                let hit_other = self.local_hit(&mut sr) && (sr.target != Target::Surface(src.obj) || follow);
                 let mut value = c.value;
+                if !hit_other && follow && self.trace_log.is_some() && src.flags.contains(SourceFlags::DISTANT) {
+                    // A distant source reached: trace its shadow ray too.
+                    if self.source_hit(&mut sr) {
+                        let m = sr.target.object().and_then(|o| rs.scene.objects[o].modifier);
+                        if self.rayshade(&mut sr, m) {
+                            let rec = self.record_of(&sr);
+                            if let Some(log) = self.trace_log.as_mut() {
+                                log.push(rec);
+                            }
+                        }
+                    }
+                }
                 if hit_other {
                     self.raycont(&mut sr);
                     if self.trace_log.is_some() {

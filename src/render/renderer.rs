@@ -47,6 +47,7 @@ impl RayTracer for Renderer {
         tracer.cast_only = !request.shade;
         if request.trace {
             tracer.trace_log = Some(Vec::new());
+            tracer.follow_sources = request.trace_shadow;
         }
         BUFFERS.with(|b| std::mem::swap(&mut tracer.buffers, &mut b.borrow_mut()));
         let mut r;

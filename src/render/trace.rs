@@ -39,6 +39,8 @@ pub struct Tracer<'a> {
     /// Rays are only cast, not shaded.
     pub cast_only: bool,
     pub trace_log: Option<Vec<RayRecord>>,
+    /// `-oT`: follow shadow rays into their sources, as Radiance's SFOLLOW.
+    pub follow_sources: bool,
     pub(crate) buffers: crate::render::direct::DirectBuffers,
 }
 
@@ -50,6 +52,7 @@ impl<'a> Tracer<'a> {
             irradiance: rs.options.irradiance,
             cast_only: false,
             trace_log: None,
+            follow_sources: false,
             buffers: Default::default(),
         }
     }
