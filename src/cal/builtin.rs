@@ -118,6 +118,8 @@ impl Builtin {
 }
 
 /// The deterministic hash `rand(x)` in [0, 1).
+// Radiance's literal, not e to full precision: the values depend on it.
+#[allow(clippy::approx_constant)]
 pub fn rand(x: f64) -> f64 {
     let mut y = x * (1.0 / (1.0 + x * x) + 2.71828182845904);
     y += 0.785398163397447 - y.floor();
