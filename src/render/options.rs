@@ -56,6 +56,9 @@ pub struct RenderOptions {
     pub limit_weight: f64,
     /// `-am`: photon map search radius (photon maps are not built; kept for -defaults).
     pub photon_max_radius: f64,
+    /// `--no-gradients`: interpolate cached ambient values without their
+    /// gradient terms (same records, placement and radii).
+    pub no_gradients: bool,
 }
 
 impl RenderOptions {
@@ -90,6 +93,7 @@ impl RenderOptions {
             limit_reflection: -10,
             limit_weight: 1e-4,
             photon_max_radius: 0.0,
+            no_gradients: false,
         }
     }
 

@@ -31,7 +31,8 @@ impl Renderer {
 /// Open an octree (ours or real oconv's, frozen or not) and prepare it.
 pub fn open_tracer(octree_path: &str, options: &RenderOptions) -> Result<Renderer> {
     let oct = crate::io::octree::read_octree(octree_path)?;
-    let rs = RenderScene::new(oct.scene, options.clone(), oct.header)?;
+    let cube = (oct.cube.origin, oct.cube.size);
+    let rs = RenderScene::new(oct.scene, options.clone(), oct.header, cube)?;
     Ok(Renderer::new(rs))
 }
 

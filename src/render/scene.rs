@@ -31,6 +31,10 @@ pub struct RenderScene {
     pub options: RenderOptions,
     /// Header lines of the octree the scene came from (without FORMAT=).
     pub header: Vec<String>,
+    /// The irradiance cache shared by all threads (`-ab` > 0).
+    pub ambient: crate::ambient::AmbientCache,
+    /// Which surfaces get an ambient calculation (`-ae/-ai`).
+    pub ambient_set: crate::ambient::compute::AmbientSet,
 }
 
 /// One-line message for an object: `file:line: what (object "name")`.
@@ -101,7 +105,9 @@ fn find_material_with(scene: &Scene, names: &ModifierNames, obj: ObjIndex) -> Op
 }
 
 impl RenderScene {
-    pub fn new(scene: Scene, options: RenderOptions, header: Vec<String>) -> Result<RenderScene> {
+    /// `cube`: the octree's cube (origin, size), which sets the ambient
+    /// radius limits and the cache's tree.
+    pub fn new(scene: Scene, options: RenderOptions, header: Vec<String>, cube: (crate::Vec3, f64)) -> Result<RenderScene> {
         check_options(&options)?;
         let names = ModifierNames::new(&scene);
         let mut shapes = Vec::new();
@@ -134,7 +140,9 @@ impl RenderScene {
         let material_of = |obj: ObjIndex| surface_material[obj];
         let sources = collect_sources(&scene, &material_of)?;
         let bvh = Bvh::build(shapes);
-        Ok(RenderScene { scene, bvh, sources, materials, shaders, surface_material, options, header })
+        let ambient = crate::ambient::compute::cache_for(cube.0, cube.1, &options);
+        let ambient_set = crate::ambient::compute::AmbientSet::new(&scene, &options.ambient_modifiers);
+        Ok(RenderScene { scene, bvh, sources, materials, shaders, surface_material, options, header, ambient, ambient_set })
     }
 
     /// The decoded material of a modifier object, following pure aliases.
@@ -156,11 +164,6 @@ impl RenderScene {
 
 /// Options this build cannot honour yet fail loudly instead of being ignored.
 fn check_options(o: &RenderOptions) -> Result<()> {
-    if o.ambient_bounces > 0 {
-        return Err(Error::unsupported(
-            "-ab > 0: the indirect (ambient) calculation is not built yet; use -ab 0 with -av",
-        ));
-    }
     if o.mist_extinction != crate::Color::ZERO || o.mist_albedo != crate::Color::ZERO {
         return Err(Error::unsupported("-me/-ma: participating media are not built yet"));
     }

@@ -40,6 +40,8 @@ pub struct Tracer<'a> {
     pub cast_only: bool,
     pub trace_log: Option<Vec<RayRecord>>,
     pub(crate) buffers: crate::render::direct::DirectBuffers,
+    /// Ambient recursion depth (`rdepth` in multambient).
+    pub(crate) ambient_depth: u32,
 }
 
 impl<'a> Tracer<'a> {
@@ -51,6 +53,7 @@ impl<'a> Tracer<'a> {
             cast_only: false,
             trace_log: None,
             buffers: Default::default(),
+            ambient_depth: 0,
         }
     }
 
@@ -200,10 +203,10 @@ impl<'a> Tracer<'a> {
     /// scene is prepared, so the chain here is always empty.
     pub fn raytexture(&mut self, _r: &mut Ray, _omod: Option<ObjIndex>) {}
 
-    /// The ambient (indirect) term for a diffuse coefficient (`multambient`).
-    /// With `-ab 0` it is the constant `-av` (the only case built so far).
-    pub fn multambient(&mut self, coef: Color, _r: &Ray, _normal: Vec3) -> Color {
-        coef * self.rs.options.ambient_value
+    /// The ambient (indirect) term for a diffuse coefficient (`multambient`;
+    /// src/ambient/compute.rs).
+    pub fn multambient(&mut self, coef: Color, r: &Ray, normal: Vec3) -> Color {
+        self.ambient_term(coef, r, normal)
     }
 
     /// Is the surface hit flat (polygon or ring; `isflat`)?
