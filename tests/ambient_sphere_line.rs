@@ -10,6 +10,7 @@
 //! prints the table that docs/irradiance-gradients.md quotes.
 
 use radiance::ambient::AmbientRecord;
+use radiance::render::options::ModifierList;
 use radiance::render::{open_tracer, RayTracer, RenderOptions, Renderer, Request};
 use radiance::Vec3;
 use std::path::PathBuf;
@@ -202,4 +203,43 @@ fn plot(s: &Study, path: &str) {
 
 fn line_x() -> Vec<f64> {
     line().iter().map(|p| p.x).collect()
+}
+
+/// Irradiance at a few floor points, cached at default settings and brute
+/// force, with `edit` applied to both.
+fn compare_at(oct: &str, pts: &[Vec3], edit: impl Fn(&mut RenderOptions)) -> (Vec<f64>, Vec<f64>) {
+    let mut cached = RenderOptions { ambient_bounces: 2, ..RenderOptions::rtrace_defaults() };
+    edit(&mut cached);
+    let mut brute = RenderOptions { ambient_accuracy: 0.0, ambient_divisions: 4096, ambient_super_samples: 0, ..cached.clone() };
+    edit(&mut brute);
+    brute.ambient_accuracy = 0.0;
+    let c = irradiance(&open_tracer(oct, &cached).unwrap(), pts, 0);
+    let b = irradiance(&open_tracer(oct, &brute).unwrap(), pts, 10);
+    (c, b)
+}
+
+#[test]
+fn two_bounces_and_ambient_exclusion() {
+    let oct = octree();
+    let oct_s = oct.display().to_string();
+    let pts = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.6, 0.2, 0.0), Vec3::new(1.5, -0.3, 0.0)];
+    // -ab 2: the sphere, lit by the sky, brightens the floor under it.
+    let (c2, b2) = compare_at(&oct_s, &pts, |_| {});
+    let one: Vec<f64> = pts.iter().map(|&p| exact(p)).collect();
+    for k in 0..pts.len() {
+        assert!(b2[k] > one[k] * 1.002, "second bounce adds light: {} vs {}", b2[k], one[k]);
+        assert!((c2[k] - b2[k]).abs() < 0.02 * b2[k], "cached {} vs brute force {}", c2[k], b2[k]);
+    }
+    // -ae grey: surfaces hit by the first bounce get no ambient (the -I
+    // point has no surface, so it still samples): -ab 2 gives exactly the
+    // -ab 1 numbers, from the same random draws.
+    let exclude = |o: &mut RenderOptions| o.ambient_modifiers = ModifierList::Exclude(vec!["grey".into()]);
+    let ab1 = |o: &mut RenderOptions| o.ambient_bounces = 1;
+    let (ce, be) = compare_at(&oct_s, &pts, exclude);
+    let (c1, b1) = compare_at(&oct_s, &pts, ab1);
+    assert_eq!((ce, be), (c1, b1));
+    // -ai grey includes it: back to two bounces.
+    let (ci, _) = compare_at(&oct_s, &pts, |o| o.ambient_modifiers = ModifierList::Include(vec!["grey".into()]));
+    assert_eq!(ci, c2);
+    std::fs::remove_file(&oct).ok();
 }

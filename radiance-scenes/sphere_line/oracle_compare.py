@@ -3,12 +3,12 @@
 against a converged reference (real rtrace -aa 0 -ad REF_AD -as 0).
 
 usage: oracle_compare.py OURS_RTRACE [ab ...]
-Prints per scene and bounce count the RMS error (mean channel, relative to
+Prints per scene and bounce count the mean over three point orders of the RMS error (mean channel, relative to
 the mean reference irradiance) of
 real rtrace and of ours, and of ours at the reference settings (a check of
 the unbiased calculation).
 """
-import os, subprocess, sys, math
+import os, subprocess, sys, math, random
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ORACLE = "/root/.cache/radiance-oracle/1.3.1/pyradiance"
@@ -58,6 +58,32 @@ def run_repeated(prog, args, octree, rays, k):
     return [sum(vals[i * k:(i + 1) * k]) / k for i in range(len(lines))]
 
 
+def run_orders(prog, args, octree, rays, orders=3):
+    """The mean RMS-relative error over several runs that trace the points
+    in different orders (forward, reversed, shuffled): each order places
+    the cache's records differently and draws different random numbers, so
+    the mean is the expected error rather than one run's luck."""
+    lines = [l for l in rays.splitlines() if l.strip()]
+    perms = [list(range(len(lines))), list(reversed(range(len(lines))))]
+    rnd = random.Random(1)
+    while len(perms) < orders:
+        p = list(range(len(lines)))
+        rnd.shuffle(p)
+        perms.append(p)
+    results = []
+    for p in perms[:orders]:
+        vals = run(prog, args, octree, "".join(lines[i] + "\n" for i in p))
+        out = [0.0] * len(lines)
+        for k, i in enumerate(p):
+            out[i] = vals[k]
+        results.append(out)
+    return results
+
+
+def mean_err(results, ref):
+    return sum(rel_rms(r, ref) for r in results) / len(results)
+
+
 def rel_rms(xs, ref):
     """RMS error over the points, relative to the mean reference value
     (points inside objects, with a reference of 0, would dominate a
@@ -78,14 +104,14 @@ def main():
         for ab in abs_:
             refargs = opts + ["-ab", str(ab), "-aa", "0", "-ad", str(REF_AD), "-as", "0"]
             ref = run_repeated(REAL, refargs, octree, rays, REF_REPEAT)
-            real = run(REAL, opts + ["-ab", str(ab)], octree, rays)
+            real = run_orders(REAL, opts + ["-ab", str(ab)], octree, rays)
             try:
-                mine = run(ours, opts + ["-ab", str(ab)], octree, rays)
+                mine = run_orders(ours, opts + ["-ab", str(ab)], octree, rays)
                 mine_ref = run_repeated(ours, refargs, octree, rays, REF_REPEAT)
-                m, mr = "%.4f" % rel_rms(mine, ref), "%.4f" % rel_rms(mine_ref, ref)
+                m, mr = "%.4f" % mean_err(mine, ref), "%.4f" % rel_rms(mine_ref, ref)
             except RuntimeError as e:
                 m = mr = "fails: " + str(e).strip().splitlines()[-1][:60]
-            print("| %s | %d | %d | %.4f | %s | %s |" % (name, ab, len(ref), rel_rms(real, ref), m, mr), flush=True)
+            print("| %s | %d | %d | %.4f | %s | %s |" % (name, ab, len(ref), mean_err(real, ref), m, mr), flush=True)
 
 
 main()

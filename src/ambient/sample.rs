@@ -89,6 +89,8 @@ pub struct Hemisphere {
     pub sampled: usize,
     /// The ray type of the samples is transmitted (back side).
     pub backside: bool,
+    /// Spare jitters for colliding samples.
+    lot: Vec<[f64; 2]>,
 }
 
 impl Hemisphere {
@@ -180,6 +182,7 @@ pub fn sample_hemisphere(
         samples: vec![Sample::default(); ns * ns],
         sampled: 0,
         backside,
+        lot: Vec::new(),
     };
     for i in (0..ns).rev() {
         for j in (0..ns).rev() {
@@ -229,26 +232,19 @@ fn collides(h: &Hemisphere, i: usize, j: usize, spt: [f64; 2]) -> bool {
 }
 
 /// Size of the lot of spare jitters.
-const LOT_SIZE: usize = 512;
+const LOT_SIZE: usize = 64;
 
-thread_local! {
-    /// Jitters traded in by colliding samples, handed out to later ones
-    /// (the "used car lot" of ambcomp.c): a rejected position is kept for
-    /// another cell instead of being dropped, so that the positions used
-    /// stay uniformly distributed over the cells.
-    static LOT: std::cell::RefCell<Vec<[f64; 2]>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-
-/// Trade a colliding jitter for one from the lot.
-fn trade_in(ss: [f64; 2], rays: &mut dyn AmbientRays) -> [f64; 2] {
-    LOT.with(|lot| {
-        let mut lot = lot.borrow_mut();
-        while lot.len() < LOT_SIZE {
-            lot.push([rays.uniform(), rays.uniform()]);
-        }
-        let x = ((rays.uniform() * LOT_SIZE as f64) as usize).min(LOT_SIZE - 1);
-        std::mem::replace(&mut lot[x], ss)
-    })
+/// Trade a colliding jitter for one from the hemisphere's lot of spares
+/// (the "used car lot" of ambcomp.c, kept per hemisphere so that results
+/// never depend on what a thread traced before): the rejected position is
+/// parked for another cell instead of being dropped, so that the positions
+/// used stay uniformly distributed over the cells.
+fn trade_in(lot: &mut Vec<[f64; 2]>, ss: [f64; 2], rays: &mut dyn AmbientRays) -> [f64; 2] {
+    while lot.len() < LOT_SIZE {
+        lot.push([rays.uniform(), rays.uniform()]);
+    }
+    let x = ((rays.uniform() * LOT_SIZE as f64) as usize).min(LOT_SIZE - 1);
+    std::mem::replace(&mut lot[x], ss)
 }
 
 /// Take sample number `n` (0 = the first) in cell (i, j) (`ambsample`).
@@ -265,7 +261,7 @@ fn sample_cell(h: &mut Hemisphere, i: usize, j: usize, n: usize, settings: &Samp
     while tries > 0 && collides(h, i, j, spt) {
         tries -= 1;
         if tries > 0 {
-            ss = trade_in(ss, rays);
+            ss = trade_in(&mut h.lot, ss, rays);
         } else {
             ss = [
                 MIN_SPACING + (1.0 - 2.0 * MIN_SPACING) * rays.uniform(),
