@@ -204,7 +204,7 @@ fn bright_patch_overhead() {
     let (ev, g, r) = mean_radiance_estimate(&scene, x, 4096, 8);
     assert!((ev - e).abs() < 0.01 * e, "E/π {ev} vs {e}");
     // The mesh estimate is biased low by the farthest-vertex rule at the
-    // patch's edge, O(1/n): 22 % at -ad 256, 6 % at 4096, 1.5 % at 65536.
+    // patch's edge, O(1/n): 22 % at -ad 256, 6 % at 4096, 1.4 % at 65536.
     assert_close("patch: Radiance 6 translational", g, gt, 0.07);
     assert_close("patch: Radiance 6 rotational", r, gr, 0.01);
     // The paper's estimators on about the same number of samples.

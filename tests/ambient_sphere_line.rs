@@ -20,7 +20,7 @@ const POINTS: usize = 121;
 const X0: f64 = -2.4;
 const X1: f64 = 2.4;
 const Y: f64 = 0.15;
-/// The sphere of scene.rad.
+/// The sphere of sphere_line.rad.
 const CENTRE: Vec3 = Vec3::new(0.0, 0.0, 0.9);
 const RADIUS: f64 = 0.8;
 
@@ -29,11 +29,11 @@ fn exact(p: Vec3) -> f64 {
     std::f64::consts::PI * (1.0 - RADIUS * RADIUS * CENTRE.z / (d * d * d))
 }
 
-fn octree() -> PathBuf {
+fn octree(tag: &str) -> PathBuf {
     let dir: PathBuf = [env!("CARGO_MANIFEST_DIR"), "radiance-scenes", "sphere_line"].iter().collect();
-    let scene = dir.join("scene.rad").display().to_string();
+    let scene = dir.join("sphere_line.rad").display().to_string();
     let bytes = radiance::oconv::oconv(&["oconv".into(), scene.clone()], &Default::default(), &[scene]).unwrap();
-    let out = std::env::temp_dir().join(format!("sphere_line_{}.oct", std::process::id()));
+    let out = std::env::temp_dir().join(format!("sphere_line_{tag}_{}.oct", std::process::id()));
     std::fs::write(&out, bytes).unwrap();
     out
 }
@@ -104,7 +104,7 @@ fn study(oct: &str, aa: f64) -> Study {
 
 #[test]
 fn gradients_halve_the_error_along_the_line() {
-    let oct = octree();
+    let oct = octree("line");
     let s = study(&oct.display().to_string(), 0.2);
     std::fs::remove_file(&oct).ok();
     let eg = rms(&s.with_gradients, &s.exact);
@@ -220,7 +220,7 @@ fn compare_at(oct: &str, pts: &[Vec3], edit: impl Fn(&mut RenderOptions)) -> (Ve
 
 #[test]
 fn two_bounces_and_ambient_exclusion() {
-    let oct = octree();
+    let oct = octree("bounces");
     let oct_s = oct.display().to_string();
     let pts = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.6, 0.2, 0.0), Vec3::new(1.5, -0.3, 0.0)];
     // -ab 2: the sphere, lit by the sky, brightens the floor under it.
