@@ -42,6 +42,8 @@ pub struct Tracer<'a> {
     /// `-oT`: follow shadow rays into their sources, as Radiance's SFOLLOW.
     pub follow_sources: bool,
     pub(crate) buffers: crate::render::direct::DirectBuffers,
+    /// Ambient recursion depth (`rdepth` in multambient).
+    pub(crate) ambient_depth: u32,
 }
 
 impl<'a> Tracer<'a> {
@@ -54,6 +56,7 @@ impl<'a> Tracer<'a> {
             trace_log: None,
             follow_sources: false,
             buffers: Default::default(),
+            ambient_depth: 0,
         }
     }
 
@@ -203,10 +206,10 @@ impl<'a> Tracer<'a> {
     /// scene is prepared, so the chain here is always empty.
     pub fn raytexture(&mut self, _r: &mut Ray, _omod: Option<ObjIndex>) {}
 
-    /// The ambient (indirect) term for a diffuse coefficient (`multambient`).
-    /// With `-ab 0` it is the constant `-av` (the only case built so far).
-    pub fn multambient(&mut self, coef: Color, _r: &Ray, _normal: Vec3) -> Color {
-        coef * self.rs.options.ambient_value
+    /// The ambient (indirect) term for a diffuse coefficient (`multambient`;
+    /// src/ambient/compute.rs).
+    pub fn multambient(&mut self, coef: Color, r: &Ray, normal: Vec3) -> Color {
+        self.ambient_term(coef, r, normal)
     }
 
     /// Is the surface hit flat (polygon or ring; `isflat`)?
