@@ -27,6 +27,28 @@ pub fn format_g(v: f64, prec: usize) -> String {
     }
 }
 
+/// C `printf("%{width}.{prec}g", v)`: right-justified in `width` columns.
+pub fn format_gw(v: f64, width: usize, prec: usize) -> String {
+    format!("{:>width$}", format_g(v, prec))
+}
+
+/// C `printf("%.{prec}e", v)`.
+pub fn format_e(v: f64, prec: usize) -> String {
+    crate::options::defaults::c_exp(v, prec)
+}
+
+/// C `printf("%.{prec}f", v)` (Rust rounds the exact binary value as
+/// glibc does, ties to even).
+pub fn format_f(v: f64, prec: usize) -> String {
+    if v.is_nan() {
+        return if v.is_sign_negative() { "-nan".into() } else { "nan".into() };
+    }
+    if v.is_infinite() {
+        return if v < 0.0 { "-inf".into() } else { "inf".into() };
+    }
+    format!("{v:.prec$}")
+}
+
 /// `%g` drops trailing zeros of the fraction, and the point if nothing is left.
 fn strip_zeros(s: &str) -> &str {
     if s.contains('.') {
@@ -38,7 +60,7 @@ fn strip_zeros(s: &str) -> &str {
 
 #[cfg(test)]
 mod tests {
-    use super::format_g;
+    use super::*;
 
     #[test]
     fn matches_c_printf() {
@@ -58,5 +80,10 @@ mod tests {
         assert_eq!(format_g(0.1 + 0.2, 17), "0.30000000000000004");
         assert_eq!(format_g(100.0, 3), "100");
         assert_eq!(format_g(1000.0, 3), "1e+03");
+        assert_eq!(format_gw(-0.5, 18, 12), "              -0.5");
+        assert_eq!(format_gw(1.0 / 3.0, 12, 6), "    0.333333");
+        assert_eq!(format_e(6.92e6, 3), "6.920e+06");
+        assert_eq!(format_f(0.125, 2), "0.12");
+        assert_eq!(format_f(-0.0, 1), "-0.0");
     }
 }

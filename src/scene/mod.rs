@@ -4,6 +4,7 @@ pub mod layout;
 pub mod modifiers;
 pub mod object;
 pub mod reader;
+pub mod transform;
 pub mod types;
 pub mod words;
 

@@ -84,6 +84,19 @@ impl<'a> Cursor<'a> {
         }
     }
 
+    /// Take the bytes through the next newline (included), however many
+    /// (`xform` copies comments this way); the flag is false when the text
+    /// ended first.
+    pub fn rest_of_line(&mut self) -> (&'a [u8], bool) {
+        let start = self.pos;
+        while let Some(c) = self.bump() {
+            if c == b'\n' {
+                return (&self.text[start..self.pos], true);
+            }
+        }
+        (&self.text[start..], false)
+    }
+
     /// Read a command line starting at the current byte (the `!`), as
     /// Radiance's `fgetline` does: a backslash before the newline keeps the
     /// line going (both are kept), CR-LF and bare CR end lines, the final
@@ -114,6 +127,12 @@ impl<'a> Cursor<'a> {
     /// the byte at the cut is lost and the rest starts the next word.
     /// Gives the word and the line it starts on, or `None` at the end.
     pub fn word(&mut self) -> Option<(Vec<u8>, u32)> {
+        self.word_limited(MAX_WORD)
+    }
+
+    /// [`Cursor::word`] with another length limit (`fgetword` with a
+    /// buffer of `max + 1` bytes): `xform` reads object types into 16.
+    pub fn word_limited(&mut self, max: usize) -> Option<(Vec<u8>, u32)> {
         self.skip_space();
         let line = self.line;
         let mut c = self.bump()?;
@@ -123,7 +142,7 @@ impl<'a> Cursor<'a> {
             c = self.bump()?;
         }
         let mut word = Vec::new();
-        let mut room = MAX_WORD + 1;
+        let mut room = max + 1;
         loop {
             if Some(c) == quote {
                 quote = None;
