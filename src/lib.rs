@@ -7,6 +7,7 @@ pub mod accel;
 pub mod ambient;
 pub mod color;
 pub mod error;
+pub mod generators;
 pub mod geometry;
 pub mod io;
 pub mod light;
