@@ -213,10 +213,7 @@ pub fn run(argv: &[String], out: &mut String) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn args(s: &str) -> Vec<String> {
-        s.split_whitespace().map(String::from).collect()
-    }
+    use crate::generators::test_args as args;
 
     #[test]
     fn unit_box_faces() {

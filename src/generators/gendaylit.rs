@@ -14,7 +14,7 @@ use crate::error::Result;
 use crate::io::cformat::{format_e, format_f};
 
 use super::gensky::normsc;
-use super::sun::{jdate, sdec, Site};
+use super::sun::{direction, jdate, sdec, Site, When};
 use super::{atof, atoi, next_arg, raw_error};
 
 /// Perez luminance coefficients (8 clearness bins × 5 parameters × 4).
@@ -324,11 +324,7 @@ impl Daylit {
     }
 
     fn sun_direction(&mut self) {
-        self.sundir = [
-            -self.azimuth.sin() * self.altitude.cos(),
-            -self.azimuth.cos() * self.altitude.cos(),
-            self.altitude.sin(),
-        ];
+        self.sundir = direction(self.altitude, self.azimuth);
     }
 
     fn position_lines(&mut self) {
@@ -356,22 +352,9 @@ impl Daylit {
         if self.month == 0 {
             return Ok(());
         }
-        self.st = self.hour;
-        let sd;
-        if self.year != 0 {
-            let mjd = self.site.mjdate(self.year, self.month, self.day, self.hour);
-            let (d, t) = self.site.msdec(mjd, !self.solar_time);
-            sd = d;
-            if let Some(t) = t {
-                self.st = t;
-            }
-        } else {
-            let jd = jdate(self.month, self.day);
-            sd = sdec(jd);
-            if !self.solar_time {
-                self.st = self.hour + self.site.stadj(jd);
-            }
-        }
+        let w = When { year: self.year, month: self.month, day: self.day, hour: self.hour, solar_time: self.solar_time };
+        let (sd, st) = self.site.declination_and_time(&w);
+        self.st = st;
         let when = format!("{} {} {}", self.month, self.day, format_f(self.hour, 3));
         if self.interval != 0.0 {
             if self.interval < 0.0 {
@@ -800,10 +783,7 @@ pub fn run(argv: &[String], out: &mut String, err: &mut String) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn args(s: &str) -> Vec<String> {
-        s.split_whitespace().map(String::from).collect()
-    }
+    use crate::generators::test_args as args;
 
     #[test]
     fn patches_cover_the_sky() {

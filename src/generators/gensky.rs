@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use crate::error::Result;
 use crate::io::cformat::{format_e, format_f};
 
-use super::sun::{jdate, sdec, Site};
+use super::sun::{direction, Site, When};
 use super::{atof, atoi, base_name, next_arg, printargs, raw_error};
 
 /// Luminous efficacies (lm/W) of skylight and of direct sunlight.
@@ -257,22 +257,8 @@ pub fn compute(s: &Sky, prog: &str, text: &mut String, warn: &mut String) -> Sky
     let mut altitude = s.altitude;
     let mut azimuth = s.azimuth;
     if s.month != 0 {
-        let mut st = s.hour;
-        let sd;
-        if s.year != 0 {
-            let mjd = s.site.mjdate(s.year, s.month, s.day, s.hour);
-            let (d, t) = s.site.msdec(mjd, !s.solar_time);
-            sd = d;
-            if let Some(t) = t {
-                st = t;
-            }
-        } else {
-            let jd = jdate(s.month, s.day);
-            sd = sdec(jd);
-            if !s.solar_time {
-                st = s.hour + s.site.stadj(jd);
-            }
-        }
+        let when = When { year: s.year, month: s.month, day: s.day, hour: s.hour, solar_time: s.solar_time };
+        let (sd, st) = s.site.declination_and_time(&when);
         altitude = s.site.salt(sd, st);
         azimuth = s.site.sazi(sd, st);
         let _ = writeln!(text, "# Local solar time: {}", format_f(st, 2));
@@ -289,11 +275,7 @@ pub fn compute(s: &Sky, prog: &str, text: &mut String, warn: &mut String) -> Sky
         let _ = writeln!(text, "# {msg}");
         altitude = 87.0 * PI / 180.0;
     }
-    let sundir = [
-        -azimuth.sin() * altitude.cos(),
-        -azimuth.cos() * altitude.cos(),
-        altitude.sin(),
-    ];
+    let sundir = direction(altitude, azimuth);
     let mut f2 = 0.0;
     let normfactor = match s.sky {
         SkyType::Uniform => 1.0,
@@ -392,10 +374,7 @@ pub fn run(argv: &[String], out: &mut String, err: &mut String) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn args(s: &str) -> Vec<String> {
-        s.split_whitespace().map(String::from).collect()
-    }
+    use crate::generators::test_args as args;
 
     #[test]
     fn the_spec_example() {

@@ -65,19 +65,13 @@ pub fn printargs(argv: &[String]) -> String {
     words.join(" ")
 }
 
-/// C `atoi`: leading blanks, a sign, digits; the rest is ignored.
+/// C `atoi`: leading blanks, a sign, digits; the rest is ignored
+/// (the digits are converted by [`crate::options::args::atoi`]).
 pub fn atoi(s: &str) -> i32 {
-    let t = s.trim_start_matches(|c: char| c.is_ascii() && crate::scene::words::is_space(c as u8));
-    let (neg, digits) = match t.as_bytes().first() {
-        Some(b'-') => (true, &t[1..]),
-        Some(b'+') => (false, &t[1..]),
-        _ => (false, t),
-    };
-    let n = digits
-        .bytes()
-        .take_while(u8::is_ascii_digit)
-        .fold(0i64, |a, d| (a * 10 + i64::from(d - b'0')).min(1 << 40));
-    (if neg { -n } else { n }).clamp(i32::MIN as i64, i32::MAX as i64) as i32
+    let t = s.trim_start_matches(crate::io::header::is_c_space);
+    let sign = usize::from(t.starts_with(['+', '-']));
+    let end = sign + t[sign..].bytes().take_while(u8::is_ascii_digit).count();
+    if end == sign { 0 } else { crate::options::args::atoi(&t[..end]) }
 }
 
 /// C `atof` (the longest numeric prefix, else 0).
@@ -117,6 +111,12 @@ pub fn exit_with_text(out: &[u8], result: Result<()>) -> ! {
             std::process::exit(e.exit_code())
         }
     }
+}
+
+/// A command line from words separated by blanks (for tests).
+#[cfg(test)]
+pub(crate) fn test_args(s: &str) -> Vec<String> {
+    s.split_whitespace().map(String::from).collect()
 }
 
 #[cfg(test)]

@@ -100,6 +100,40 @@ impl Site {
     }
 }
 
+/// The time of day a sky is asked for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct When {
+    /// 0 for none (a year-less date uses the simple almanac).
+    pub year: i32,
+    pub month: i32,
+    pub day: i32,
+    pub hour: f64,
+    /// `hour` is already local solar time.
+    pub solar_time: bool,
+}
+
+impl Site {
+    /// Solar declination and local solar time (hours) at `w`: Michalsky
+    /// when a year is given, else the simple almanac.
+    pub fn declination_and_time(&self, w: &When) -> (f64, f64) {
+        if w.year != 0 {
+            let mjd = self.mjdate(w.year, w.month, w.day, w.hour);
+            let (sd, st) = self.msdec(mjd, !w.solar_time);
+            (sd, st.unwrap_or(w.hour))
+        } else {
+            let jd = jdate(w.month, w.day);
+            let st = if w.solar_time { w.hour } else { w.hour + self.stadj(jd) };
+            (sdec(jd), st)
+        }
+    }
+}
+
+/// The unit vector toward the sun (+x east, +y north, +z up) from its
+/// altitude and azimuth (from south, positive west).
+pub fn direction(altitude: f64, azimuth: f64) -> [f64; 3] {
+    [-azimuth.sin() * altitude.cos(), -azimuth.cos() * altitude.cos(), altitude.sin()]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

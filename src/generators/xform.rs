@@ -138,9 +138,14 @@ fn g12(out: &mut Vec<u8>, v: f64) {
 }
 
 fn triple(out: &mut Vec<u8>, v: Vec3) {
-    for c in [v.x, v.y, v.z] {
+    reals_line(out, &v.to_array());
+}
+
+/// ` %18.12g` for each value, then a newline.
+fn reals_line(out: &mut Vec<u8>, values: &[f64]) {
+    for &v in values {
         out.push(b' ');
-        g18(out, c);
+        g18(out, v);
     }
     out.push(b'\n');
 }
@@ -197,11 +202,7 @@ impl Run<'_> {
         };
         let reals = |out: &mut Vec<u8>| {
             let _ = write!(out, "{nr}");
-            for &v in f {
-                out.push(b' ');
-                g18(out, v);
-            }
-            out.push(b'\n');
+            reals_line(out, f);
         };
         match r {
             Rule::Default => {
@@ -231,11 +232,7 @@ impl Run<'_> {
                     return None;
                 }
                 out.extend_from_slice(b"0\n0\n4");
-                for v in [f[0], f[1], f[2], f[3] * sca] {
-                    out.push(b' ');
-                    g18(out, v);
-                }
-                out.push(b'\n');
+                reals_line(out, &[f[0], f[1], f[2], f[3] * sca]);
             }
             Rule::Spot => {
                 if ns != 0 || nr != 7 {
@@ -342,11 +339,7 @@ impl Run<'_> {
                 }
                 let d = m.vector(vec3(f));
                 out.extend_from_slice(b"0\n0\n4");
-                for v in [d.x, d.y, d.z, f[3]] {
-                    out.push(b' ');
-                    g18(out, v);
-                }
-                out.push(b'\n');
+                reals_line(out, &[d.x, d.y, d.z, f[3]]);
             }
             Rule::Sphere => {
                 if ns != 0 || nr != 4 {
@@ -354,11 +347,7 @@ impl Run<'_> {
                 }
                 let c = m.point(vec3(f));
                 out.extend_from_slice(b"0\n0\n4");
-                for v in [c.x, c.y, c.z, f[3] * sca] {
-                    out.push(b' ');
-                    g18(out, v);
-                }
-                out.push(b'\n');
+                reals_line(out, &[c.x, c.y, c.z, f[3] * sca]);
             }
             Rule::Face => {
                 if ns != 0 || nr % 3 != 0 {
@@ -384,11 +373,8 @@ impl Run<'_> {
                 } else {
                     triple(out, m.point(vec3(&f[3..])));
                 }
-                for &v in &f[6..] {
-                    out.push(b' ');
-                    g18(out, v * sca);
-                }
-                out.push(b'\n');
+                let radii: Vec<f64> = f[6..].iter().map(|r| r * sca).collect();
+                reals_line(out, &radii);
             }
             Rule::Alias => unreachable!("handled above"),
         }

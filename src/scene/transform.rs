@@ -109,7 +109,7 @@ fn is_int_arg(s: &str) -> bool {
 
 /// C `atoi` of an argument that has integer syntax.
 fn atoi(s: &str) -> i64 {
-    atof(s) as i64
+    i64::from(crate::options::args::atoi(s.trim_matches([' ', '\t', '\r', '\n'])))
 }
 
 fn rotation(axis: u8, degrees: f64) -> Mat4 {
@@ -191,21 +191,21 @@ fn steps<S: AsRef<str>>(args: &[S], inverse: bool) -> (Vec<Step>, usize) {
     (out, i)
 }
 
-/// The forward transform of the options at the start of `args`, and how
-/// many words it used (the rest are not transform options).
-pub fn parse<S: AsRef<str>>(args: &[S]) -> (Transform, usize) {
-    let (steps, used) = steps(args, false);
+/// Combine parsed steps as Radiance's `xf` (forward: each matrix after
+/// the ones before) or `invxf` (inverse: each inverted matrix before).
+fn combine(steps: Vec<Step>, inverse: bool) -> Transform {
+    let join = |a: &Transform, b: &Transform| if inverse { b.then(a) } else { a.then(b) };
     let mut total = Transform::identity();
     let mut group = Transform::identity();
     let mut count = 1;
     let flush = |total: &mut Transform, group: &Transform, count: i64| {
         for _ in 0..count.max(0) {
-            *total = total.then(group);
+            *total = join(total, group);
         }
     };
     for s in steps {
         match s {
-            Step::Matrix(m, sca) => group = group.then(&Transform { m, scale: sca }),
+            Step::Matrix(m, scale) => group = join(&group, &Transform { m, scale }),
             Step::Repeat(n) => {
                 flush(&mut total, &group, count);
                 count = n;
@@ -214,33 +214,21 @@ pub fn parse<S: AsRef<str>>(args: &[S]) -> (Transform, usize) {
         }
     }
     flush(&mut total, &group, count);
-    (total, used)
+    total
+}
+
+/// The forward transform of the options at the start of `args`, and how
+/// many words it used (the rest are not transform options).
+pub fn parse<S: AsRef<str>>(args: &[S]) -> (Transform, usize) {
+    let (steps, used) = steps(args, false);
+    (combine(steps, false), used)
 }
 
 /// The inverse of what [`parse`] gives for the same arguments, built as
 /// Radiance's `invxf` builds it (inverted steps in reverse order).
 pub fn parse_inverse<S: AsRef<str>>(args: &[S]) -> (Transform, usize) {
     let (steps, used) = steps(args, true);
-    let mut total = Transform::identity();
-    let mut group = Transform::identity();
-    let mut count = 1;
-    let flush = |total: &mut Transform, group: &Transform, count: i64| {
-        for _ in 0..count.max(0) {
-            *total = group.then(total);
-        }
-    };
-    for s in steps {
-        match s {
-            Step::Matrix(m, sca) => group = Transform { m, scale: sca }.then(&group),
-            Step::Repeat(n) => {
-                flush(&mut total, &group, count);
-                count = n;
-                group = Transform::identity();
-            }
-        }
-    }
-    flush(&mut total, &group, count);
-    (total, used)
+    (combine(steps, true), used)
 }
 
 /// Both directions, and how many words the transform used.

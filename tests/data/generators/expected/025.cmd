@@ -1,0 +1,1 @@
+gensky -ang 45 30 -u -B 100

@@ -1,0 +1,1 @@
+gensky -ang 45 30 +i -r 1e6

@@ -1,0 +1,1 @@
+gensky -ang 30 -60 +s -R 500

@@ -1,0 +1,1 @@
+gensky -ang 10 100 -s -t 5

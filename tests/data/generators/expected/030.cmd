@@ -1,0 +1,1 @@
+gensky -ang -5 0 +s

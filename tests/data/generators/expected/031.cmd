@@ -1,0 +1,1 @@
+gensky -ang 60 0 -i -g 0

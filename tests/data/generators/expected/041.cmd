@@ -1,0 +1,1 @@
+gensky 3 21 12XYZ

@@ -1,0 +1,1 @@
+genbox red box 1 2 3

@@ -1,0 +1,1 @@
+genbox "odd mat" "my box" .5 .25 1e3

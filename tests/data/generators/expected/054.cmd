@@ -1,0 +1,1 @@
+genbox m b 1 1 1 -q

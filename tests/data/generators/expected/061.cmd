@@ -1,0 +1,1 @@
+gendaylit 3 21 10 -P 3 .2

@@ -1,0 +1,1 @@
+gendaylit 3 21 10 -E 500 -O 2

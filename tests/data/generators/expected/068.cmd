@@ -1,0 +1,1 @@
+gendaylit -ang 40 20 -P 6 .3

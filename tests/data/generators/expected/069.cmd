@@ -1,0 +1,1 @@
+gendaylit -ang 40 20 -W 600 150 -s

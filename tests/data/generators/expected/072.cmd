@@ -1,0 +1,1 @@
+gendaylit 9 10 14 -W 700 100 -CIE -C

@@ -1,0 +1,1 @@
+gendaylit 6 21 12 -Q

@@ -1,0 +1,1 @@
+xform all_types.rad

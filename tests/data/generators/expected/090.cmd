@@ -1,0 +1,1 @@
+xform -mx -rx 30 all_types.rad

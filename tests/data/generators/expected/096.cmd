@@ -1,0 +1,1 @@
+xform -e -s 3 commands.rad

@@ -1,0 +1,1 @@
+xform -c -t 1 0 0 commands.rad

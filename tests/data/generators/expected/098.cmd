@@ -1,0 +1,1 @@
+xform -c -I -n z commands.rad

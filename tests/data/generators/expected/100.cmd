@@ -1,0 +1,1 @@
+xform -c -s 2 -mx generated.rad

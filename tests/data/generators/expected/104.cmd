@@ -1,0 +1,1 @@
+xform -f args.txt sub/leaf.rad

@@ -1,0 +1,1 @@
+xform -f args.txt -rz 10 sub/leaf.rad

@@ -1,0 +1,1 @@
+xform -n top -f args.txt sub/leaf.rad

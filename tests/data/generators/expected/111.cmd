@@ -1,0 +1,1 @@
+xform -a 0 nosuch.rad

@@ -1,0 +1,1 @@
+xform -f nosuch.rad

@@ -1,0 +1,1 @@
+xform -c -mz < stdin_sphere.rad

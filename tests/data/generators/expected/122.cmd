@@ -1,0 +1,1 @@
+xform -n z -s 2 < mist.rad
