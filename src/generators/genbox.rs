@@ -195,7 +195,7 @@ pub fn parse_args(argv: &[String]) -> Result<BoxSpec> {
     let _ = smooth;
     if obj || (spec.rounded && segments > 1) {
         return Err(Error::unsupported(format!(
-            "{}: segmented rounding and .OBJ output (-o, -n, or -r with -i) are not supported\n",
+            "{}: segmented rounding (-r with -n above 1, or with -i) and .OBJ output (-o) are not supported\n",
             base_name(prog)
         )));
     }
