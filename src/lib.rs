@@ -8,6 +8,7 @@ pub mod ambient;
 pub mod cal;
 pub mod color;
 pub mod error;
+pub mod generators;
 pub mod geometry;
 pub mod io;
 pub mod light;
