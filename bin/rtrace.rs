@@ -3,9 +3,13 @@
 use radiance::rtrace::{Opened, RtraceSetup};
 use radiance::Result;
 
-/// Open the octree (ours or real oconv's) and prepare the renderer.
+/// Open the octree (ours or real oconv's) and prepare the renderer. It
+/// lives for the rest of the process, so a signal can still save its
+/// ambient records.
 fn open(setup: &RtraceSetup) -> Result<Opened> {
     let renderer = radiance::render::open_tracer(&setup.octree, &setup.options.render)?;
+    let renderer: &'static radiance::render::Renderer = Box::leak(Box::new(renderer));
+    radiance::render::renderer::save_on_signal(renderer)?;
     let octree_header = renderer.scene.header.clone();
     Ok(Opened { tracer: Box::new(renderer), octree_header })
 }

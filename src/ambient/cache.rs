@@ -77,6 +77,8 @@ pub struct AmbientCache {
     pub(crate) root: Node,
     /// Records computed in this run, in creation order, not yet handed out.
     new_records: Mutex<Vec<AmbientRecord>>,
+    /// How many records `new_records` holds, readable without its lock.
+    new_count: std::sync::atomic::AtomicUsize,
     log_sum: Mutex<LogSum>,
     count: std::sync::atomic::AtomicUsize,
 }
@@ -93,6 +95,7 @@ impl AmbientCache {
             no_gradients,
             root: Node::default(),
             new_records: Mutex::new(Vec::new()),
+            new_count: Default::default(),
             log_sum: Mutex::new(LogSum::default()),
             count: Default::default(),
         }
@@ -129,13 +132,22 @@ impl AmbientCache {
             return;
         }
         self.store(rec);
-        self.new_records.lock().unwrap().push(rec);
+        let mut new = self.new_records.lock().unwrap_or_else(|p| p.into_inner());
+        new.push(rec);
+        self.new_count.store(new.len(), std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// New records computed and not yet drained.
+    pub fn new_count(&self) -> usize {
+        self.new_count.load(std::sync::atomic::Ordering::Relaxed)
     }
 
     /// The records computed since the last call, in creation order, for
     /// appending to an ambient file.
     pub fn drain_new(&self) -> Vec<AmbientRecord> {
-        std::mem::take(&mut *self.new_records.lock().unwrap())
+        let mut new = self.new_records.lock().unwrap_or_else(|p| p.into_inner());
+        self.new_count.store(0, std::sync::atomic::Ordering::Relaxed);
+        std::mem::take(&mut *new)
     }
 
     fn store(&self, rec: AmbientRecord) {

@@ -109,4 +109,26 @@ pub trait RayTracer: Sync {
 
     /// The scene whose object indices the records name.
     fn scene(&self) -> &crate::scene::Scene;
+
+    /// Save what the run computed that outlives it (ambient records) once
+    /// every ray is answered. Tracers that keep nothing have nothing to do.
+    fn finish(&self) -> crate::Result<()> {
+        Ok(())
+    }
+}
+
+/// A tracer that lives for the rest of the process (so a signal handler may
+/// reach it too) is a tracer.
+impl<T: RayTracer + ?Sized> RayTracer for &'static T {
+    fn trace(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> TracedRay {
+        (**self).trace(origin, direction, request, seed)
+    }
+
+    fn scene(&self) -> &crate::scene::Scene {
+        (**self).scene()
+    }
+
+    fn finish(&self) -> crate::Result<()> {
+        (**self).finish()
+    }
 }

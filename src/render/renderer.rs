@@ -2,8 +2,10 @@
 //! number of threads.
 
 use std::cell::RefCell;
+use std::sync::Mutex;
 
 use crate::error::Result;
+use crate::io::ambient_file::AmbientFile;
 use crate::render::direct::DirectBuffers;
 use crate::render::ray::Ray;
 use crate::render::record::{RayTracer, Request, TracedRay};
@@ -20,20 +22,86 @@ thread_local! {
 
 pub struct Renderer {
     pub scene: RenderScene,
+    /// `-af`: the ambient file the cache loads from and saves to.
+    ambient_file: Option<Mutex<AmbientFile>>,
 }
+
+/// Save new ambient records once this many are waiting (as Radiance's
+/// ambient file buffer does), picking up other processes' records then.
+const AMBIENT_SYNC_RECORDS: usize = crate::io::ambient_file::FLUSH_RECORDS;
 
 impl Renderer {
     pub fn new(scene: RenderScene) -> Renderer {
-        Renderer { scene }
+        Renderer { scene, ambient_file: None }
+    }
+
+    /// Write the cache's new records to the ambient file and add those
+    /// other processes wrote meanwhile. With `wait` false, skip it if
+    /// another thread is already doing so.
+    fn sync_ambient(&self, wait: bool) -> Result<()> {
+        let Some(file) = &self.ambient_file else { return Ok(()) };
+        let mut file = if wait {
+            file.lock().unwrap_or_else(|p| p.into_inner())
+        } else {
+            match file.try_lock() {
+                Ok(f) => f,
+                Err(_) => return Ok(()),
+            }
+        };
+        for rec in self.scene.ambient.drain_new() {
+            file.push(&rec);
+        }
+        for rec in file.sync()? {
+            self.scene.ambient.add_loaded(rec);
+        }
+        Ok(())
     }
 }
 
-/// Open an octree (ours or real oconv's, frozen or not) and prepare it.
+/// Open an octree (ours or real oconv's, frozen or not) and prepare it,
+/// loading the ambient file's records into the cache when `-af` names one.
 pub fn open_tracer(octree_path: &str, options: &RenderOptions) -> Result<Renderer> {
     let oct = crate::io::octree::read_octree(octree_path)?;
     let cube = (oct.cube.origin, oct.cube.size);
     let rs = RenderScene::new(oct.scene, options.clone(), oct.header, cube)?;
-    Ok(Renderer::new(rs))
+    let mut renderer = Renderer::new(rs);
+    if let Some(path) = &options.ambient_file {
+        if renderer.scene.ambient.enabled() && options.ambient_bounces > 0 {
+            let (file, records) = AmbientFile::open(path, options, octree_path)?;
+            for rec in records {
+                renderer.scene.ambient.add_loaded(rec);
+            }
+            renderer.ambient_file = Some(Mutex::new(file));
+        }
+    }
+    Ok(renderer)
+}
+
+/// Save the ambient file when the process is interrupted or terminated,
+/// then exit as Radiance does on a signal (`prog: signal - Name`, exit 3).
+pub fn save_on_signal(renderer: &'static Renderer) -> Result<()> {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    if renderer.ambient_file.is_none() {
+        return Ok(());
+    }
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])
+        .map_err(|e| crate::Error::io("cannot catch signals", &e))?;
+    std::thread::Builder::new()
+        .name("ambient-save".into())
+        .spawn(move || {
+            if let Some(sig) = signals.forever().next() {
+                let _ = renderer.sync_ambient(true);
+                let name = match sig {
+                    SIGINT => "Interrupt",
+                    SIGTERM => "Terminate",
+                    _ => "Hangup",
+                };
+                eprintln!("{}: signal - {name}", crate::error::progname());
+                std::process::exit(3);
+            }
+        })
+        .map_err(|e| crate::Error::io("cannot start the signal thread", &e))?;
+    Ok(())
 }
 
 /// rtrace's `-I` starts the ray this far out along the normal (rtrace.c).
@@ -68,10 +136,19 @@ impl RayTracer for Renderer {
         let primary = tracer.record_of(&r);
         let trace = tracer.trace_log.take().unwrap_or_default();
         BUFFERS.with(|b| std::mem::swap(&mut tracer.buffers, &mut b.borrow_mut()));
+        if self.ambient_file.is_some() && self.scene.ambient.new_count() >= AMBIENT_SYNC_RECORDS {
+            if let Err(e) = self.sync_ambient(false) {
+                crate::error::warning(e);
+            }
+        }
         TracedRay { primary, trace }
     }
 
     fn scene(&self) -> &Scene {
         &self.scene.scene
+    }
+
+    fn finish(&self) -> Result<()> {
+        self.sync_ambient(true)
     }
 }

@@ -162,9 +162,6 @@ fn check_options(o: &RenderOptions) -> Result<()> {
     if o.mist_extinction != crate::Color::ZERO || o.mist_albedo != crate::Color::ZERO {
         return Err(Error::unsupported("-me/-ma: participating media are not built yet"));
     }
-    if o.ambient_file.is_some() {
-        return Err(Error::unsupported("-af: ambient files are not built yet"));
-    }
     Ok(())
 }
 

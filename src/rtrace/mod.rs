@@ -102,7 +102,10 @@ pub fn run_with(
         y_resolution: o.y_resolution,
         threads,
     };
-    stream::stream_rays(&plan, input, out, tracer)
+    let streamed = stream::stream_rays(&plan, input, out, tracer);
+    // Whatever ended the stream, keep what was computed (ambient records).
+    let finished = tracer.finish();
+    streamed.and(finished)
 }
 
 fn write_or_quiet(out: &mut dyn Write, bytes: &[u8]) -> Result<()> {

@@ -85,8 +85,10 @@ pub const USAGE: &str = "\
 usage: rtrace [options] octree < rays
 Radiance rtrace options (see rtrace(1)); -defaults prints them with their values.
 Options of this implementation:
-  --threads N   trace with N threads (default: all cores); output order is kept
-  --help        print this text
+  --threads N     trace with N threads (default: all cores); output order is kept
+  --no-gradients  interpolate cached ambient values without their gradients
+                  (same records, placement and radii; Ward & Heckbert's comparison)
+  --help          print this text
 ";
 
 fn format_name(letter: u8) -> &'static str {
@@ -251,6 +253,11 @@ pub fn parse_command_line(mut args: Vec<String>) -> Result<Parsed> {
             "-version" => return Ok(Parsed::Print(format!("{}\n", crate::VERSION))),
             "-defaults" | "-help" => return Ok(Parsed::Print(opts.defaults_text())),
             "--help" => return Ok(Parsed::Print(USAGE.to_string())),
+            "--no-gradients" => {
+                opts.render.no_gradients = true;
+                at += 1;
+                continue;
+            }
             "--threads" => {
                 let n = args.get(at + 1).and_then(|v| v.parse::<usize>().ok()).filter(|&n| n > 0);
                 opts.threads = Some(n.ok_or_else(|| command_line_error("--threads"))?);
