@@ -75,7 +75,7 @@ enum Answer {
 
 /// Most rays handed to one worker job: enough to amortise the hand-off,
 /// few enough to keep all cores busy.
-const BATCH: usize = 512;
+const BATCH: usize = 64;
 
 /// Trace every input ray with `tracer`, writing answers to `out` in order.
 /// A closed output (broken pipe) ends quietly with `Ok`.
