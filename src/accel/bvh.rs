@@ -229,8 +229,28 @@ impl Bvh {
         skip: S,
         prefer: P,
     ) -> Option<Hit> {
+        self.closest_hit_or_stop(org, dir, tmax, skip, prefer, |_, _| false).0
+    }
+
+    /// As [`closest_hit`](Self::closest_hit), but the search ends at the
+    /// first hit for which `stop(obj, t)` is true, which is then returned
+    /// with `true` (it need not be the closest). Shadow rays use it to quit
+    /// at the first surface that certainly blocks them.
+    pub fn closest_hit_or_stop<
+        S: Fn(ObjIndex) -> bool,
+        P: Fn(ObjIndex, ObjIndex) -> bool,
+        Q: Fn(ObjIndex, f64) -> bool,
+    >(
+        &self,
+        org: Vec3,
+        dir: Vec3,
+        tmax: f64,
+        skip: S,
+        prefer: P,
+        stop: Q,
+    ) -> (Option<Hit>, bool) {
         if matches!(self.tree, Tree::Empty) || !(tmax > FTINY) {
-            return None;
+            return (None, false);
         }
         // Clip to the scene box, enlarged beyond the boxes' margin, in f64.
         let pad = 2.0 * self.margin;
@@ -242,11 +262,11 @@ impl Bvh {
                 tn = tn.max(a.min(b));
                 tf = tf.min(a.max(b));
             } else if org[i] < lo[i] || org[i] > hi[i] {
-                return None;
+                return (None, false);
             }
         }
         if tf < tn || tf <= FTINY || tn >= tmax {
-            return None;
+            return (None, false);
         }
         let ts = tn.max(0.0) - BACK - pad;
         let local_org = org + dir * ts - self.center;
@@ -254,7 +274,11 @@ impl Bvh {
         let ray = Ray::new(to_f32(local_org), to_f32(dir), 0.0, cull(tmax.min(tf)));
 
         let mut best: Option<Hit> = None;
+        let mut stopped = false;
         let mut test = |_: &Ray, id: usize| -> f32 {
+            if stopped {
+                return -1.0; // below the ray's range: every node is culled
+            }
             let obj = self.objs[id];
             if skip(obj) {
                 return f32::INFINITY;
@@ -266,6 +290,11 @@ impl Bvh {
             let Some(t) = self.shapes[id].intersect(org, dir, limit) else {
                 return f32::INFINITY;
             };
+            if stop(obj, t) {
+                best = Some(Hit { obj, t });
+                stopped = true;
+                return -1.0;
+            }
             let take = match best {
                 None => true,
                 Some(b) => t < b.t - FTINY || (obj != b.obj && prefer(obj, b.obj)),
@@ -286,7 +315,7 @@ impl Bvh {
                 b.ray_traverse(ray, &mut rh, &mut test);
             }
         }
-        best
+        (best, stopped)
     }
 }
 

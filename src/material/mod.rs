@@ -48,6 +48,18 @@ impl Material {
         }
     }
 
+    /// Does this material stop every shadow ray that is not aimed at the
+    /// surface itself, whatever the angle or side (§3.3)? A rough trans
+    /// does only while back faces are visible (else its back lets rays by).
+    pub fn blocks_shadows(&self, backface_visible: bool) -> bool {
+        match &self.model {
+            Model::Normal(n) => n.kind != NormalKind::Trans || (n.rough > 0.001 && backface_visible),
+            Model::Mirror(m) => m.alternate == Alternate::None,
+            Model::Emitter(e) => e.kind != EmitterKind::Illum,
+            Model::Glass(_) | Model::Dielectric(_) => false,
+        }
+    }
+
     pub fn emitter(&self) -> Option<&Emitter> {
         match &self.model {
             Model::Emitter(e) => Some(e),

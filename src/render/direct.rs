@@ -5,7 +5,7 @@
 use crate::color::{bright, mean};
 use crate::light::{source_samples, Cell, HitStats, SourceFlags, SourceSample};
 use crate::render::ray::{rtype, Ray, Target};
-use crate::render::trace::{DirectCoefficient, Tracer};
+use crate::render::trace::{DirectCoefficient, Hit, Tracer};
 use crate::{Color, FTINY};
 
 /// Test at least this many shadows (MINSHADCNT).
@@ -21,6 +21,8 @@ struct Contribution {
     /// Photopic brightness of `value`; after sorting, the sum of it and all
     /// smaller ones.
     brightness: f64,
+    /// Distance to the source surface along `dir` (FHUGE for distant ones).
+    distance: f64,
 }
 
 /// Buffers reused across calls; one level per recursion depth so a
@@ -87,7 +89,7 @@ impl Tracer<'_> {
             if b <= 0.0 {
                 continue;
             }
-            contribs.push(Contribution { source: s.source, dir: s.dir, coef, value, brightness: b });
+            contribs.push(Contribution { source: s.source, dir: s.dir, coef, value, brightness: b, distance: sr.t });
         }
         if contribs.is_empty() {
             return;
@@ -123,7 +125,16 @@ impl Tracer<'_> {
                 let src = &rs.sources[c.source];
                 // With -oT every source is followed, so its shadow rays are traced.
                 let follow = src.flags.contains(SourceFlags::FOLLOW) || self.follow_sources;
-                let hit_other = self.local_hit(&mut sr) && (sr.target != Target::Surface(src.obj) || follow);
+                // Without refracting surfaces a shadow ray goes straight, so
+                // any certain blocker before the source ends the test.
+                let early = !rs.has_refractors && self.trace_log.is_none();
+                let found = self.local_hit_or_blocked(&mut sr, early.then_some((src.obj, c.distance)));
+                if found == Hit::Blocked {
+                    hwt += self.buffers.stats[c.source].hit_ratio();
+                    sn += 1;
+                    continue;
+                }
+                let hit_other = found == Hit::Surface && (sr.target != Target::Surface(src.obj) || follow);
                 let mut value = c.value;
                 if !hit_other && follow && self.trace_log.is_some() && src.flags.contains(SourceFlags::DISTANT) {
                     // A distant source reached: trace its shadow ray too.

@@ -31,6 +31,12 @@ pub struct RenderScene {
     pub options: RenderOptions,
     /// Header lines of the octree the scene came from (without FORMAT=).
     pub header: Vec<String>,
+    /// Per object: a surface whose material stops every shadow ray not
+    /// aimed at it (plastic, metal, rough trans, mirror, emitters).
+    pub blocks_shadows: Vec<bool>,
+    /// Does any surface bend rays (dielectric, interface)? Then a blocker
+    /// behind it may not be on the shadow ray's path.
+    pub has_refractors: bool,
     /// The irradiance cache shared by all threads (`-ab` > 0).
     pub ambient: crate::ambient::AmbientCache,
     /// Which surfaces get an ambient calculation (`-ae/-ai`).
@@ -137,7 +143,25 @@ impl RenderScene {
         let bvh = Bvh::build(shapes);
         let ambient = crate::ambient::compute::cache_for(cube.0, cube.1, &options);
         let ambient_set = crate::ambient::compute::AmbientSet::new(&scene, &options.ambient_modifiers);
-        Ok(RenderScene { scene, bvh, sources, materials, shaders, surface_material, options, header, ambient, ambient_set })
+        let mut rs = RenderScene {
+            scene,
+            bvh,
+            sources,
+            materials,
+            shaders,
+            surface_material,
+            options,
+            header,
+            blocks_shadows: Vec::new(),
+            has_refractors: false,
+            ambient,
+            ambient_set,
+        };
+        let bv = rs.options.backface_visible;
+        rs.blocks_shadows = (0..rs.scene.len()).map(|o| rs.surface_shader(o).is_some_and(|m| m.blocks_shadows(bv))).collect();
+        rs.has_refractors = (0..rs.scene.len())
+            .any(|o| rs.surface_shader(o).is_some_and(|m| matches!(m.model, Model::Dielectric(_))));
+        Ok(rs)
     }
 
     /// The decoded material of a modifier object, following pure aliases.

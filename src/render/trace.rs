@@ -11,6 +11,15 @@ use crate::render::RenderOptions;
 use crate::scene::{ObjIndex, ObjType};
 use crate::{Color, Vec3, FTINY};
 
+/// What a search for the nearest surface found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Hit {
+    Nothing,
+    Surface,
+    /// A shadow ray certainly blocked before its source.
+    Blocked,
+}
+
 /// A material's direct-lighting coefficient for a source sample: BRDF × cos × ω.
 pub trait DirectCoefficient {
     fn coefficient(&self, l: Vec3, omega: f64) -> Color;
@@ -124,22 +133,39 @@ impl<'a> Tracer<'a> {
     /// Find the nearest surface along the ray (`localhit`), filling in the
     /// hit point, normal and `rod`.
     pub fn local_hit(&self, r: &mut Ray) -> bool {
+        self.local_hit_or_blocked(r, None) == Hit::Surface
+    }
+
+    /// As `local_hit`; with `shadow_until` = Some((source object, distance
+    /// to it)), the search ends early at a surface that certainly blocks a
+    /// shadow ray before it reaches the source (`Hit::Blocked`, nothing set).
+    pub fn local_hit_or_blocked(&self, r: &mut Ray, shadow_until: Option<(ObjIndex, f64)>) -> Hit {
         let tmax = if r.rmax > FTINY { r.rmax } else { crate::render::record::FHUGE };
         let rs = self.rs;
         let (org, dir) = (r.org, r.dir);
-        let hit = rs.bvh.closest_hit(org, dir, tmax, |_| false, |cand, best| prefer_hit(rs, org, dir, cand, best));
+        let prefer = |cand, best| prefer_hit(rs, org, dir, cand, best);
+        let (hit, blocked) = match shadow_until {
+            // Strictly before the source: ties with it are left to `prefer`.
+            Some((src, until)) => rs.bvh.closest_hit_or_stop(org, dir, tmax, |_| false, prefer, |obj, t| {
+                rs.blocks_shadows[obj] && obj != src && t < until - FTINY
+            }),
+            None => (rs.bvh.closest_hit(org, dir, tmax, |_| false, prefer), false),
+        };
+        if blocked {
+            return Hit::Blocked;
+        }
         match hit {
             Some(h) => {
-                let Some(shape) = rs.bvh.shape(h.obj) else { return false };
+                let Some(shape) = rs.bvh.shape(h.obj) else { return Hit::Nothing };
                 r.target = Target::Surface(h.obj);
                 r.t = h.t;
                 r.point = org + dir * h.t;
                 r.normal = shape.normal_at(r.point);
                 r.rod = -dir.dot(r.normal);
                 r.unmirrored_length = r.t;
-                true
+                Hit::Surface
             }
-            None => false,
+            None => Hit::Nothing,
         }
     }
 
