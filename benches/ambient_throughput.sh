@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# -ab 2 at default ambient settings: time and error of real rtrace (-n 2)
+# and ours (default threads) on the same irradiance points, against a
+# converged reference (real rtrace -ab 2 -aa 0 -ad 2048 -as 0, averaged over
+# REF_REPEAT passes). Writes docs/ambient-benchmark.md.
+#
+#   benches/ambient_throughput.sh [SCENE]   (default: room)
+#
+# Uses the oracle by full path (RADIANCE_ORACLE_BIN or ../shared/tools).
+set -euo pipefail
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+scene="${1:-room}"
+if [ -n "${RADIANCE_ORACLE_BIN:-}" ]; then
+  bin="$RADIANCE_ORACLE_BIN"
+elif [ -f "$repo/../shared/tools/radiance-oracle" ]; then
+  bin="$(bash "$repo/../shared/tools/radiance-oracle")"
+else
+  echo "ambient_throughput.sh: no oracle (set RADIANCE_ORACLE_BIN or provide ../shared)" >&2
+  exit 1
+fi
+export RAYPATH=".:$(cd "$bin/../lib" && pwd)"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+(cd "$repo" && cargo build --release --quiet --bin rtrace --bin oconv)
+ours="${CARGO_TARGET_DIR:-$repo/target}/release/rtrace"
+dir="$repo/radiance-scenes/$scene"
+(cd "$dir" && "$bin/oconv" -f scene.rad > "$work/s.oct")
+pts="$dir/irradiance.rays"
+n=$(wc -l < "$pts")
+reps="${REF_REPEAT:-4}"
+for _ in $(seq "$reps"); do cat "$pts"; done > "$work/ref.in"
+"$bin/rtrace" -n 2 -h -I -ab 2 -aa 0 -ad 2048 -as 0 "$work/s.oct" < "$work/ref.in" > "$work/ref.out"
+timed() { # command... ; prints wall seconds, output in $work/out
+  local t0 t1
+  t0=$(date +%s.%N)
+  "$@" > "$work/out"
+  t1=$(date +%s.%N)
+  awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.2f", b-a}'
+}
+err() { # RMS of the mean-channel error relative to the mean reference
+  python3 - "$work/ref.out" "$work/out" "$n" <<'PY'
+import sys
+n = int(sys.argv[3])
+ref = [list(map(float, l.split())) for l in open(sys.argv[1]) if l.strip()]
+got = [list(map(float, l.split())) for l in open(sys.argv[2]) if l.strip()]
+refm = [sum(sum(ref[k * n + i]) / 3 for k in range(len(ref) // n)) / (len(ref) // n) for i in range(n)]
+gotm = [sum(g) / 3 for g in got]
+mean = sum(refm) / n
+rms = (sum((g - r) ** 2 for g, r in zip(gotm, refm)) / n) ** 0.5
+print(f"{rms / mean:.4f}")
+PY
+}
+t_real=$(timed sh -c "'$bin/rtrace' -n 2 -h -I -ab 2 '$work/s.oct' < '$pts'"); e_real=$(err)
+t_ours=$(timed sh -c "'$ours' -h -I -ab 2 '$work/s.oct' < '$pts'"); e_ours=$(err)
+ratio=$(awk -v a="$t_real" -v b="$t_ours" 'BEGIN{printf "%.2f", a/b}')
+row="| $scene | $n | $t_real | $e_real | $t_ours | $e_ours | $ratio |"
+echo "$row"
+cat > "$repo/docs/ambient-benchmark.md" <<DOC
+# -ab 2 throughput and error: ours against real Radiance
+
+Made by \`benches/ambient_throughput.sh $scene\` on $(date +%Y-%m-%d) (2 cores).
+Points: \`radiance-scenes/$scene/irradiance.rays\` with \`-I -ab 2\` and
+otherwise default settings (\`-aa .1 -ad 1024 -as 512 -ar 256\`), a fresh
+cache each run (no \`-af\`). Error: RMS over the points of the mean-channel
+irradiance error, relative to the mean of a converged reference (real
+rtrace \`-ab 2 -aa 0 -ad 2048 -as 0\`, $reps passes averaged).
+Load average when the run ended: $(cut -d' ' -f1-3 /proc/loadavg).
+
+| scene | points | real -n 2 (s) | real error | ours (s) | our error | speed-up |
+|---|---|---|---|---|---|---|
+$row
+DOC
+echo "wrote docs/ambient-benchmark.md"
