@@ -15,6 +15,7 @@ pub mod light;
 pub mod material;
 pub mod oconv;
 pub mod options;
+pub mod pattern;
 pub mod render;
 pub mod rtrace;
 pub mod scene;

@@ -64,6 +64,9 @@ pub struct Ray {
     /// Length of the path from the view point to this ray's origin
     /// (`raydist(r, PRIMARY)` minus this ray's own length).
     pub path_length: f64,
+    /// Length of the chain of shadow-ray ancestors ending at this ray's
+    /// origin (`raydist(parent, SHADOW)`, for `Ts`).
+    pub shadow_length: f64,
     /// Product of the coefficients of this ray's ancestors (for `-oW`, `-oV`).
     pub path_coef: Color,
     // What it hit.
@@ -107,6 +110,7 @@ impl Ray {
             coef: Color::ONE,
             source: None,
             path_length: 0.0,
+            shadow_length: 0.0,
             path_coef: Color::ONE,
             target: Target::Nothing,
             t: FHUGE,
@@ -175,6 +179,7 @@ impl Ray {
             coef,
             source,
             path_length: self.path_length + self.t,
+            shadow_length: if self.crtype & rtype::SHADOW != 0 { self.shadow_length + self.t } else { 0.0 },
             path_coef: self.path_coef * self.coef,
             depth: self.depth + 1,
             extinction: self.extinction,

@@ -17,6 +17,8 @@ pub enum Shader {
     Material(usize),
     /// A pure alias: shade with the target and its modifiers.
     Synonym(ObjIndex),
+    /// A pattern, texture or mixture (index into `RenderScene::patterns.mods`).
+    Pattern(usize),
 }
 
 pub struct RenderScene {
@@ -35,6 +37,8 @@ pub struct RenderScene {
     pub ambient: crate::ambient::AmbientCache,
     /// Which surfaces get an ambient calculation (`-ae/-ai`).
     pub ambient_set: crate::ambient::compute::AmbientSet,
+    /// Patterns, textures and mixtures with their function files and data.
+    pub patterns: crate::pattern::Patterns,
 }
 
 fn not_built(obj: &Object, what: &str) -> Error {
@@ -123,6 +127,7 @@ impl RenderScene {
             materials: Vec::new(),
             shaders: vec![None; scene.len()],
             options: &options,
+            patterns: crate::pattern::Patterns::default(),
         };
         let mut surface_material = vec![None; scene.len()];
         for (i, o) in scene.objects.iter().enumerate() {
@@ -131,21 +136,36 @@ impl RenderScene {
                 surface_material[i] = find_material_with(&scene, &names, i);
             }
         }
-        let Preparer { materials, shaders, .. } = prep;
+        let Preparer { materials, shaders, patterns, .. } = prep;
         let material_of = |obj: ObjIndex| surface_material[obj];
         let sources = collect_sources(&scene, &material_of)?;
         let bvh = Bvh::build(shapes);
         let ambient = crate::ambient::compute::cache_for(cube.0, cube.1, &options);
         let ambient_set = crate::ambient::compute::AmbientSet::new(&scene, &options.ambient_modifiers);
-        Ok(RenderScene { scene, bvh, sources, materials, shaders, surface_material, options, header, ambient, ambient_set })
+        Ok(RenderScene {
+            scene,
+            bvh,
+            sources,
+            materials,
+            shaders,
+            surface_material,
+            options,
+            header,
+            ambient,
+            ambient_set,
+            patterns,
+        })
     }
 
-    /// The decoded material of a modifier object, following pure aliases.
+    /// The decoded material of a modifier object, following pure aliases
+    /// and the modifiers of patterns and textures (not mixtures).
     pub fn material_of_modifier(&self, mut m: ObjIndex) -> Option<&Material> {
         for _ in 0..=self.scene.len() {
             match self.shaders[m]? {
                 Shader::Material(i) => return Some(&self.materials[i]),
                 Shader::Synonym(t) => m = t,
+                Shader::Pattern(p) if !self.patterns.mods[p].is_mixture() => m = self.scene.objects[m].modifier?,
+                Shader::Pattern(_) => return None,
             }
         }
         None
@@ -174,6 +194,7 @@ struct Preparer<'a> {
     materials: Vec<Material>,
     shaders: Vec<Option<Shader>>,
     options: &'a RenderOptions,
+    patterns: crate::pattern::Patterns,
 }
 
 impl Preparer<'_> {
@@ -211,9 +232,52 @@ impl Preparer<'_> {
                 self.shaders[m] = Some(Shader::Material(i));
                 self.prepare_chain(o.modifier)
             }
+            Class::Pattern | Class::Texture | Class::Mixture if crate::pattern::is_built(o.otype) => {
+                let names = self.names;
+                let lastmod = |name: &str| names.lastmod(m, name);
+                let i = self.patterns.add(m, o, &lastmod)?;
+                self.shaders[m] = Some(Shader::Pattern(i));
+                if let Some(branches) = self.patterns.mods[i].branches() {
+                    for b in branches {
+                        self.prepare_chain(b)?;
+                    }
+                    if o.modifier.is_some() && branches.iter().any(|&b| self.chain_has_material(b)) {
+                        return Err(o.error("inappropriate modifier"));
+                    }
+                }
+                self.prepare_chain(o.modifier)
+            }
             Class::Pattern | Class::Texture | Class::Mixture => Err(not_built(o, o.otype.name())),
             Class::Surface | Class::Volume => Err(o.error("illegal modifier")),
         }
+    }
+
+    /// Does shading with modifier `m` reach a material (so that a mixture
+    /// of it shades rather than patterns)?
+    fn chain_has_material(&self, m: Option<ObjIndex>) -> bool {
+        let mut stack = vec![m];
+        let mut steps = 0;
+        while let Some(m) = stack.pop() {
+            steps += 1;
+            if steps > 4 * self.scene.len() + 4 {
+                return false;
+            }
+            let Some(m) = m else { continue };
+            match self.shaders[m] {
+                Some(Shader::Material(_)) => return true,
+                Some(Shader::Synonym(t)) => stack.push(Some(t)),
+                Some(Shader::Pattern(p)) => {
+                    let md = &self.patterns.mods[p];
+                    if let Some([f, b]) = md.branches() {
+                        stack.push(f);
+                        stack.push(b);
+                    }
+                    stack.push(self.scene.objects[m].modifier);
+                }
+                None => {}
+            }
+        }
+        false
     }
 
     /// Decode material object `obj` (whose arguments are used) with modifiers `omod`.

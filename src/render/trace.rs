@@ -3,6 +3,7 @@
 //! `raytrans`, `rayorigin`'s limits).
 
 use crate::material::Material;
+use crate::pattern::Outcome;
 use crate::render::ray::{rtype, Ray, Target};
 use crate::render::record::RayRecord;
 use crate::render::scene::{RenderScene, Shader};
@@ -44,6 +45,8 @@ pub struct Tracer<'a> {
     pub(crate) buffers: crate::render::direct::DirectBuffers,
     /// Ambient recursion depth (`rdepth` in multambient).
     pub(crate) ambient_depth: u32,
+    /// Evaluates pattern, texture and mixture functions; made on first use.
+    eval: Option<crate::cal::Evaluator<'a>>,
 }
 
 impl<'a> Tracer<'a> {
@@ -57,6 +60,7 @@ impl<'a> Tracer<'a> {
             follow_sources: false,
             buffers: Default::default(),
             ambient_depth: 0,
+            eval: None,
         }
     }
 
@@ -176,13 +180,37 @@ impl<'a> Tracer<'a> {
     }
 
     /// Shade with a modifier chain (`rayshade`); false when no material.
+    /// Patterns and textures met on the way apply to the ray and the walk
+    /// goes on to their modifiers; a mixture shades its branches.
     pub fn rayshade(&mut self, r: &mut Ray, m: Option<ObjIndex>) -> bool {
-        let Some(m) = m else { return false };
         r.unmirrored_length = r.t;
         let rs = self.rs;
-        let Some(material) = rs.material_of_modifier(m) else {
-            return matches!(rs.shaders[m], Some(Shader::Synonym(_)));
-        };
+        let mut m = m;
+        for _ in 0..=rs.scene.len() {
+            let Some(mi) = m else { return false };
+            match rs.shaders[mi] {
+                None => return false,
+                Some(Shader::Synonym(t)) => m = Some(t),
+                Some(Shader::Material(i)) => return self.shade_material(r, &rs.materials[i]),
+                Some(Shader::Pattern(p)) => {
+                    let md = &rs.patterns.mods[p];
+                    if md.is_mixture() && self.irradiance && r.crtype & !(rtype::PRIMARY | rtype::TRANS) == 0 {
+                        r.pcol = Color::ONE;
+                        return lambertian().shade(self, r, None);
+                    }
+                    if let Outcome::Mix { fore, back, coef } = self.apply_modifier(r, p) {
+                        if self.raymixture(r, fore, back, coef) {
+                            return true;
+                        }
+                    }
+                    m = rs.scene.objects[md.obj].modifier;
+                }
+            }
+        }
+        false
+    }
+
+    fn shade_material(&mut self, r: &mut Ray, material: &Material) -> bool {
         if self.irradiance && r.crtype & !(rtype::PRIMARY | rtype::TRANS) == 0 {
             if material.transparent {
                 self.raytrans(r);
@@ -196,15 +224,90 @@ impl<'a> Tracer<'a> {
         material.shade(self, r)
     }
 
+    /// Evaluate pattern, texture or mixture `p` for the ray.
+    fn apply_modifier(&mut self, r: &mut Ray, p: usize) -> Outcome {
+        let rs = self.rs;
+        let md = &rs.patterns.mods[p];
+        let o = &rs.scene.objects[md.obj];
+        if self.eval.is_none() {
+            self.eval = rs.patterns.evaluator();
+        }
+        let Some(ev) = self.eval.as_mut() else { return Outcome::Done };
+        match rs.patterns.apply(p, o, ev, r) {
+            Ok(out) => out,
+            // Radiance stops here (an undefined name, a missing real
+            // argument): so do we, naming the primitive.
+            Err(e) => crate::error::exit_with(Err(crate::Error { kind: e.kind, message: format!("{} for {}", e.message, o.describe()) })),
+        }
+    }
+
+    /// Mix the shading of two modifiers by `coef` (`raymixture`); true if
+    /// either is a material. Pattern colours and perturbations blend too;
+    /// when only one branch is a material the other lets the ray through.
+    pub fn raymixture(&mut self, r: &mut Ray, fore: Option<ObjIndex>, back: Option<ObjIndex>, coef: f64) -> bool {
+        let coef = coef.clamp(0.0, 1.0);
+        let mut fr = r.clone();
+        let mut foremat = false;
+        if coef > FTINY {
+            fr.weight *= coef;
+            fr.coef *= coef;
+            foremat = self.rayshade(&mut fr, fore);
+        }
+        let mut br = r.clone();
+        let mut backmat = false;
+        if coef < 1.0 - FTINY {
+            br.weight *= 1.0 - coef;
+            br.coef *= 1.0 - coef;
+            backmat = self.rayshade(&mut br, back);
+        }
+        if backmat != foremat {
+            if backmat && coef > FTINY {
+                self.raytrans(&mut fr);
+            } else if foremat && coef < 1.0 - FTINY {
+                self.raytrans(&mut br);
+            }
+        }
+        r.pert = fr.pert * coef + br.pert * (1.0 - coef);
+        r.pcol = fr.pcol * coef + br.pcol * (1.0 - coef);
+        if !foremat && !backmat {
+            return false;
+        }
+        r.value = fr.value * coef + br.value * (1.0 - coef);
+        r.mirrored = fr.mirrored * coef + br.mirrored * (1.0 - coef);
+        let (mfore, mback) = (crate::color::bright(fr.mirrored * coef), crate::color::bright(br.mirrored * (1.0 - coef)));
+        r.mirrored_length = if mfore > mback { fr.mirrored_length } else { br.mirrored_length };
+        let fore_rest = crate::color::bright(fr.value * coef) - mfore;
+        let back_rest = crate::color::bright(br.value * (1.0 - coef)) - mback;
+        r.unmirrored_length = if fore_rest > back_rest { fr.unmirrored_length } else { br.unmirrored_length };
+        true
+    }
+
     /// Shade a ray with the Lambertian substitute, as `-I` does (`rayirrad`).
     pub fn shade_lambertian(&mut self, r: &mut Ray) {
         lambertian().shade(self, r, None);
     }
 
-    /// Apply the patterns and textures above a material (`raytexture`).
-    /// None are built yet, and scenes that use them are refused when the
-    /// scene is prepared, so the chain here is always empty.
-    pub fn raytexture(&mut self, _r: &mut Ray, _omod: Option<ObjIndex>) {}
+    /// Apply the patterns and textures above a material (`raytexture`):
+    /// each multiplies `pcol` or adds to `pert`; mixtures of patterns blend
+    /// them. (A material here is Radiance's "conflicting material"; the
+    /// scene preparation refuses mixtures of materials in such chains.)
+    pub fn raytexture(&mut self, r: &mut Ray, omod: Option<ObjIndex>) {
+        let rs = self.rs;
+        let mut m = omod;
+        for _ in 0..=rs.scene.len() {
+            let Some(mi) = m else { return };
+            match rs.shaders[mi] {
+                Some(Shader::Synonym(t)) => m = Some(t),
+                Some(Shader::Pattern(p)) => {
+                    if let Outcome::Mix { fore, back, coef } = self.apply_modifier(r, p) {
+                        self.raymixture(r, fore, back, coef);
+                    }
+                    m = rs.scene.objects[rs.patterns.mods[p].obj].modifier;
+                }
+                None | Some(Shader::Material(_)) => return,
+            }
+        }
+    }
 
     /// The ambient (indirect) term for a diffuse coefficient (`multambient`;
     /// src/ambient/compute.rs).

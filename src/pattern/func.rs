@@ -1,0 +1,109 @@
+//! The ray variables a pattern, texture or mixture function sees
+//! (scene-language.md §4.6; Radiance's func.c `chanvalue`) and the
+//! transform and function file a primitive binds them with (§4.7,
+//! `getfunc`).
+
+use crate::cal::{Calc, Host};
+use crate::error::{Error, Result};
+use crate::render::ray::Ray;
+use crate::render::record::FHUGE;
+use crate::scene::transform::{self, Transform};
+use crate::scene::Object;
+
+/// A primitive's function space: world → function (`bxp`) and, for
+/// textures, function → world (`fxp`), both with positive scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FunctionSpace {
+    pub inverse: Transform,
+    pub forward: Transform,
+}
+
+impl FunctionSpace {
+    /// The transform in a primitive's string arguments: the first
+    /// transform option after the function file (index `ffile`) starts it
+    /// and it must parse to the end.
+    pub fn of(o: &Object, ffile: usize) -> Result<FunctionSpace> {
+        let na = o.sargs.len();
+        let mut i = ffile + 1;
+        while i < na && !transform::is_xf_option(&o.sargs[i]) {
+            i += 1;
+        }
+        if i >= na {
+            return Ok(FunctionSpace { inverse: Transform::identity(), forward: Transform::identity() });
+        }
+        let (full, used) = transform::parse_full(&o.sargs[i..]);
+        if used != na - i || full.inverse.scale == 0.0 || !full.inverse.scale.is_finite() {
+            return Err(o.error("bad transform"));
+        }
+        let mut inverse = full.inverse;
+        let mut forward = full.forward;
+        inverse.scale = inverse.scale.abs();
+        forward.scale = forward.scale.abs();
+        Ok(FunctionSpace { inverse, forward })
+    }
+
+    /// A displacement computed in function space, as a world perturbation:
+    /// forward-transformed and divided by the forward scale (`t_func`).
+    pub fn displacement_to_world(&self, d: crate::Vec3) -> crate::Vec3 {
+        self.forward.vector(d) / self.forward.scale
+    }
+}
+
+/// The ray variables `$1`…`$27` of one ray in one function space, and the
+/// primitive's real arguments for `arg(n)`.
+pub struct RayHost<'a> {
+    pub chan: [f64; 28],
+    pub args: &'a [f64],
+}
+
+impl<'a> RayHost<'a> {
+    pub fn new(r: &Ray, fs: &FunctionSpace, args: &'a [f64]) -> RayHost<'a> {
+        let x = &fs.inverse;
+        let m = &x.m;
+        let sca = x.scale;
+        let mut c = [0.0; 28];
+        let d = x.vector(r.dir) / sca;
+        let n = x.vector(r.normal) / sca;
+        let p = if r.t >= FHUGE * 0.99 { crate::Vec3::ZERO } else { x.point(r.point) };
+        c[1..4].copy_from_slice(&d.to_array());
+        c[4..7].copy_from_slice(&n.to_array());
+        c[7..10].copy_from_slice(&p.to_array());
+        c[10] = (r.path_length + r.t) * sca;
+        c[11] = r.rod.clamp(-1.0, 1.0);
+        c[12] = sca;
+        c[13..16].copy_from_slice(&m[3][..3]);
+        for k in 0..3 {
+            c[16 + k] = m[0][k] / sca;
+            c[19 + k] = m[1][k] / sca;
+            c[22 + k] = m[2][k] / sca;
+        }
+        c[25] = (r.t + r.shadow_length) * sca;
+        c[26] = r.uv[0];
+        c[27] = r.uv[1];
+        RayHost { chan: c, args }
+    }
+}
+
+impl Host for RayHost<'_> {
+    fn channel(&self, n: u32) -> Result<f64> {
+        match n {
+            1..=27 => Ok(self.chan[n as usize]),
+            _ => Err(Error::user("illegal channel number")),
+        }
+    }
+    fn real_args(&self) -> Option<&[f64]> {
+        Some(self.args)
+    }
+}
+
+/// Compile the strings flagged as expressions in the current context
+/// (the primitive's function file's).
+pub fn compile_expressions(calc: &mut Calc, o: &Object, exprs: &[usize]) -> Result<Vec<crate::cal::Expr>> {
+    let what = format!("{} \"{}\"", o.otype.name(), o.name);
+    let mut out = Vec::with_capacity(exprs.len());
+    for &k in exprs {
+        let s = o.sargs.get(k).ok_or_else(|| o.error("too few string arguments"))?;
+        out.push(calc.compile_expr(s, &what)?);
+    }
+    Ok(out)
+}
