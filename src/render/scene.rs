@@ -215,6 +215,17 @@ impl Preparer<'_> {
                     let Some(target) = self.names.lastmod(m, &o.sargs[0])? else {
                         return Err(o.error("alias of void"));
                     };
+                    // An alias of an alias copies what that one copied
+                    // (Radiance resolves aliases as it reads them).
+                    let mut target = target;
+                    for _ in 0..=self.scene.len() {
+                        let t = &self.scene.objects[target];
+                        if t.otype.class() != Class::Alias {
+                            break;
+                        }
+                        let next = if t.sargs.is_empty() { t.modifier } else { self.names.lastmod(target, &t.sargs[0])? };
+                        target = next.ok_or_else(|| o.error("alias of void"))?;
+                    }
                     let t = &self.scene.objects[target];
                     if t.otype.class() == Class::Alias {
                         return Err(not_built(o, "an alias of an alias with a new modifier"));
