@@ -104,7 +104,7 @@ impl RayTracer for Miss {
     fn trace(&self, origin: Vec3, direction: Vec3, request: &Request, _seed: u64) -> TracedRay {
         let primary = RayRecord::missed(origin, direction.normalize());
         let trace = if request.trace { vec![primary.clone()] } else { Vec::new() };
-        TracedRay { primary, trace }
+        TracedRay { primary, trace, error: None }
     }
     fn scene(&self) -> &Scene {
         &self.0

@@ -76,3 +76,35 @@ fn a_closed_output_pipe_ends_quietly() {
     assert!(status.success(), "exit {status:?}: {err}");
     assert!(err.is_empty(), "{err}");
 }
+
+#[test]
+fn an_error_while_tracing_comes_after_the_rows_before_it() {
+    let dir = std::env::temp_dir().join(format!("rtrace-stream-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rad = dir.join("pe.rad");
+    std::fs::write(
+        &rad,
+        "void brightfunc b 2 nosuch . 0 0\nb plastic p 0 0 5 .5 .5 .5 0 0\np sphere s 0 0 4 0 0 0 1\n\
+         void plastic q 0 0 5 .5 .5 .5 0 0\nq sphere s2 0 0 4 5 0 0 1\n",
+    )
+    .unwrap();
+    let oct = Command::new(env!("CARGO_BIN_EXE_oconv")).arg("-f").arg(&rad).output().unwrap();
+    assert!(oct.status.success());
+    let octree = dir.join("pe.oct");
+    std::fs::write(&octree, oct.stdout).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        .args(["-h", "-ov", "--threads", "1"])
+        .arg(&octree)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(b"5 0 5 0 0 -1\n5 0 5 0 0 -1\n0 0 5 0 0 -1\n5 0 5 0 0 -1\n").unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 2, "the two rows before the bad pattern");
+    let err = String::from_utf8_lossy(&out.stderr);
+    // A frozen octree keeps no scene lines: the object is named with the octree.
+    assert!(err.contains("pe.oct: ") && err.contains("nosuch") && err.contains("brightfunc \"b\""), "{err}");
+    assert_eq!(out.status.code(), Some(1));
+}

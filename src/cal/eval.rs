@@ -106,6 +106,16 @@ impl<'a> Act<'a> {
 }
 
 /// Evaluates expressions of one [`Calc`].
+/// What an evaluator keeps between rays of one thread: the variable cache
+/// (entries stamped with the clock of their frame), the clock, and which
+/// `Calc` (by address) they belong to.
+#[derive(Debug, Default)]
+pub struct EvalState {
+    cache: Vec<(u64, f64)>,
+    clock: u64,
+    calc: usize,
+}
+
 pub struct Evaluator<'c> {
     calc: &'c Calc,
     cache: Vec<(u64, f64)>,
@@ -125,9 +135,13 @@ fn stack_address() -> usize {
 
 impl<'c> Evaluator<'c> {
     pub fn new(calc: &'c Calc) -> Evaluator<'c> {
+        Evaluator::new_with(calc, vec![(0, 0.0); calc.slots.len()])
+    }
+
+    fn new_with(calc: &'c Calc, cache: Vec<(u64, f64)>) -> Evaluator<'c> {
         Evaluator {
             calc,
-            cache: vec![(0, 0.0); calc.slots.len()],
+            cache,
             clock: 1,
             errno: None,
             depth: 0,
@@ -136,6 +150,24 @@ impl<'c> Evaluator<'c> {
             calls: 0,
             call_limit: u64::MAX,
         }
+    }
+
+    /// An evaluator continuing from `state` (its variable cache and clock)
+    /// when that came from an evaluator of the same `calc`; else a new one.
+    pub fn resume(calc: &'c Calc, state: EvalState) -> Evaluator<'c> {
+        let mut ev = Evaluator::new_with(calc, state.cache);
+        if state.calc == calc as *const Calc as usize && ev.cache.len() == calc.slots.len() {
+            ev.clock = state.clock;
+        } else {
+            ev.cache.clear();
+            ev.cache.resize(calc.slots.len(), (0, 0.0));
+        }
+        ev
+    }
+
+    /// Give back the variable cache and clock for the next `resume`.
+    pub fn suspend(self) -> EvalState {
+        EvalState { cache: self.cache, clock: self.clock, calc: self.calc as *const Calc as usize }
     }
 
     pub fn calc(&self) -> &'c Calc {

@@ -30,7 +30,7 @@ mod path;
 use std::collections::{HashMap, HashSet};
 
 pub use builtin::Builtin;
-pub use eval::{Errno, Evaluator, Host, NoHost, Slots};
+pub use eval::{Errno, EvalState, Evaluator, Host, NoHost, Slots};
 pub use expr::{Call, Callee, Def, Expr, SlotId};
 pub use lex::Origin;
 pub use path::{DEFAULT_RAYPATH, getpath};

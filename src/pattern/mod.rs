@@ -244,8 +244,10 @@ impl Patterns {
     }
 
     /// A per-thread evaluator (None when the scene has no patterns).
-    pub fn evaluator(&self) -> Option<Evaluator<'_>> {
-        self.calc.as_ref().map(Evaluator::new)
+    /// An evaluator for this scene's functions, reusing a thread's state
+    /// from an earlier ray (so the ray loop does not allocate).
+    pub fn evaluator(&self, state: crate::cal::EvalState) -> Option<Evaluator<'_>> {
+        self.calc.as_ref().map(|c| Evaluator::resume(c, state))
     }
 
     /// Apply modifier `p` to ray `r` (`p_bfunc`, `p_cfunc`, `t_func`,

@@ -25,8 +25,9 @@ struct Contribution {
     distance: f64,
 }
 
-/// Buffers reused across calls; one level per recursion depth so a
-/// reflected ray's direct() does not clobber its parent's.
+/// A thread's buffers reused across rays: direct lighting's, one level per
+/// recursion depth so a reflected ray's direct() does not clobber its
+/// parent's, and the pattern evaluator's state.
 #[derive(Default)]
 pub struct DirectBuffers {
     levels: Vec<(Vec<SourceSample>, Vec<Contribution>)>,
@@ -35,6 +36,8 @@ pub struct DirectBuffers {
     stats: Vec<HitStats>,
     /// Scratch for source partitions.
     cells: Vec<Cell>,
+    /// The function evaluator's state between rays.
+    pub(crate) eval_state: crate::cal::EvalState,
 }
 
 impl Tracer<'_> {

@@ -99,6 +99,9 @@ pub struct Request {
 pub struct TracedRay {
     pub primary: RayRecord,
     pub trace: Vec<RayRecord>,
+    /// A fatal error met while tracing (an undefined name in a pattern, say):
+    /// the run stops after writing every answer before this ray.
+    pub error: Option<crate::Error>,
 }
 
 /// Anything that answers rtrace's rays.

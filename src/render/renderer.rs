@@ -135,13 +135,17 @@ impl RayTracer for Renderer {
         }
         let primary = tracer.record_of(&r);
         let trace = tracer.trace_log.take().unwrap_or_default();
+        let error = tracer.fatal.take();
+        if let Some(ev) = tracer.eval.take() {
+            tracer.buffers.eval_state = ev.suspend();
+        }
         BUFFERS.with(|b| std::mem::swap(&mut tracer.buffers, &mut b.borrow_mut()));
         if self.ambient_file.is_some() && self.scene.ambient.new_count() >= AMBIENT_SYNC_RECORDS {
             if let Err(e) = self.sync_ambient(false) {
                 crate::error::warning(e);
             }
         }
-        TracedRay { primary, trace }
+        TracedRay { primary, trace, error }
     }
 
     fn scene(&self) -> &Scene {

@@ -55,7 +55,9 @@ pub struct Tracer<'a> {
     /// Ambient recursion depth (`rdepth` in multambient).
     pub(crate) ambient_depth: u32,
     /// Evaluates pattern, texture and mixture functions; made on first use.
-    eval: Option<crate::cal::Evaluator<'a>>,
+    pub(crate) eval: Option<crate::cal::Evaluator<'a>>,
+    /// The first fatal error met tracing this ray.
+    pub fatal: Option<crate::Error>,
 }
 
 impl<'a> Tracer<'a> {
@@ -70,6 +72,7 @@ impl<'a> Tracer<'a> {
             buffers: Default::default(),
             ambient_depth: 0,
             eval: None,
+            fatal: None,
         }
     }
 
@@ -256,14 +259,20 @@ impl<'a> Tracer<'a> {
         let md = &rs.patterns.mods[p];
         let o = &rs.scene.objects[md.obj];
         if self.eval.is_none() {
-            self.eval = rs.patterns.evaluator();
+            self.eval = rs.patterns.evaluator(std::mem::take(&mut self.buffers.eval_state));
         }
         let Some(ev) = self.eval.as_mut() else { return Outcome::Done };
         match rs.patterns.apply(p, o, ev, r) {
             Ok(out) => out,
             // Radiance stops here (an undefined name, a missing real
-            // argument): so do we, naming the primitive.
-            Err(e) => crate::error::exit_with(Err(crate::Error { kind: e.kind, message: format!("{} for {}", e.message, o.describe()) })),
+            // argument): so do we, naming the primitive, once the answers
+            // before this ray are written.
+            Err(e) => {
+                if self.fatal.is_none() {
+                    self.fatal = Some(crate::Error { kind: e.kind, ..o.error(&e.message) });
+                }
+                Outcome::Done
+            }
         }
     }
 

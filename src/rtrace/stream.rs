@@ -176,28 +176,28 @@ fn read_rays(
         let (tx, writer, request) = (answers.clone(), writer.clone(), plan.request);
         pool.spawn(move || {
             let mut bytes = Vec::with_capacity(BATCH * 64);
-            let mut out: Vec<Answer> = items
-                .into_iter()
-                .map(|item| match item {
-                    Item::Ray {
-                        origin,
-                        direction,
-                        seed,
-                    } => {
+            let mut out: Vec<Answer> = Vec::with_capacity(items.len() + 1);
+            let mut failed = false;
+            for item in items {
+                match item {
+                    Item::Ray { origin, direction, seed } => {
                         let traced = tracer.trace(origin, direction, &request, seed);
-                        writer.write_ray(
-                            &mut bytes,
-                            &traced.primary,
-                            &traced.trace,
-                            tracer.scene(),
-                        );
+                        if let Some(e) = traced.error {
+                            // Stop here: the rays before this one are answered.
+                            out.push(Answer::Failed(e));
+                            failed = true;
+                            break;
+                        }
+                        writer.write_ray(&mut bytes, &traced.primary, &traced.trace, tracer.scene());
                         let p = &traced.primary;
-                        Answer::Ray(bytes.len(), p.origin, p.direction)
+                        out.push(Answer::Ray(bytes.len(), p.origin, p.direction));
                     }
-                    Item::Flush => Answer::Flush,
-                })
-                .collect();
-            out.extend(last);
+                    Item::Flush => out.push(Answer::Flush),
+                }
+            }
+            if !failed {
+                out.extend(last);
+            }
             let _ = tx.send((batch, Batch { bytes, answers: out }));
         });
         if done {
