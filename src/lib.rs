@@ -14,8 +14,10 @@ pub mod material;
 pub mod oconv;
 pub mod options;
 pub mod render;
+pub mod rpict;
 pub mod rtrace;
 pub mod scene;
+pub mod view;
 
 /// Radiance's geometric tolerance (`FTINY` in double-precision builds).
 pub const FTINY: f64 = 1e-6;

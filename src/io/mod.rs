@@ -7,4 +7,5 @@ pub mod cformat;
 pub mod dircode;
 pub mod header;
 pub mod octree;
+pub mod picture;
 pub mod portable;

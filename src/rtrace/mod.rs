@@ -151,18 +151,24 @@ pub fn output_setup(o: &RtraceOptions) -> Result<(OutputSpec, Format)> {
 
 /// `-e file`: append diagnostics to the file, starting with Radiance's banner.
 fn redirect_stderr(file: &str, setup: &RtraceSetup) -> Result<()> {
+    let mut words = setup.command.clone();
+    words.push(setup.octree.clone());
+    redirect_stderr_to(file, &words)
+}
+
+/// `-e file` for any tool: append diagnostics to the file after Radiance's
+/// banner naming the process and its full argument list `words`.
+pub fn redirect_stderr_to(file: &str, words: &[String]) -> Result<()> {
     use std::os::fd::AsRawFd;
     let mut f = std::fs::OpenOptions::new()
         .append(true)
         .create(true)
         .open(file)
         .map_err(|e| Error::system(format!("cannot open error file \"{file}\": {}", crate::options::expand::strerror(&e))))?;
-    let mut words = setup.command.clone();
-    words.push(setup.octree.clone());
     let banner = format!(
         "**************\n*** PID {:5}: {}\n\n",
         std::process::id(),
-        header::command_line(&words)
+        header::command_line(words)
     );
     f.write_all(banner.as_bytes()).map_err(|e| Error::io(file, &e))?;
     // SAFETY: dup2 on two valid descriptors; stderr is unbuffered in Rust.

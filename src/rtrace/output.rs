@@ -279,7 +279,7 @@ impl RecordWriter {
     fn color(&self, out: &mut Vec<u8>, c: Color) {
         let c32 = [c.x as f32 as f64, c.y as f32 as f64, c.z as f32 as f64];
         match self.format {
-            Format::Rgbe => out.extend_from_slice(&rgbe(c32)),
+            Format::Rgbe => out.extend_from_slice(&crate::io::picture::rgbe(c32)),
             _ => self.reals(out, &c32),
         }
     }
@@ -303,32 +303,6 @@ impl RecordWriter {
 fn word(out: &mut Vec<u8>, s: &str) {
     out.extend_from_slice(s.as_bytes());
     out.push(b'\t');
-}
-
-/// `frexp`: m = f·2^e with f in [½, 1), for finite m > 0.
-fn frexp(m: f64) -> (f64, i32) {
-    let mut e = 0;
-    let mut f = m;
-    if f < f64::MIN_POSITIVE {
-        f *= 2f64.powi(64);
-        e -= 64;
-    }
-    let bits = f.to_bits();
-    let exp = ((bits >> 52) & 0x7ff) as i32 - 1022;
-    let f = f64::from_bits((bits & !(0x7ffu64 << 52)) | (1022u64 << 52));
-    (f, e + exp)
-}
-
-/// Radiance's RGBE encoding of one colour (`rtrace-rpict-cli.md` §6.3).
-pub fn rgbe(c: [f64; 3]) -> [u8; 4] {
-    let m = c[0].max(c[1]).max(c[2]);
-    if !m.is_finite() || m <= 1e-32 {
-        return [0; 4];
-    }
-    let (f, e) = frexp(m);
-    let s = f * 256.0 / m;
-    let byte = |v: f64| if v > 0.0 { (v * s) as u8 } else { 0 };
-    [byte(c[0]), byte(c[1]), byte(c[2]), (e + 128) as u8]
 }
 
 #[cfg(test)]
@@ -355,13 +329,6 @@ mod tests {
         assert_eq!(OutputSpec::parse("vodVwWlLcpnNsmMrRxX~").unwrap().ncomp(), 40);
     }
 
-    #[test]
-    fn rgbe_examples_from_the_spec() {
-        assert_eq!(rgbe([0.7f32 as f64, 0.2f32 as f64, 0.1f32 as f64]), [0xb3, 0x33, 0x19, 0x80]);
-        assert_eq!(rgbe([100.0; 3]), [0xc8, 0xc8, 0xc8, 0x87]);
-        assert_eq!(rgbe([1.0, 0.0, -1.0])[3], 0x81);
-        assert_eq!(rgbe([1e-33; 3]), [0; 4]);
-    }
 
     #[test]
     fn missed_ray_ascii_record() {

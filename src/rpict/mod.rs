@@ -1,0 +1,437 @@
+//! rpict: render a picture of an octree from a view (`rtrace-rpict-cli.md`
+//! §5, §6). Rendering is the [`RayTracer`] the caller opens; this module
+//! makes each pixel's ray exactly as Radiance does, samples adaptively,
+//! and writes Radiance pictures (or EXR, PNG), depth files and progress.
+
+pub mod options;
+pub mod output;
+pub mod sample;
+
+use std::io::{self, Write};
+use std::time::{Instant, SystemTime};
+
+use crate::error::warning;
+use crate::io::picture::Resolution;
+use crate::render::{RayTracer, Request};
+use crate::rtrace::header::{capture_dates, command_line};
+use crate::rtrace::Opened;
+use crate::view::{fit_resolution, View};
+use crate::{Error, Result, Vec3, FTINY};
+
+pub use options::{parse_command_line, Parsed, PictureFormat, RpictOptions, RpictSetup};
+use output::FrameWriter;
+use sample::{Sample, Sampler, MAX_DIVISIONS};
+
+/// Radiance's standard primaries, as `PRIMARIES=` prints them.
+pub const STANDARD_PRIMARIES: &str = "PRIMARIES= 0.6400 0.3300 0.2900 0.6000 0.1500 0.0600 0.3333 0.3333";
+
+/// A frame to render: the view, the fitted size and pixel aspect.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    pub view: View,
+    pub width: i32,
+    pub height: i32,
+    pub pixel_aspect: f64,
+    /// `-S` frame number (0 outside sequences).
+    pub number: i32,
+}
+
+impl Frame {
+    /// Fit -x, -y, -pa to a set-up view (Radiance's normaspect).
+    pub fn fit(view: View, o: &RpictOptions, number: i32) -> Frame {
+        let (mut x, mut y, mut pa) = (o.x_resolution, o.y_resolution, o.pixel_aspect);
+        fit_resolution(view.aspect(), &mut pa, &mut x, &mut y);
+        Frame { view, width: x, height: y, pixel_aspect: pa, number }
+    }
+
+    /// Header lines from `FRAME=` (or `VIEW=`) to `FORMAT=`, each with LF,
+    /// then the empty line.
+    pub fn header_tail(&self, now: SystemTime) -> String {
+        let mut s = String::new();
+        if self.number > 0 {
+            s += &format!("FRAME={}\n", self.number);
+        }
+        s += &format!("VIEW={}\n", self.view.format());
+        let pa = self.pixel_aspect;
+        if !(0.995..=1.005).contains(&pa) {
+            s += &format!("PIXASPECT={}\n", crate::options::defaults::c_fixed(pa, 6));
+        }
+        for line in capture_dates(now) {
+            s += &line;
+            s.push('\n');
+        }
+        s += STANDARD_PRIMARIES;
+        s += "\nFORMAT=32-bit_rle_rgbe\n\n";
+        s
+    }
+}
+
+/// The header's first lines: the octree's (minus FORMAT), the command
+/// line, `SOFTWARE=`.
+pub fn header_head(octree_lines: &[String], command: &[String]) -> String {
+    let mut s = String::new();
+    for line in octree_lines.iter().filter(|l| !l.starts_with("FORMAT=")) {
+        s += line;
+        s.push('\n');
+    }
+    s += &command_line(command);
+    s.push('\n');
+    s += &format!("SOFTWARE= {}\n", crate::VERSION);
+    s
+}
+
+/// A uniform number in [0, 1) for a pixel, frame and purpose.
+fn hash_uniform(x: i32, y: i32, frame: i32, salt: u64) -> f64 {
+    let mut z = (x as u32 as u64) ^ ((y as u32 as u64) << 32);
+    z = z.wrapping_add((frame as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)).wrapping_add(salt << 1);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^= z >> 31;
+    (z >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// The value of one pixel: its ray (jittered within the pixel by `-pj`),
+/// traced; black with depth 0 where the view has no ray.
+pub struct PixelRays<'a> {
+    pub tracer: &'a dyn RayTracer,
+    pub frame: &'a Frame,
+    pub jitter: f64,
+    pub request: Request,
+}
+
+impl PixelRays<'_> {
+    /// The primary ray through pixel (x, y), y from the bottom.
+    pub fn ray(&self, x: i32, y: i32) -> Option<crate::view::ViewRay> {
+        let f = self.frame;
+        let j = |salt| 0.5 + self.jitter * (0.5 - hash_uniform(x, y, f.number, salt));
+        let (jx, jy) = if self.jitter != 0.0 { (j(1), j(2)) } else { (0.5, 0.5) };
+        let hpos = (x as f64 + jx) / f.width as f64;
+        let vpos = (y as f64 + jy) / f.height as f64;
+        f.view.ray(hpos, vpos).filter(|r| r.rmax >= -FTINY)
+    }
+}
+
+impl sample::PixelSource for PixelRays<'_> {
+    fn sample(&self, x: i32, y: i32) -> Sample {
+        let Some(r) = self.ray(x, y) else { return ([0.0; 3], 0.0) };
+        let limited = r.rmax > FTINY;
+        let dir: Vec3 = if limited { r.dir * r.rmax } else { r.dir };
+        let request = Request { limit_distance: limited, ..self.request };
+        let seed = (self.frame.number as u64) << 42 | (y as u64) * self.frame.width as u64 + x as u64;
+        let rec = self.tracer.trace(r.org, dir, &request, seed).primary;
+        let c = rec.value;
+        ([c.x as f32, c.y as f32, c.z as f32], rec.effective_length as f32)
+    }
+}
+
+/// Progress: `-t` report lines as Radiance prints them, and a live
+/// percentage when stderr is a terminal.
+struct Progress {
+    interval: i32,
+    start: Instant,
+    last: Instant,
+    rays: u64,
+    terminal: bool,
+}
+
+impl Progress {
+    fn new(interval: i32) -> Progress {
+        // SAFETY: isatty only inspects the descriptor.
+        let terminal = unsafe { libc::isatty(2) } == 1;
+        let now = Instant::now();
+        Progress { interval, start: now, last: now, rays: 0, terminal }
+    }
+
+    fn report(&mut self, pct: f64) {
+        self.last = Instant::now();
+        let (u, s) = cpu_times();
+        let r = self.start.elapsed().as_secs_f64();
+        if self.terminal {
+            eprint!("\r");
+        }
+        eprintln!(
+            "{}: {} rays, {:4.2}% after {:.3}u {:.3}s {:.3}r hours on {} (PID {})",
+            crate::error::progname(),
+            self.rays,
+            pct,
+            u / 3600.0,
+            s / 3600.0,
+            r / 3600.0,
+            hostname(),
+            std::process::id()
+        );
+    }
+
+    fn update(&mut self, pct: f64) {
+        if self.interval > 0 && self.last.elapsed().as_secs() >= self.interval as u64 {
+            self.report(pct);
+        } else if self.terminal {
+            eprint!("\r{}: {:5.1}% done", crate::error::progname(), pct);
+        }
+    }
+
+    fn done(&mut self) {
+        if self.interval > 0 {
+            self.report(100.0);
+        } else if self.terminal {
+            eprint!("\r{:40}\r", "");
+        }
+    }
+}
+
+fn cpu_times() -> (f64, f64) {
+    // SAFETY: getrusage writes only into the struct we pass.
+    unsafe {
+        let mut ru: libc::rusage = std::mem::zeroed();
+        if libc::getrusage(libc::RUSAGE_SELF, &mut ru) != 0 {
+            return (0.0, 0.0);
+        }
+        let t = |tv: libc::timeval| tv.tv_sec as f64 + tv.tv_usec as f64 * 1e-6;
+        (t(ru.ru_utime), t(ru.ru_stime))
+    }
+}
+
+fn hostname() -> String {
+    let mut buf = [0u8; 256];
+    // SAFETY: gethostname writes at most buf.len() bytes.
+    if unsafe { libc::gethostname(buf.as_mut_ptr() as *mut libc::c_char, buf.len()) } != 0 {
+        return "localhost".to_string();
+    }
+    let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
+    String::from_utf8_lossy(&buf[..end]).into_owned()
+}
+
+/// Expand a `-o`/`-z` pattern for frame `n` (`%d`, `%0Nd`, `%%`).
+pub fn frame_name(pattern: &str, n: i32) -> String {
+    let mut out = String::new();
+    let mut chars = pattern.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c != '%' {
+            out.push(c);
+            continue;
+        }
+        let mut spec = String::new();
+        while let Some(&d) = chars.peek() {
+            if d.is_ascii_digit() {
+                spec.push(d);
+                chars.next();
+            } else {
+                break;
+            }
+        }
+        match chars.next() {
+            Some('d') => {
+                let width: usize = spec.trim_start_matches('0').parse().unwrap_or(0);
+                if spec.starts_with('0') {
+                    out += &format!("{n:0width$}");
+                } else {
+                    out += &format!("{n:width$}");
+                }
+            }
+            Some('%') => out.push('%'),
+            Some(other) => {
+                out.push('%');
+                out += &spec;
+                out.push(other);
+            }
+            None => out.push('%'),
+        }
+    }
+    out
+}
+
+/// Run rpict with standard output as the default picture destination.
+pub fn run(args: Vec<String>, open: impl FnOnce(&RpictSetup) -> Result<Opened>) -> Result<()> {
+    let setup = match parse_command_line(args)? {
+        Parsed::Print(text) => {
+            let mut out = io::stdout().lock();
+            return out.write_all(text.as_bytes()).map_err(|e| Error::io("write error", &e));
+        }
+        Parsed::Run(setup) => setup,
+    };
+    let o = &setup.options;
+    crate::error::set_warnings(o.warnings);
+    let mut view = o.view.clone();
+    view.setup().map_err(Error::user)?;
+    if o.aperture > FTINY {
+        return Err(Error::unsupported("depth of field (-pd) is not supported"));
+    }
+    if o.recover.is_some() {
+        return Err(Error::unsupported("recovering pictures (-r, -ro) is not supported"));
+    }
+    if let Some(file) = &o.error_file {
+        crate::rtrace::redirect_stderr_to(file, &setup.command)?;
+    }
+    let mut psample = o.sample_spacing;
+    if psample < 1 {
+        psample = 1;
+    } else if psample > MAX_DIVISIONS {
+        warning(format!("pixel sampling reduced from {psample} to {MAX_DIVISIONS}"));
+        psample = MAX_DIVISIONS;
+    }
+    let opened = open(&setup)?;
+    let pool = match o.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build().ok(),
+        None => None,
+    };
+    let go = || render_all(&setup, view, psample, &opened);
+    match pool {
+        Some(p) => p.install(go),
+        None => go(),
+    }
+}
+
+fn render_all(setup: &RpictSetup, view: View, psample: i32, opened: &Opened) -> Result<()> {
+    let o = &setup.options;
+    let head = header_head(&opened.octree_header, &setup.command);
+    if o.sequence_start <= 0 {
+        let frame = Frame::fit(view, o, 0);
+        let name = o.output.clone();
+        return render_frame(setup, &frame, psample, opened, name.as_deref(), o.depth_file.clone(), &head);
+    }
+    // A sequence: one frame per view line on standard input.
+    let mut view = view;
+    let stdin = io::stdin();
+    let mut line = String::new();
+    let mut number = o.sequence_start;
+    let mut rendered = 0;
+    let progname = crate::error::progname().to_string();
+    loop {
+        line.clear();
+        if stdin.lock().read_line_compat(&mut line)? == 0 {
+            break;
+        }
+        if !crate::view::is_view_line(&line, &progname) || view.scan_line(&line) == 0 {
+            continue;
+        }
+        view.setup().map_err(Error::user)?;
+        let frame = Frame::fit(view.clone(), o, number);
+        let out = o.output.as_deref().map(|p| frame_name(p, number));
+        if let Some(name) = &out {
+            if std::path::Path::new(name).exists() {
+                number += 1;
+                continue; // existing frames are kept
+            }
+        }
+        let zname = o.depth_file.as_deref().map(|p| frame_name(p, number));
+        let first = if rendered == 0 || out.is_some() { head.as_str() } else { "" };
+        render_frame(setup, &frame, psample, opened, out.as_deref(), zname, first)?;
+        rendered += 1;
+        number += 1;
+    }
+    if rendered == 0 {
+        warning("no output produced");
+    }
+    Ok(())
+}
+
+/// `BufRead::read_line` with our error type.
+trait ReadLineCompat {
+    fn read_line_compat(&mut self, line: &mut String) -> Result<usize>;
+}
+
+impl<R: io::BufRead> ReadLineCompat for R {
+    fn read_line_compat(&mut self, line: &mut String) -> Result<usize> {
+        self.read_line(line).map_err(|e| Error::io("read error on view input", &e))
+    }
+}
+
+/// Render one frame to `output` (standard output when `None`).
+fn render_frame(
+    setup: &RpictSetup,
+    frame: &Frame,
+    psample: i32,
+    opened: &Opened,
+    output: Option<&str>,
+    depth_file: Option<String>,
+    head: &str,
+) -> Result<()> {
+    let o = &setup.options;
+    let format = o.format.or(output.map(PictureFormat::from_file_name)).unwrap_or(PictureFormat::Hdr);
+    let header = format!("{head}{}", frame.header_tail(SystemTime::now()));
+    let mut writer = FrameWriter::open(format, output, header, frame)?;
+    if frame.width <= 0 || frame.height <= 0 {
+        warning("empty output picture");
+        return writer.finish_empty();
+    }
+    let mut depth = match &depth_file {
+        Some(name) => Some(
+            std::fs::OpenOptions::new()
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(name)
+                .map(io::BufWriter::new)
+                .map_err(|e| Error::io(&format!("cannot open z-file \"{name}\""), &e))?,
+        ),
+        None => None,
+    };
+    writer.begin(Resolution::standard(frame.width as usize, frame.height as usize))?;
+    let rays = PixelRays {
+        tracer: opened.tracer.as_ref(),
+        frame,
+        jitter: o.pixel_jitter,
+        request: Request { shade: true, ..Request::default() },
+    };
+    let mut progress = Progress::new(o.report_interval);
+    if o.report_interval > 0 {
+        progress.report(0.0);
+    }
+    let mut sampler = Sampler::new(frame.width, frame.height, psample, o.threshold, &rays);
+    let mut emit = |rows: &[Vec<Sample>], done: f64| -> Result<()> {
+        for row in rows {
+            if let Some(z) = depth.as_mut() {
+                let bytes: Vec<u8> = row.iter().flat_map(|s| s.1.to_ne_bytes()).collect();
+                z.write_all(&bytes).map_err(|e| Error::io("write error in render", &e))?;
+            }
+            writer.row(row)?;
+            progress.rays += row.len() as u64;
+        }
+        writer.flush()?;
+        progress.update(100.0 * done);
+        Ok(())
+    };
+    sampler.render(&mut emit)?;
+    if let Some(mut z) = depth {
+        z.flush().map_err(|e| Error::io("write error in render", &e))?;
+    }
+    progress.done();
+    writer.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_patterns() {
+        assert_eq!(frame_name("fr%03d.hdr", 7), "fr007.hdr");
+        assert_eq!(frame_name("a%d_%%.hdr", 12), "a12_%.hdr");
+        assert_eq!(frame_name("plain.hdr", 3), "plain.hdr");
+    }
+
+    #[test]
+    fn header_tail_layout() {
+        let mut v = View::default();
+        v.setup().unwrap();
+        let f = Frame { view: v, width: 4, height: 2, pixel_aspect: 2.0, number: 3 };
+        let t = f.header_tail(SystemTime::UNIX_EPOCH);
+        let lines: Vec<&str> = t.split('\n').collect();
+        assert_eq!(lines[0], "FRAME=3");
+        assert_eq!(lines[1], "VIEW= -vtv -vp 0 0 0 -vd 0 1 0 -vu 0 0 1 -vh 45 -vv 45 -vo 0 -va 0 -vs 0 -vl 0");
+        assert_eq!(lines[2], "PIXASPECT=2.000000");
+        assert!(lines[3].starts_with("CAPDATE= "));
+        assert_eq!(lines[4], "GMT= 1970:01:01 00:00:00");
+        assert_eq!(lines[5], STANDARD_PRIMARIES);
+        assert_eq!(lines[6..], ["FORMAT=32-bit_rle_rgbe", "", ""]);
+    }
+
+    #[test]
+    fn jitter_stays_in_the_pixel() {
+        for x in 0..50 {
+            let u = hash_uniform(x, 3, 0, 1);
+            assert!((0.0..1.0).contains(&u));
+        }
+        assert_ne!(hash_uniform(1, 2, 0, 1), hash_uniform(2, 1, 0, 1));
+    }
+}
