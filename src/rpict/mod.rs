@@ -377,7 +377,8 @@ fn render_frame(
     if o.report_interval > 0 {
         progress.report(0.0);
     }
-    let mut sampler = Sampler::new(frame.width, frame.height, psample, o.threshold, &rays);
+    let threshold = sample::Threshold { value: o.threshold, depth: depth_file.is_some() };
+    let mut sampler = Sampler::new(frame.width, frame.height, psample, threshold, &rays);
     let mut emit = |rows: &[Vec<Sample>], done: f64| -> Result<()> {
         for row in rows {
             if let Some(z) = depth.as_mut() {

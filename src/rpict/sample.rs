@@ -39,6 +39,14 @@ fn big_diff(a: &Col, b: &Col, md: f64) -> bool {
     })
 }
 
+/// `-pt`, and whether depth differences count too (only when a depth file
+/// is written: Radiance keeps depths only then).
+#[derive(Clone, Copy, Debug)]
+pub struct Threshold {
+    pub value: f64,
+    pub depth: bool,
+}
+
 /// Subdivide one interval of `line` (len = line.len() − 1) starting at
 /// pixel (x, y) along x (`along_x`) or y. `fetch` gives sample values.
 /// Returns the number of samples taken (Radiance's fillsample).
@@ -48,7 +56,7 @@ fn fill_interval(
     y: i32,
     along_x: bool,
     b: i32,
-    maxdiff: f64,
+    maxdiff: Threshold,
     fetch: &mut dyn FnMut(i32, i32) -> Sample,
 ) -> i32 {
     let len = line.len() as i32 - 1;
@@ -57,7 +65,8 @@ fn fill_interval(
     }
     let half = len >> 1;
     let (z0, zl) = (line[0].1 as f64, line[len as usize].1 as f64);
-    let ncut = if b > 0 || 2.0 * (z0 - zl).abs() > maxdiff * (z0 + zl) || big_diff(&line[0].0, &line[len as usize].0, maxdiff) {
+    let depth_differs = maxdiff.depth && 2.0 * (z0 - zl).abs() > maxdiff.value * (z0 + zl);
+    let ncut = if b > 0 || depth_differs || big_diff(&line[0].0, &line[len as usize].0, maxdiff.value) {
         let (px, py) = if along_x { (x + half, y) } else { (x, y + half) };
         line[half as usize] = fetch(px, py);
         1
@@ -91,7 +100,7 @@ pub struct Sampler<'a> {
     pub height: i32,
     pub hstep: i32,
     pub ystep: i32,
-    pub maxdiff: f64,
+    pub maxdiff: Threshold,
     pub source: &'a dyn PixelSource,
     /// Calls of the scanline filler (its parity staggers the grid).
     calls: u32,
@@ -101,7 +110,7 @@ pub struct Sampler<'a> {
 
 impl<'a> Sampler<'a> {
     /// `psample` already limited to 1…16.
-    pub fn new(width: i32, height: i32, psample: i32, maxdiff: f64, source: &'a dyn PixelSource) -> Sampler<'a> {
+    pub fn new(width: i32, height: i32, psample: i32, maxdiff: Threshold, source: &'a dyn PixelSource) -> Sampler<'a> {
         let hstep = (psample * 140 + 49) / 99;
         let ystep = (psample * 99 + 70) / 140;
         let density = (hstep > 2).then(|| vec![hstep; (width / hstep + 2) as usize]);
@@ -275,7 +284,7 @@ mod tests {
 
     fn run(w: i32, h: i32, ps: i32, f: &(dyn Fn(i32, i32) -> Sample + Sync)) -> Vec<Vec<Sample>> {
         let mut out = Vec::new();
-        let mut s = Sampler::new(w, h, ps, 0.05, &f);
+        let mut s = Sampler::new(w, h, ps, Threshold { value: 0.05, depth: false }, &f);
         s.render(&mut |rows, _| {
             out.extend_from_slice(rows);
             Ok(())

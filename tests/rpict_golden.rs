@@ -1,0 +1,167 @@
+//! Our rpict against pictures real rpict made (tests/data/picture, see
+//! regenerate.sh): one per view type at -ab 0 -ps 1 -pj 0 -dj 0, one with
+//! the default adaptive sampling; the header, -defaults, and errors.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use radiance::io::picture::{read_picture, Picture};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/picture").join(name)
+}
+
+fn rpict(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rpict"))
+        .args(args)
+        .current_dir(data(""))
+        .output()
+        .unwrap()
+}
+
+fn views() -> Vec<(String, Vec<String>)> {
+    std::fs::read_to_string(data("views.txt"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut w = l.split_whitespace().map(str::to_string);
+            let t = w.next().unwrap();
+            (t, w.collect())
+        })
+        .collect()
+}
+
+/// Relative difference of two pixels: largest channel difference over the
+/// largest channel value.
+fn pixel_diff(a: [f32; 3], b: [f32; 3]) -> f64 {
+    let m = a.iter().chain(&b).fold(0f32, |m, &v| m.max(v)) as f64;
+    let d = (0..3).map(|i| (a[i] - b[i]).abs() as f64).fold(0.0, f64::max);
+    if m <= 1e-30 { 0.0 } else { d / m }
+}
+
+/// Same size; the median pixel within 1% and `share` of pixels within 1%.
+pub fn assert_pictures_agree(ours: &Picture, real: &Picture, share: f64, what: &str) {
+    assert_eq!((ours.width, ours.height), (real.width, real.height), "{what}: size");
+    let mut diffs: Vec<f64> = (0..real.height)
+        .flat_map(|y| (0..real.width).map(move |x| (x, y)))
+        .map(|(x, y)| pixel_diff(ours.value(x, y), real.value(x, y)))
+        .collect();
+    diffs.sort_by(f64::total_cmp);
+    let median = diffs[diffs.len() / 2];
+    let close = diffs.iter().filter(|&&d| d <= 0.01).count() as f64 / diffs.len() as f64;
+    assert!(median <= 0.01, "{what}: median difference {median}");
+    assert!(close >= share, "{what}: only {:.1}% of pixels within 1%", 100.0 * close);
+}
+
+#[test]
+fn every_view_type_matches_real_rpict() {
+    for (t, view) in views() {
+        let mut args: Vec<&str> = view.iter().map(String::as_str).collect();
+        args.extend(["-x", "32", "-y", "32", "-ab", "0", "-ps", "1", "-pj", "0", "-dj", "0", "scene.oct"]);
+        let out = rpict(&args);
+        assert!(out.status.success(), "{t}: {}", String::from_utf8_lossy(&out.stderr));
+        let ours = read_picture(&mut &out.stdout[..]).unwrap();
+        let real = read_picture(&mut &std::fs::read(data(&format!("view_{t}.hdr"))).unwrap()[..]).unwrap();
+        assert_pictures_agree(&ours, &real, 0.97, &format!("-vt{t}"));
+        // The header: same VIEW= line, same order of lines as real rpict.
+        let view_line = |p: &Picture| p.info.lines.iter().find(|l| l.starts_with("VIEW=")).cloned();
+        assert_eq!(view_line(&ours), view_line(&real), "-vt{t}");
+        let names = |p: &Picture| -> Vec<String> {
+            p.info.lines.iter().map(|l| l.split(['=', ' ']).next().unwrap_or("").to_string()).collect()
+        };
+        assert_eq!(names(&ours), names(&real), "-vt{t}");
+        assert_eq!(ours.info.lines[..2], real.info.lines[..2]);
+        assert_eq!(ours.info.lines[2], real.info.lines[2], "command line");
+    }
+}
+
+#[test]
+fn adaptive_sampling_matches_real_rpict() {
+    let (_, view) = views().into_iter().find(|(t, _)| t == "v").unwrap();
+    let mut args: Vec<&str> = view.iter().map(String::as_str).collect();
+    args.extend(["-x", "32", "-y", "32", "-pj", "0", "scene.oct"]);
+    let out = rpict(&args);
+    assert!(out.status.success());
+    let ours = read_picture(&mut &out.stdout[..]).unwrap();
+    let real = read_picture(&mut &std::fs::read(data("adaptive_v.hdr")).unwrap()[..]).unwrap();
+    assert_pictures_agree(&ours, &real, 0.95, "-ps 4");
+}
+
+#[test]
+fn defaults_tables_are_real_rpicts() {
+    let out = rpict(&["-defaults"]);
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), std::fs::read_to_string(data("rpict.defaults")).unwrap());
+    let out = rpict(&["-vth", "-x", "100", "-ps", "2", "-pj", "0", "-i", "-w-", "-defaults", "-x", "5"]);
+    assert_eq!(
+        String::from_utf8(out.stdout).unwrap(),
+        std::fs::read_to_string(data("rpict-options.defaults")).unwrap()
+    );
+    assert_eq!(rpict(&["-version"]).stdout, b"RADIANCE 6.0a\n");
+}
+
+#[test]
+fn resolution_fit_pixel_aspect_and_empty_pictures() {
+    let res = |args: &[&str]| {
+        let out = rpict(args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let p = read_picture(&mut &out.stdout[..]).unwrap();
+        (p.width, p.height, p.info.pixaspect)
+    };
+    assert_eq!(res(&["-vh", "60", "-vv", "40", "-x", "16", "-y", "8", "-ps", "1", "scene.oct"]), (13, 8, 1.0));
+    assert_eq!(res(&["-pa", "2", "-x", "4", "-y", "4", "scene.oct"]), (4, 2, 2.0));
+    let (w, h, pa) = res(&["-pa", "0", "-vh", "60", "-vv", "40", "-x", "10", "-y", "10", "scene.oct"]);
+    assert_eq!((w, h), (10, 10));
+    assert!((pa - 0.6303).abs() < 1e-3, "{pa}");
+    let out = rpict(&["-x", "0", "scene.oct"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("warning - empty output picture"));
+    assert!(out.stdout.ends_with(b"FORMAT=32-bit_rle_rgbe\n\n-Y        0 +X        0\n"));
+}
+
+#[test]
+fn octree_from_standard_input_and_output_files() {
+    let dir = std::env::temp_dir().join(format!("rpict-golden-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pic = dir.join("a.hdr");
+    let z = dir.join("a.z");
+    let oct = std::fs::File::open(data("scene.oct")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rpict"))
+        .args(["-x", "8", "-y", "8", "-ps", "1", "-o"])
+        .arg(&pic)
+        .arg("-z")
+        .arg(&z)
+        .stdin(oct)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stdout.is_empty());
+    let p = read_picture(&mut &std::fs::read(&pic).unwrap()[..]).unwrap();
+    assert_eq!((p.width, p.height), (8, 8));
+    assert_eq!(std::fs::metadata(&z).unwrap().len(), 8 * 8 * 4);
+    // The output file is created exclusively.
+    let again = rpict(&["-x", "8", "-y", "8", "-o", pic.to_str().unwrap(), "scene.oct"]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains(&format!("cannot open output file \"{}\": File exists", pic.display())));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn view_files_and_errors() {
+    // A picture is a view file: its rpict line and VIEW= apply.
+    let out = rpict(&["-vf", "view_h.hdr", "-x", "16", "-y", "16", "-ps", "1", "scene.oct"]);
+    assert!(out.status.success());
+    let p = read_picture(&mut &out.stdout[..]).unwrap();
+    assert!(p.info.lines.iter().any(|l| l.starts_with("VIEW= -vth -vp 0 -3 1.5")));
+    let err = |args: &[&str]| {
+        let out = rpict(args);
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    assert_eq!(err(&["-vtq", "scene.oct"]), (Some(1), "rpict: fatal - unknown view type\n".into()));
+    assert_eq!(err(&["-vh", "190", "scene.oct"]), (Some(1), "rpict: fatal - illegal horizontal view size\n".into()));
+    assert_eq!(err(&["-vf", "views.txt", "scene.oct"]), (Some(1), "rpict: fatal - bad view file \"views.txt\"\n".into()));
+    assert_eq!(err(&["-vf", "nope.vf", "scene.oct"]).0, Some(2));
+    assert_eq!(err(&["-vp", "1", "scene.oct"]), (Some(1), "rpict: fatal - command line error at '-vp'\n".into()));
+    let (code, msg) = err(&["-ps", "20", "-x", "4", "-y", "4", "scene.oct"]);
+    assert_eq!(code, Some(0));
+    assert!(msg.contains("rpict: warning - pixel sampling reduced from 20 to 16"));
+}
