@@ -1,0 +1,100 @@
+//! Our rpict against real rpict on every oracle scene (radiance-scenes/*,
+//! each with its view.vf) for each of the six view types, at -ab 0 -ps 1
+//! -pj 0 -dj 0, and once with the default adaptive sampling at -pj 0.
+//! Skips with a notice when real Radiance is not installed.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use radiance::io::picture::{read_picture, Picture};
+
+fn oracle() -> Option<(PathBuf, String)> {
+    let bin = std::env::var_os("RADIANCE_BIN")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("/root/.cache/radiance-oracle/1.3.1/pyradiance/bin"));
+    let lib = std::env::var("RADIANCE_LIB")
+        .unwrap_or_else(|_| "/root/.cache/radiance-oracle/1.3.1/pyradiance/lib".to_string());
+    if bin.join("rpict").exists() && bin.join("oconv").exists() {
+        Some((bin, format!(".:{lib}")))
+    } else {
+        eprintln!("notice: real Radiance not installed; skipping the rpict oracle comparison");
+        None
+    }
+}
+
+const VIEWS: &[&str] = &[
+    "-vtv",
+    "-vtl -vh 4 -vv 3",
+    "-vtc -vh 180 -vv 60",
+    "-vth -vh 180 -vv 180",
+    "-vta -vh 180 -vv 180",
+    "-vts -vh 180 -vv 180",
+];
+
+fn render(program: &Path, dir: &Path, raypath: &str, args: &[String]) -> Picture {
+    let out = Command::new(program).args(args).current_dir(dir).env("RAYPATH", raypath).output().unwrap();
+    assert!(out.status.success(), "{} {args:?}: {}", program.display(), String::from_utf8_lossy(&out.stderr));
+    read_picture(&mut &out.stdout[..]).unwrap()
+}
+
+fn pixel_diff(a: [f32; 3], b: [f32; 3]) -> f64 {
+    let m = a.iter().chain(&b).fold(0f32, |m, &v| m.max(v)) as f64;
+    let d = (0..3).map(|i| (a[i] - b[i]).abs() as f64).fold(0.0, f64::max);
+    if m <= 1e-30 { 0.0 } else { d / m }
+}
+
+/// (median relative difference, share of pixels within 1%).
+fn compare(ours: &Picture, real: &Picture) -> (f64, f64) {
+    let mut d: Vec<f64> = (0..real.height)
+        .flat_map(|y| (0..real.width).map(move |x| (x, y)))
+        .map(|(x, y)| pixel_diff(ours.value(x, y), real.value(x, y)))
+        .collect();
+    d.sort_by(f64::total_cmp);
+    (d[d.len() / 2], d.iter().filter(|&&v| v <= 0.01).count() as f64 / d.len() as f64)
+}
+
+#[test]
+fn every_scene_and_view_type_matches_real_rpict() {
+    let Some((bin, raypath)) = oracle() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("radiance-scenes");
+    let tmp = std::env::temp_dir().join(format!("rpict-oracle-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let ours = PathBuf::from(env!("CARGO_BIN_EXE_rpict"));
+    let mut scenes: Vec<_> = std::fs::read_dir(&root).unwrap().filter_map(|e| e.ok()).map(|e| e.path()).collect();
+    scenes.sort();
+    let mut report = Vec::new();
+    for scene in scenes.iter().filter(|s| s.join("view.vf").exists()) {
+        let name = scene.file_name().unwrap().to_string_lossy().to_string();
+        let oct = tmp.join(format!("{name}.oct"));
+        let out = Command::new(bin.join("oconv")).args(["-f", "scene.rad"]).current_dir(scene).env("RAYPATH", &raypath).output().unwrap();
+        assert!(out.status.success(), "oconv {name}");
+        std::fs::write(&oct, out.stdout).unwrap();
+        // The scene's own rendering options (mirror_seam: -dr 0).
+        let extra: Vec<String> = std::fs::read_to_string(scene.join("rtrace.opt"))
+            .map(|t| t.split_whitespace().map(str::to_string).collect())
+            .unwrap_or_default();
+        let mut runs: Vec<(String, Vec<String>)> = VIEWS
+            .iter()
+            .map(|v| (v.to_string(), format!("{v} -x 48 -y 48 -ab 0 -ps 1 -pj 0 -dj 0")))
+            .map(|(v, a)| (v, a.split_whitespace().map(str::to_string).collect()))
+            .collect();
+        runs.push(("-ps 4".into(), "-x 64 -y 64 -pj 0".split_whitespace().map(str::to_string).collect()));
+        for (label, view_args) in runs {
+            let mut args = vec!["-vf".to_string(), scene.join("view.vf").display().to_string()];
+            args.extend(view_args);
+            args.extend(extra.iter().cloned());
+            args.push(oct.display().to_string());
+            let real = render(&bin.join("rpict"), scene, &raypath, &args);
+            let mine = render(&ours, scene, &raypath, &args);
+            assert_eq!((mine.width, mine.height), (real.width, real.height), "{name} {label}: size");
+            let (median, share) = compare(&mine, &real);
+            report.push(format!("{name:18} {label:22} median {median:.5} within 1%: {:.1}%", 100.0 * share));
+            assert!(median <= 0.01, "{name} {label}: median difference {median}");
+            // Random specular sampling (metal, trans) differs from Radiance's
+            // sequence; everything else is the same ray.
+            assert!(share >= 0.90, "{name} {label}: only {:.1}% of pixels within 1%", 100.0 * share);
+        }
+    }
+    eprintln!("{}", report.join("\n"));
+    std::fs::remove_dir_all(&tmp).ok();
+}
