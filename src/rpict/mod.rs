@@ -380,14 +380,12 @@ fn render_frame(
     let threshold = sample::Threshold { value: o.threshold, depth: depth_file.is_some() };
     let mut sampler = Sampler::new(frame.width, frame.height, psample, threshold, &rays);
     let mut emit = |rows: &[Vec<Sample>], done: f64| -> Result<()> {
-        for row in rows {
-            if let Some(z) = depth.as_mut() {
-                let bytes: Vec<u8> = row.iter().flat_map(|s| s.1.to_ne_bytes()).collect();
-                z.write_all(&bytes).map_err(|e| Error::io("write error in render", &e))?;
-            }
-            writer.row(row)?;
-            progress.rays += row.len() as u64;
+        if let Some(z) = depth.as_mut() {
+            let bytes: Vec<u8> = rows.iter().flatten().flat_map(|s| s.1.to_ne_bytes()).collect();
+            z.write_all(&bytes).map_err(|e| Error::io("write error in render", &e))?;
         }
+        writer.rows(rows)?;
+        progress.rays += rows.iter().map(|r| r.len() as u64).sum::<u64>();
         writer.flush()?;
         progress.update(100.0 * done);
         Ok(())

@@ -33,8 +33,6 @@ impl Write for Destination {
 /// Writes one frame.
 pub struct FrameWriter {
     out: Destination,
-    buf: Vec<u8>,
-    encoded: Vec<[u8; 4]>,
 }
 
 fn write_error(e: &io::Error) -> Error {
@@ -59,7 +57,7 @@ impl FrameWriter {
                 Destination::File(io::BufWriter::with_capacity(1 << 16, f))
             }
         };
-        let mut w = FrameWriter { out, buf: Vec::new(), encoded: Vec::new() };
+        let mut w = FrameWriter { out };
         w.out.write_all(header.as_bytes()).map_err(|e| write_error(&e))?;
         Ok(w)
     }
@@ -69,13 +67,22 @@ impl FrameWriter {
         writeln!(self.out, "{}", res.line()).map_err(|e| write_error(&e))
     }
 
-    /// One row, top of the picture first.
-    pub fn row(&mut self, row: &[Sample]) -> Result<()> {
-        self.encoded.clear();
-        self.encoded.extend(row.iter().map(|s| rgbe_f32(s.0)));
-        self.buf.clear();
-        write_scanline(&mut self.buf, &self.encoded);
-        self.out.write_all(&self.buf).map_err(|e| write_error(&e))
+    /// Rows, top of the picture first (encoded in parallel).
+    pub fn rows(&mut self, rows: &[Vec<Sample>]) -> Result<()> {
+        use rayon::prelude::*;
+        let encoded: Vec<Vec<u8>> = rows
+            .par_iter()
+            .map(|row| {
+                let pixels: Vec<[u8; 4]> = row.iter().map(|s| rgbe_f32(s.0)).collect();
+                let mut buf = Vec::with_capacity(pixels.len() * 4 + 4);
+                write_scanline(&mut buf, &pixels);
+                buf
+            })
+            .collect();
+        for buf in encoded {
+            self.out.write_all(&buf).map_err(|e| write_error(&e))?;
+        }
+        Ok(())
     }
 
     pub fn flush(&mut self) -> Result<()> {

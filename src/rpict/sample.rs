@@ -84,15 +84,143 @@ fn fill_interval(
         line[half as usize] = (c, z);
         0
     };
-    let (lo, hi) = line.split_at_mut(half as usize);
-    let mut first: Vec<Sample> = lo.to_vec();
-    first.push(hi[0]);
-    let n1 = fill_interval(&mut first, x, y, along_x, (b - 1) / 2, maxdiff, fetch);
-    lo.copy_from_slice(&first[..half as usize]);
+    let n1 = fill_interval(&mut line[..=half as usize], x, y, along_x, (b - 1) / 2, maxdiff, fetch);
     let (nx, ny) = if along_x { (x + half, y) } else { (x, y + half) };
-    let n2 = fill_interval(hi, nx, ny, along_x, b / 2, maxdiff, fetch);
+    let n2 = fill_interval(&mut line[half as usize..], nx, ny, along_x, b / 2, maxdiff, fetch);
     ncut + n1 + n2
 }
+
+/// Samples already taken for a run of rows (`ylo` … `ylo + rows − 1`).
+struct Cache {
+    ylo: i32,
+    rows: i32,
+    width: i32,
+    data: Vec<Option<Sample>>,
+}
+
+impl Cache {
+    fn new(ylo: i32, yhi: i32, width: i32) -> Cache {
+        let rows = (yhi - ylo + 1).max(0);
+        Cache { ylo, rows, width, data: vec![None; (rows * width) as usize] }
+    }
+
+    fn index(&self, x: i32, y: i32) -> Option<usize> {
+        let r = y - self.ylo;
+        (r >= 0 && r < self.rows && x >= 0 && x < self.width).then(|| (r * self.width + x) as usize)
+    }
+
+    fn get(&self, x: i32, y: i32) -> Option<Sample> {
+        self.index(x, y).and_then(|i| self.data[i])
+    }
+
+    fn put(&mut self, x: i32, y: i32, s: Sample) {
+        if let Some(i) = self.index(x, y) {
+            self.data[i] = Some(s);
+        }
+    }
+}
+
+/// The grid of one base scanline: (pixel, interval start, interval length)
+/// for pixel 0 and every `hstep` from a start staggered by the call's
+/// parity, the last one moved to the end of the line.
+fn line_grid(width: i32, hstep: i32, odd: bool) -> Vec<(i32, i32, i32)> {
+    let mut xstep = hstep;
+    let mut grid = vec![(0, 0, xstep)];
+    let mut i = if odd { xstep } else { xstep / 2 };
+    while i < width - 1 + xstep {
+        if i >= width {
+            xstep += width - 1 - i;
+            i = width - 1;
+        }
+        let start = if i <= xstep { 0 } else { i - xstep };
+        grid.push((i, start, i - start));
+        i += xstep;
+    }
+    grid
+}
+
+/// What speculative sampling needs of a sampler (shared with its replay).
+#[derive(Clone, Copy)]
+struct Params<'a> {
+    width: i32,
+    hstep: i32,
+    maxdiff: Threshold,
+    source: &'a dyn PixelSource,
+}
+
+/// Take, in parallel, the samples the chunk will most likely need: each
+/// base line's grid and unforced subdivisions (`lines`: y and call
+/// parity), then each band's unforced columns (`bands`: base y, size),
+/// the band above the first using the exact line `top`.
+fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, i32)], top: Option<(i32, &[Sample])>) -> Option<(i32, Vec<Sample>)> {
+    let (w, source, maxdiff, hstep) = (p.width, p.source, p.maxdiff, p.hstep);
+    let spec_lines: Vec<(i32, Vec<Sample>, Vec<(i32, i32, Sample)>)> = lines
+        .par_iter()
+        .map(|&(y, odd)| {
+            let mut taken = Vec::new();
+            let mut line = vec![([0f32; 3], 0f32); w as usize];
+            let grid = line_grid(w, hstep, odd);
+            for &(x, _, _) in &grid {
+                let s = source.sample(x, y);
+                taken.push((x, y, s));
+                line[x as usize] = s;
+            }
+            let mut fetch = |px: i32, py: i32| {
+                let s = source.sample(px, py);
+                taken.push((px, py, s));
+                s
+            };
+            for &(_, start, len) in &grid[1..] {
+                let seg = &mut line[start as usize..=(start + len) as usize];
+                fill_interval(seg, start, y, true, 0, maxdiff, &mut fetch);
+            }
+            (y, line, taken)
+        })
+        .collect();
+    let line_at = |y: i32| -> Option<&[Sample]> {
+        match top {
+            Some((ty, l)) if ty == y => Some(l),
+            _ => spec_lines.iter().find(|(ly, _, _)| *ly == y).map(|(_, l, _)| l.as_slice()),
+        }
+    };
+    let bar_taken: Vec<Vec<(i32, i32, Sample)>> = bands
+        .par_iter()
+        .map(|&(y, ysize)| {
+            let mut taken = Vec::new();
+            let (Some(lo), Some(hi)) = (line_at(y), line_at(y + ysize)) else { return taken };
+            if ysize <= 1 {
+                return taken;
+            }
+            let n = ysize as usize;
+            let mut v = vec![([0f32; 3], 0f32); n + 1];
+            let mut fetch = |px: i32, py: i32| {
+                let s = source.sample(px, py);
+                taken.push((px, py, s));
+                s
+            };
+            for x in 0..w as usize {
+                v[0] = lo[x];
+                v[n] = hi[x];
+                fill_interval(&mut v, x as i32, y, false, 0, maxdiff, &mut fetch);
+            }
+            taken
+        })
+        .collect();
+    for (_, _, taken) in &spec_lines {
+        for &(x, y, s) in taken {
+            cache.put(x, y, s);
+        }
+    }
+    for taken in &bar_taken {
+        for &(x, y, s) in taken {
+            cache.put(x, y, s);
+        }
+    }
+    spec_lines.into_iter().min_by_key(|l| l.0).map(|(y, l, _)| (y, l))
+}
+
+/// Scanlines of a chunk of bands this many at a time.
+const BANDS_PER_CHUNK: usize = 24;
 
 /// One picture's sampler state.
 pub struct Sampler<'a> {
@@ -117,49 +245,32 @@ impl<'a> Sampler<'a> {
         Sampler { width, height, hstep, ystep, maxdiff, source, calls: 0, density }
     }
 
-    /// Fill scanline `y` (Radiance's fillscanline).
-    fn fill_line(&mut self, line: &mut [Sample], y: i32) {
+    /// Fill scanline `y` exactly as Radiance's fillscanline decides,
+    /// taking samples from `cache` where it has them.
+    fn fill_line(&mut self, cache: &mut Cache, line: &mut [Sample], y: i32) {
         self.calls += 1;
         let odd = self.calls & 1 == 1;
-        let xres = self.width;
-        let mut xstep = self.hstep;
-        // The grid: pixel 0, then every xstep from a staggered start, the
-        // last one moved to the end of the line.
-        let mut grid = vec![(0, 0, xstep)]; // (pixel, interval start, interval length)
-        let mut i = if odd { xstep } else { xstep / 2 };
-        while i < xres - 1 + xstep {
-            if i >= xres {
-                xstep += xres - 1 - i;
-                i = xres - 1;
-            }
-            let start = if i <= xstep { 0 } else { i - xstep };
-            grid.push((i, start, i - start));
-            i += xstep;
-        }
-        let values: Vec<Sample> = grid.par_iter().map(|&(x, _, _)| self.source.sample(x, y)).collect();
-        for (&(x, _, _), &v) in grid.iter().zip(&values) {
-            line[x as usize] = v;
+        let source = self.source;
+        let mut fetch = |px: i32, py: i32| {
+            cache.get(px, py).unwrap_or_else(|| {
+                let s = source.sample(px, py);
+                cache.put(px, py, s);
+                s
+            })
+        };
+        let grid = line_grid(self.width, self.hstep, odd);
+        for &(x, _, _) in &grid {
+            line[x as usize] = fetch(x, y);
         }
         let intervals = &grid[1..];
-        let maxdiff = self.maxdiff;
-        let source = self.source;
         match self.density.as_mut() {
             Some(sd) => {
-                // Every interval's forcing comes from the previous line.
-                let forced: Vec<i32> = (0..intervals.len()).map(|k| sd[k].max(sd[k + 1])).collect();
-                let results: Vec<(Vec<Sample>, i32)> = intervals
-                    .par_iter()
-                    .zip(forced.par_iter())
-                    .map(|(&(_, start, len), &b)| {
-                        let mut seg = line[start as usize..=(start + len) as usize].to_vec();
-                        let mut fetch = |px: i32, py: i32| source.sample(px, py);
-                        let n = fill_interval(&mut seg, start, y, true, b / 2, maxdiff, &mut fetch);
-                        (seg, n)
-                    })
-                    .collect();
+                // Each interval's forcing comes from the previous line.
                 let mut bl = self.hstep;
-                for (k, (&(_, start, _), (seg, n))) in intervals.iter().zip(results).enumerate() {
-                    line[start as usize..start as usize + seg.len()].copy_from_slice(&seg);
+                for (k, &(_, start, len)) in intervals.iter().enumerate() {
+                    let b = sd[k].max(sd[k + 1]);
+                    let seg = &mut line[start as usize..=(start + len) as usize];
+                    let n = fill_interval(seg, start, y, true, b / 2, self.maxdiff, &mut fetch);
                     sd[k] = if odd { bl } else { n };
                     bl = n;
                 }
@@ -168,13 +279,10 @@ impl<'a> Sampler<'a> {
                 }
             }
             None => {
-                // Steps of one or two pixels: nothing to subdivide but
-                // Radiance's chain of counts, kept for fidelity.
                 let mut b = self.hstep;
                 for &(_, start, len) in intervals {
                     let seg = &mut line[start as usize..=(start + len) as usize];
-                    let mut fetch = |px: i32, py: i32| source.sample(px, py);
-                    b = fill_interval(seg, start, y, true, b / 2, maxdiff, &mut fetch);
+                    b = fill_interval(seg, start, y, true, b / 2, self.maxdiff, &mut fetch);
                 }
             }
         }
@@ -182,45 +290,25 @@ impl<'a> Sampler<'a> {
 
     /// Fill the rows between base lines `rows[0]` (at y) and `rows[ysize]`
     /// column by column (Radiance's fillscanbar).
-    fn fill_bar(&self, rows: &mut [Vec<Sample>], y: i32, ysize: i32) {
+    fn fill_bar(&self, cache: &mut Cache, rows: &mut [Vec<Sample>], y: i32, ysize: i32) {
         if ysize <= 1 {
             return;
         }
         let n = ysize as usize;
-        let maxdiff = self.maxdiff;
         let source = self.source;
-        let (bottom, top) = (rows[0].clone(), rows[n].clone());
-        let column = |x: usize| -> Vec<Sample> {
-            let mut v = vec![bottom[x]; n + 1];
-            v[n] = top[x];
-            v
-        };
-        // Unforced, in parallel; remember what each sampled.
-        let speculative: Vec<(Vec<Sample>, i32, Vec<Option<Sample>>)> = (0..self.width as usize)
-            .into_par_iter()
-            .map(|x| {
-                let mut v = column(x);
-                let mut taken = vec![None; n + 1];
-                let mut fetch = |px: i32, py: i32| {
-                    let s = source.sample(px, py);
-                    taken[(py - y) as usize] = Some(s);
-                    s
-                };
-                let cut = fill_interval(&mut v, x as i32, y, false, 0, maxdiff, &mut fetch);
-                (v, cut, taken)
+        let mut fetch = |px: i32, py: i32| {
+            cache.get(px, py).unwrap_or_else(|| {
+                let s = source.sample(px, py);
+                cache.put(px, py, s);
+                s
             })
-            .collect();
+        };
         let mut b = ysize;
-        for (x, (spec, cut, taken)) in speculative.into_iter().enumerate() {
-            let (v, ncut) = if b / 2 == 0 {
-                (spec, cut)
-            } else {
-                let mut v = column(x);
-                let mut fetch = |px: i32, py: i32| taken[(py - y) as usize].unwrap_or_else(|| source.sample(px, py));
-                let c = fill_interval(&mut v, x as i32, y, false, b / 2, maxdiff, &mut fetch);
-                (v, c)
-            };
-            b = ncut;
+        let mut v = vec![([0f32; 3], 0f32); n + 1];
+        for x in 0..self.width as usize {
+            v[0] = rows[0][x];
+            v[n] = rows[n][x];
+            b = fill_interval(&mut v, x as i32, y, false, b / 2, self.maxdiff, &mut fetch);
             for j in 1..n {
                 rows[j][x] = v[j];
             }
@@ -229,31 +317,84 @@ impl<'a> Sampler<'a> {
 
     /// Render the picture band by band from the top; `emit` gets each
     /// finished run of rows, top row first, and the fraction done.
+    ///
+    /// Chunks of bands are sampled speculatively in parallel, then replayed
+    /// in Radiance's order (which takes the few samples the speculation
+    /// missed); the replay of one chunk runs beside the speculation for
+    /// the next.
     pub fn render(&mut self, emit: &mut dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()>) -> crate::Result<()> {
-        let (w, h) = (self.width as usize, self.height);
+        let h = self.height;
         if self.hstep == 1 && self.ystep == 1 {
             return self.render_every_pixel(emit);
         }
+        // The bands, as rpict walks them: (base line y, band height).
+        let mut bands = Vec::new();
         let mut ystep = self.ystep;
-        let mut rows: Vec<Vec<Sample>> = vec![vec![([0.0; 3], 0.0); w]; (ystep + 1) as usize];
-        let mut ypos = h - 1;
-        let mut base = std::mem::take(&mut rows[0]);
-        self.fill_line(&mut base, ypos);
-        rows[0] = base;
-        ypos -= ystep;
+        let mut ypos = h - 1 - ystep;
         while ypos > -ystep {
             if ypos < 0 {
                 ystep += ypos;
                 ypos = 0;
             }
-            rows.swap(0, ystep as usize);
-            let mut base = std::mem::take(&mut rows[0]);
-            self.fill_line(&mut base, ypos);
-            rows[0] = base;
-            self.fill_bar(&mut rows[..=ystep as usize], ypos, ystep);
-            let band: Vec<Vec<Sample>> = (1..=ystep as usize).rev().map(|i| rows[i].clone()).collect();
-            emit(&band, (h - 1 - ypos) as f64 / h as f64)?;
+            bands.push((ypos, ystep));
             ypos -= ystep;
+        }
+        let chunks: Vec<&[(i32, i32)]> = bands.chunks(BANDS_PER_CHUNK).collect();
+        let params = Params { width: self.width, hstep: self.hstep, maxdiff: self.maxdiff, source: self.source };
+        // Speculation for chunk k: its lines with their call parity.
+        let plan = |k: usize| -> (Vec<(i32, bool)>, i32, i32) {
+            let mut call = 0u32;
+            let mut lines = Vec::new();
+            let top = if k == 0 { h - 1 } else { chunks[k - 1].last().map_or(h - 1, |b| b.0) };
+            // The first line was call 1; each band's base line one more.
+            call += 1 + chunks[..k].iter().map(|c| c.len() as u32).sum::<u32>();
+            for &(y, _) in chunks[k] {
+                call += 1;
+                lines.push((y, call & 1 == 1));
+            }
+            let ylo = chunks[k].last().map_or(top, |b| b.0);
+            (lines, ylo, top)
+        };
+        let speculate = |k: usize, top_line: Option<(i32, Vec<Sample>)>| -> (Cache, Option<(i32, Vec<Sample>)>) {
+            if k >= chunks.len() {
+                return (Cache::new(0, -1, 0), None);
+            }
+            let (lines, ylo, top) = plan(k);
+            let mut cache = Cache::new(ylo, top, params.width);
+            let top_ref = top_line.as_ref().map(|(y, l)| (*y, l.as_slice()));
+            let last = prefetch(params, &mut cache, &lines, chunks[k], top_ref);
+            (cache, last)
+        };
+        let w = self.width as usize;
+        let mut rows: Vec<Vec<Sample>> = vec![vec![([0.0; 3], 0.0); w]; (self.ystep + 1) as usize];
+        // The first line, then each chunk.
+        let mut first_cache = Cache::new(h - 1, h - 1, self.width);
+        prefetch(params, &mut first_cache, &[(h - 1, true)], &[], None);
+        let mut base = std::mem::take(&mut rows[0]);
+        self.fill_line(&mut first_cache, &mut base, h - 1);
+        rows[0] = base;
+        let mut next = speculate(0, Some((h - 1, rows[0].clone())));
+        for k in 0..chunks.len() {
+            let (mut cache, last) = std::mem::replace(&mut next, (Cache::new(0, -1, 0), None));
+            let chunk = chunks[k];
+            let (out, spec) = rayon::join(
+                || {
+                    let mut out: Vec<Vec<Sample>> = Vec::new();
+                    for &(ypos, ystep) in chunk {
+                        rows.swap(0, ystep as usize);
+                        let mut base = std::mem::take(&mut rows[0]);
+                        self.fill_line(&mut cache, &mut base, ypos);
+                        rows[0] = base;
+                        self.fill_bar(&mut cache, &mut rows[..=ystep as usize], ypos, ystep);
+                        out.extend((1..=ystep as usize).rev().map(|i| rows[i].clone()));
+                    }
+                    out
+                },
+                || speculate(k + 1, last),
+            );
+            next = spec;
+            let ypos = chunk.last().map_or(0, |b| b.0);
+            emit(&out, (h - 1 - ypos) as f64 / h as f64)?;
         }
         emit(&rows[..1], 1.0)
     }
