@@ -165,3 +165,57 @@ fn view_files_and_errors() {
     assert_eq!(code, Some(0));
     assert!(msg.contains("rpict: warning - pixel sampling reduced from 20 to 16"));
 }
+
+#[test]
+fn exr_and_png_beside_hdr() {
+    let dir = std::env::temp_dir().join(format!("rpict-formats-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, view) = views().into_iter().find(|(t, _)| t == "v").unwrap();
+    let render = |extra: &[&str]| {
+        let mut args: Vec<&str> = view.iter().map(String::as_str).collect();
+        args.extend(["-x", "24", "-y", "24", "-ps", "1", "--threads", "1"]);
+        args.extend(extra);
+        args.push("scene.oct");
+        let out = rpict(&args);
+        assert!(out.status.success(), "{extra:?}: {}", String::from_utf8_lossy(&out.stderr));
+        out.stdout
+    };
+    let exr_path = dir.join("a.exr");
+    let png_path = dir.join("a.png");
+    render(&["-o", exr_path.to_str().unwrap()]);
+    render(&["-o", png_path.to_str().unwrap(), "--exposure", "2"]);
+    let png_stdout = render(&["--format", "png", "--exposure", "2"]);
+    assert_eq!(png_stdout, std::fs::read(&png_path).unwrap());
+    let hdr = read_picture(&mut &render(&[])[..]).unwrap();
+
+    // EXR: float RGB of the same pixels (the .hdr holds them in RGBE), the view kept.
+    let image = exr::prelude::read_first_flat_layer_from_file(&exr_path).unwrap();
+    let layer = &image.layer_data;
+    assert_eq!((layer.size.0, layer.size.1), (hdr.width, hdr.height));
+    let view_attr = layer.attributes.other.get(&exr::prelude::Text::from("radiance_view")).unwrap();
+    let hdr_view = hdr.info.views[0].trim().to_string();
+    assert_eq!(format!("{view_attr:?}"), format!("Text(exr::Text(\"{hdr_view}\"))"));
+    let channel = |name: &str| -> Vec<f32> {
+        let c = layer.channel_data.list.iter().find(|c| c.name == exr::prelude::Text::from(name)).unwrap();
+        (0..hdr.width * hdr.height).map(|i| c.sample_data.value_by_flat_index(i).to_f32()).collect()
+    };
+    let (r, g, b) = (channel("R"), channel("G"), channel("B"));
+    let mut floats = Vec::new();
+    for y in 0..hdr.height {
+        for x in 0..hdr.width {
+            let i = y * hdr.width + x;
+            let f = [r[i], g[i], b[i]];
+            assert_eq!(radiance::io::picture::rgbe_f32(f), hdr.pixels[i], "pixel {x},{y}");
+            floats.push(f);
+        }
+    }
+
+    // PNG: 8-bit sRGB of value × exposure.
+    let png = image::load_from_memory(&png_stdout).unwrap().to_rgb8();
+    assert_eq!((png.width() as usize, png.height() as usize), (hdr.width, hdr.height));
+    for (i, p) in png.pixels().enumerate() {
+        let want = floats[i].map(|c| radiance::rpict::output::srgb(c as f64 * 2.0));
+        assert_eq!(p.0, want, "pixel {i}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -349,7 +349,7 @@ fn render_frame(
     let o = &setup.options;
     let format = o.format.or(output.map(PictureFormat::from_file_name)).unwrap_or(PictureFormat::Hdr);
     let header = format!("{head}{}", frame.header_tail(SystemTime::now()));
-    let mut writer = FrameWriter::open(format, output, header, frame)?;
+    let mut writer = FrameWriter::open(format, output, header, frame, o.exposure)?;
     if frame.width <= 0 || frame.height <= 0 {
         warning("empty output picture");
         return writer.finish_empty();

@@ -69,6 +69,8 @@ pub struct RpictOptions {
     pub format: Option<PictureFormat>,
     /// `--threads N`.
     pub threads: Option<usize>,
+    /// `--exposure F`: PNG multiplier (automatic without).
+    pub exposure: Option<f64>,
 }
 
 impl Default for RpictOptions {
@@ -93,6 +95,7 @@ impl Default for RpictOptions {
             recover: None,
             format: None,
             threads: None,
+            exposure: None,
         }
     }
 }
@@ -119,6 +122,8 @@ Radiance rpict options (see rpict(1)); -defaults prints them with their values.
 Options of this implementation:
   --threads N           render with N threads (default: all cores)
   --format hdr|exr|png  picture format (default: from the -o name, else hdr)
+  --exposure F          PNG: multiply values by F before the sRGB curve
+                        (default: the average luminance becomes 0.5)
   --help                print this text
 ";
 
@@ -297,6 +302,12 @@ pub fn parse_command_line(mut args: Vec<String>) -> Result<Parsed> {
             "--threads" => {
                 let n = args.get(at + 1).and_then(|v| v.parse::<usize>().ok()).filter(|&n| n > 0);
                 opts.threads = Some(n.ok_or_else(|| command_line_error("--threads"))?);
+                at += 2;
+                continue;
+            }
+            "--exposure" => {
+                let e = args.get(at + 1).and_then(|v| v.parse::<f64>().ok()).filter(|e| e.is_finite() && *e > 0.0);
+                opts.exposure = Some(e.ok_or_else(|| command_line_error("--exposure"))?);
                 at += 2;
                 continue;
             }
