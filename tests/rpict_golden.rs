@@ -219,3 +219,35 @@ fn exr_and_png_beside_hdr() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn sequences_and_progress_reports() {
+    use std::io::Write;
+    let views = "VIEW= -vtv -vp 0 -4 2 -vd 0 1 -0.3\njunk line\nrpict -vth -vh 180 -vv 180\nVIEW= -vtl -vh 6 -vv 6\n";
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rpict"))
+        .args(["-S", "2", "-x", "8", "-y", "8", "-ps", "1", "-t", "1", "scene.oct"])
+        .current_dir(data(""))
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(views.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    // As real rpict: the first frame has the full header, later ones start at FRAME=.
+    let mut rest = &out.stdout[..];
+    let mut frames = Vec::new();
+    while !rest.is_empty() {
+        let p = read_picture(&mut rest).unwrap();
+        frames.push(p);
+    }
+    assert_eq!(frames.len(), 3);
+    assert_eq!(frames[0].info.lines[0], "#?RADIANCE");
+    assert_eq!(frames[0].info.lines[4], "FRAME=2");
+    assert_eq!(frames[1].info.lines[0], "FRAME=3");
+    assert_eq!(frames[2].info.lines[0], "FRAME=4");
+    assert_eq!(frames[2].info.views[0], " -vtl -vp 0 -4 2 -vd 0 1 -0.3 -vu 0 0 1 -vh 6 -vv 6 -vo 0 -va 0 -vs 0 -vl 0");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.lines().any(|l| l.starts_with("rpict: ") && l.contains(" rays, 100.00% after ")), "{err}");
+}

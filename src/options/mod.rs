@@ -2,9 +2,11 @@
 //! (`rtrace-rpict-cli.md` §1–§2).
 
 pub mod args;
+pub mod colour;
 pub mod defaults;
 pub mod expand;
 pub mod render_options;
+pub mod scan;
 
 pub use args::command_line_error;
 pub use expand::expand_at;

@@ -307,6 +307,9 @@ fn render_all(setup: &RpictSetup, view: View, psample: i32, opened: &Opened) -> 
         view.setup().map_err(Error::user)?;
         let frame = Frame::fit(view.clone(), o, number);
         let out = o.output.as_deref().map(|p| frame_name(p, number));
+        if o.report_interval > 0 {
+            eprintln!("FRAME {number}:{}", view.format());
+        }
         if let Some(name) = &out {
             if std::path::Path::new(name).exists() {
                 number += 1;

@@ -3,8 +3,9 @@
 //! `--threads N`, `--format hdr|exr|png`, `--help`.
 
 use crate::options::args::{atof, atoi, command_line_error, expect, toggle};
+use crate::options::colour::parse_colour_option;
+use crate::options::scan::{scan_options, OptionScanner, Scanned};
 use crate::options::defaults::{bool_line, c_fixed, render_defaults};
-use crate::options::expand::expand_at;
 use crate::options::render_options::parse_render_option;
 use crate::render::RenderOptions;
 use crate::view::{apply_view_file, View};
@@ -208,25 +209,6 @@ impl RpictOptions {
                     self.aperture = float(3)?;
                     Ok(1)
                 }
-                b'R' if &word[2..] == "RGB" => Ok(0),
-                b'X' if &word[2..] == "XYZ" => Err(only_rgb()),
-                b'c' => {
-                    expect(words, at, 3, "ffffffff")?;
-                    let standard = [0.640, 0.330, 0.290, 0.600, 0.150, 0.060, 0.3333, 0.3333];
-                    let is_standard = (0..8).all(|k| (atof(&words[at + 1 + k]) - standard[k]).abs() <= 0.001);
-                    if is_standard { Ok(8) } else { Err(only_rgb()) }
-                }
-                _ => Err(bad()),
-            },
-            b'c' => match b.get(2) {
-                Some(b's') => {
-                    if int(3)? == 3 {
-                        Ok(1)
-                    } else {
-                        Err(Error::unsupported("spectral sampling (-cs) is not supported"))
-                    }
-                }
-                Some(b'w' | b'o') => Err(Error::unsupported("spectral options are not supported")),
                 _ => Err(bad()),
             },
             b'x' => {
@@ -277,62 +259,62 @@ impl RpictOptions {
     }
 }
 
-fn only_rgb() -> Error {
-    Error::unsupported("only -pRGB colour output is supported")
+/// rpict's options in the shared option loop (with argv[0] for view lines).
+struct Scanner {
+    opts: RpictOptions,
+    progname: String,
+}
+
+impl OptionScanner for Scanner {
+    fn defaults_text(&self) -> String {
+        self.opts.defaults_text()
+    }
+
+    fn usage(&self) -> &'static str {
+        USAGE
+    }
+
+    fn set_threads(&mut self, n: usize) {
+        self.opts.threads = Some(n);
+    }
+
+    fn option(&mut self, words: &[String], at: usize) -> Result<usize> {
+        let opts = &mut self.opts;
+        match words[at].as_str() {
+            "--exposure" => {
+                let e = words.get(at + 1).and_then(|v| v.parse::<f64>().ok()).filter(|e| e.is_finite() && *e > 0.0);
+                opts.exposure = Some(e.ok_or_else(|| command_line_error("--exposure"))?);
+                return Ok(1);
+            }
+            "--format" => {
+                let f = words.get(at + 1).and_then(|v| PictureFormat::from_name(v));
+                opts.format = Some(f.ok_or_else(|| command_line_error("--format"))?);
+                return Ok(1);
+            }
+            _ => {}
+        }
+        if let Some(n) = parse_render_option(words, at, &mut opts.render)? {
+            return Ok(n);
+        }
+        if let Some(n) = parse_colour_option(words, at)? {
+            return Ok(n);
+        }
+        if let Some(n) = opts.view.parse_option(words, at) {
+            return Ok(n);
+        }
+        opts.parse_own(words, at, &self.progname)
+    }
 }
 
 /// Parse rpict's arguments (`args[0]` is the program name).
 pub fn parse_command_line(mut args: Vec<String>) -> Result<Parsed> {
-    let mut opts = RpictOptions::default();
-    if let Some(first) = args.first_mut() {
-        *first = first.rsplit('/').next().unwrap_or(first).to_string();
-    }
-    let progname = args.first().cloned().unwrap_or_else(|| "rpict".to_string());
-    let mut at = 1;
-    loop {
-        expand_at(&mut args, at)?;
-        let Some(word) = args.get(at) else { break };
-        if !word.starts_with('-') {
-            break;
-        }
-        match word.as_str() {
-            "-version" => return Ok(Parsed::Print(format!("{}\n", crate::VERSION))),
-            "-defaults" | "-help" => return Ok(Parsed::Print(opts.defaults_text())),
-            "--help" => return Ok(Parsed::Print(USAGE.to_string())),
-            "--threads" => {
-                let n = args.get(at + 1).and_then(|v| v.parse::<usize>().ok()).filter(|&n| n > 0);
-                opts.threads = Some(n.ok_or_else(|| command_line_error("--threads"))?);
-                at += 2;
-                continue;
-            }
-            "--exposure" => {
-                let e = args.get(at + 1).and_then(|v| v.parse::<f64>().ok()).filter(|e| e.is_finite() && *e > 0.0);
-                opts.exposure = Some(e.ok_or_else(|| command_line_error("--exposure"))?);
-                at += 2;
-                continue;
-            }
-            "--format" => {
-                let f = args.get(at + 1).and_then(|v| PictureFormat::from_name(v));
-                opts.format = Some(f.ok_or_else(|| command_line_error("--format"))?);
-                at += 2;
-                continue;
-            }
-            _ => {}
-        }
-        if let Some(n) = parse_render_option(&args, at, &mut opts.render)? {
-            at += 1 + n;
-            continue;
-        }
-        if let Some(n) = opts.view.parse_option(&args, at) {
-            at += 1 + n;
-            continue;
-        }
-        at += 1 + opts.parse_own(&args, at, &progname)?;
-    }
-    if at + 1 < args.len() {
-        return Err(command_line_error(&args[at]));
-    }
-    let octree = args.get(at).cloned();
+    let progname = args.first().map(|a| a.rsplit('/').next().unwrap_or(a).to_string()).unwrap_or_else(|| "rpict".into());
+    let mut scanner = Scanner { opts: RpictOptions::default(), progname };
+    let (at, octree) = match scan_options(&mut args, &mut scanner)? {
+        Scanned::Print(text) => return Ok(Parsed::Print(text)),
+        Scanned::Run { at, trailing } => (at, trailing),
+    };
+    let opts = scanner.opts;
     if opts.sequence_start > 0 && octree.is_none() {
         return Err(Error::user("missing octree argument"));
     }

@@ -1,9 +1,10 @@
 //! rtrace's command line (`rtrace-rpict-cli.md` §1–§2): Radiance-style
 //! options, `-version`, `-defaults`, and our GNU `--threads N`, `--help`.
 
-use crate::options::args::{atof, atoi, command_line_error, expect, toggle};
+use crate::options::args::{atoi, command_line_error, expect, toggle};
+use crate::options::colour::{only_rgb, parse_colour_option};
 use crate::options::defaults::{bool_line, render_defaults};
-use crate::options::expand::expand_at;
+use crate::options::scan::{scan_options, OptionScanner, Scanned};
 use crate::options::render_options::{modifier_list_option, parse_render_option};
 use crate::render::options::ModifierList;
 use crate::render::RenderOptions;
@@ -201,74 +202,45 @@ impl RtraceOptions {
                 modifier_list_option(words, at, "trace", &mut self.trace_modifiers)?;
                 Ok(1)
             }
-            b'p' => match b.get(2) {
-                Some(b'R') if &word[2..] == "RGB" => Ok(0),
-                Some(b'c') => {
-                    expect(words, at, 3, "ffffffff")?;
-                    let standard = [0.640, 0.330, 0.290, 0.600, 0.150, 0.060, 0.3333, 0.3333];
-                    let is_standard = (0..8).all(|k| (atof(&words[at + 1 + k]) - standard[k]).abs() <= 0.001);
-                    if is_standard { Ok(8) } else { Err(only_rgb()) }
-                }
-                Some(b'X') if &word[2..] == "XYZ" => Err(only_rgb()),
-                Some(b'Y' | b'S' | b'M') => Err(only_rgb()),
-                _ => Err(bad()),
-            },
-            b'c' => match b.get(2) {
-                Some(b's') => {
-                    if int(3)? == 3 {
-                        Ok(1)
-                    } else {
-                        Err(Error::unsupported("spectral sampling (-cs) is not supported"))
-                    }
-                }
-                Some(b'w' | b'o') => Err(Error::unsupported("spectral options are not supported")),
-                _ => Err(bad()),
-            },
+            b'p' if matches!(b.get(2), Some(b'Y' | b'S' | b'M')) => Err(only_rgb()),
             b'P' => Err(Error::unsupported("persistent processes (-P) are not supported")),
             _ => Err(bad()),
         }
     }
 }
 
-fn only_rgb() -> Error {
-    Error::unsupported("only -pRGB colour output is supported")
+impl OptionScanner for RtraceOptions {
+    fn defaults_text(&self) -> String {
+        RtraceOptions::defaults_text(self)
+    }
+
+    fn usage(&self) -> &'static str {
+        USAGE
+    }
+
+    fn set_threads(&mut self, n: usize) {
+        self.threads = Some(n);
+    }
+
+    fn option(&mut self, words: &[String], at: usize) -> Result<usize> {
+        if let Some(n) = parse_render_option(words, at, &mut self.render)? {
+            return Ok(n);
+        }
+        if let Some(n) = parse_colour_option(words, at)? {
+            return Ok(n);
+        }
+        self.parse_own(words, at)
+    }
 }
 
 /// Parse rtrace's arguments (`args[0]` is the program name).
 pub fn parse_command_line(mut args: Vec<String>) -> Result<Parsed> {
     let mut opts = RtraceOptions::default();
-    if let Some(first) = args.first_mut() {
-        *first = first.rsplit('/').next().unwrap_or(first).to_string();
-    }
-    let mut at = 1;
-    loop {
-        expand_at(&mut args, at)?;
-        let Some(word) = args.get(at) else { break };
-        if !word.starts_with('-') {
-            break;
-        }
-        match word.as_str() {
-            "-version" => return Ok(Parsed::Print(format!("{}\n", crate::VERSION))),
-            "-defaults" | "-help" => return Ok(Parsed::Print(opts.defaults_text())),
-            "--help" => return Ok(Parsed::Print(USAGE.to_string())),
-            "--threads" => {
-                let n = args.get(at + 1).and_then(|v| v.parse::<usize>().ok()).filter(|&n| n > 0);
-                opts.threads = Some(n.ok_or_else(|| command_line_error("--threads"))?);
-                at += 2;
-                continue;
-            }
-            _ => {}
-        }
-        let used = match parse_render_option(&args, at, &mut opts.render)? {
-            Some(n) => n,
-            None => opts.parse_own(&args, at)?,
-        };
-        at += 1 + used;
-    }
-    if at + 1 < args.len() {
-        return Err(command_line_error(&args[at]));
-    }
-    let Some(octree) = args.get(at).cloned() else {
+    let (at, octree) = match scan_options(&mut args, &mut opts)? {
+        Scanned::Print(text) => return Ok(Parsed::Print(text)),
+        Scanned::Run { at, trailing } => (at, trailing),
+    };
+    let Some(octree) = octree else {
         return Err(Error::user("missing octree argument"));
     };
     args.truncate(at);
