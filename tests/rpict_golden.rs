@@ -251,3 +251,37 @@ fn sequences_and_progress_reports() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.lines().any(|l| l.starts_with("rpict: ") && l.contains(" rays, 100.00% after ")), "{err}");
 }
+
+#[test]
+fn recovery_finishes_a_partial_picture() {
+    let dir = std::env::temp_dir().join(format!("rpict-recover-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Real rpict's -ps 1 picture, cut off after a few scanlines.
+    let full = std::fs::read(data("view_v.hdr")).unwrap();
+    let part = dir.join("part.hdr");
+    std::fs::write(&part, &full[..1500]).unwrap();
+    // -ro: view and size come from the file; -x/-y here are overridden.
+    let out = rpict(&["-x", "10", "-y", "10", "-ab", "0", "-ps", "1", "-pj", "0", "-dj", "0", "-ro", part.to_str().unwrap(), "scene.oct"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let done = read_picture(&mut &std::fs::read(&part).unwrap()[..]).unwrap();
+    let real = read_picture(&mut &full[..]).unwrap();
+    assert_eq!(view_of(&done), view_of(&real));
+    assert_pictures_agree(&done, &real, 0.97, "recovered");
+    // The salvaged scanlines are copied as they were.
+    let old = read_picture(&mut &full[..]).unwrap();
+    let body = |bytes: &[u8]| {
+        let h = bytes.windows(2).position(|w| w == b"\n\n").unwrap() + 2;
+        bytes[h..].to_vec()
+    };
+    let salvaged = body(&full[..1500]);
+    assert!(body(&std::fs::read(&part).unwrap()).starts_with(&salvaged[..salvaged.len() - 200]));
+    assert_eq!((old.width, old.height), (done.width, done.height));
+    // Only part.hdr is left: the renamed old file was removed.
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, ["part.hdr"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn view_of(p: &Picture) -> Option<String> {
+    p.info.lines.iter().find(|l| l.starts_with("VIEW=")).cloned()
+}

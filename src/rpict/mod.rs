@@ -256,8 +256,8 @@ pub fn run(args: Vec<String>, open: impl FnOnce(&RpictSetup) -> Result<Opened>) 
     if o.aperture > FTINY {
         return Err(Error::unsupported("depth of field (-pd) is not supported"));
     }
-    if o.recover.is_some() {
-        return Err(Error::unsupported("recovering pictures (-r, -ro) is not supported"));
+    if o.recover.is_some() && o.sequence_start > 0 {
+        return Err(Error::unsupported("recovering sequences (-S with -r) is not supported"));
     }
     if let Some(file) = &o.error_file {
         crate::rtrace::redirect_stderr_to(file, &setup.command)?;
@@ -285,9 +285,13 @@ fn render_all(setup: &RpictSetup, view: View, psample: i32, opened: &Opened) -> 
     let o = &setup.options;
     let head = header_head(&opened.octree_header, &setup.command);
     if o.sequence_start <= 0 {
-        let frame = Frame::fit(view, o, 0);
         let name = o.output.clone();
-        return render_frame(setup, &frame, psample, opened, name.as_deref(), o.depth_file.clone(), &head);
+        let Some(old) = o.recover.clone() else {
+            let frame = Frame::fit(view, o, 0);
+            return render_frame(setup, &frame, psample, opened, name.as_deref(), o.depth_file.clone(), &head, None);
+        };
+        let (frame, old) = recovery_frame(view, o, &old)?;
+        return render_frame(setup, &frame, psample, opened, name.as_deref(), o.depth_file.clone(), &head, old.as_deref());
     }
     // A sequence: one frame per view line on standard input.
     let mut view = view;
@@ -318,7 +322,7 @@ fn render_all(setup: &RpictSetup, view: View, psample: i32, opened: &Opened) -> 
         }
         let zname = o.depth_file.as_deref().map(|p| frame_name(p, number));
         let first = if rendered == 0 || out.is_some() { head.as_str() } else { "" };
-        render_frame(setup, &frame, psample, opened, out.as_deref(), zname, first)?;
+        render_frame(setup, &frame, psample, opened, out.as_deref(), zname, first, None)?;
         rendered += 1;
         number += 1;
     }
@@ -326,6 +330,79 @@ fn render_all(setup: &RpictSetup, view: View, psample: i32, opened: &Opened) -> 
         warning("no output produced");
     }
     Ok(())
+}
+
+/// `-r`/`-ro`: the frame to finish and the file to salvage from. With the
+/// output named like the recover file (`-ro`), that file is first renamed
+/// aside (rpict's `rfXXXXXX` in its folder). The view and size come from
+/// the old picture when it has them.
+fn recovery_frame(mut view: View, o: &RpictOptions, old: &str) -> Result<(Frame, Option<String>)> {
+    let mut old = old.to_string();
+    if o.output.as_deref() == Some(old.as_str()) {
+        let dir = std::path::Path::new(&old).parent().map(|p| p.to_path_buf()).unwrap_or_default();
+        let aside = dir.join(format!("rf{:06}", std::process::id() % 1_000_000)).display().to_string();
+        match std::fs::rename(&old, &aside) {
+            Ok(()) => old = aside,
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {
+                warning(format!("new output file \"{old}\""));
+                return Ok((Frame::fit(view, o, 0), None));
+            }
+            Err(_) => return Err(Error::system(format!("cannot rename \"{old}\" to \"{aside}\""))),
+        }
+    }
+    let progname = crate::error::progname().to_string();
+    let mut recovered = view.clone();
+    let size = crate::view::apply_view_file(&old, &mut recovered, &progname).ok().filter(|&n| n > 0).and_then(|_| {
+        let f = std::fs::File::open(&old).ok()?;
+        let mut r = io::BufReader::new(f);
+        crate::io::picture::read_picture_info(&mut r).ok()?;
+        crate::io::picture::read_resolution(&mut r).ok().flatten()
+    });
+    match size {
+        Some((res, _)) if recovered.setup().is_ok() => {
+            view = recovered;
+            let (w, h) = (res.scan_length() as i32, res.scan_count() as i32);
+            let mut frame = Frame::fit(view, &RpictOptions { x_resolution: w, y_resolution: h, pixel_aspect: 0.0, ..o.clone() }, 0);
+            frame.width = w;
+            frame.height = h;
+            Ok((frame, Some(old)))
+        }
+        _ => {
+            warning(format!("cannot recover view parameters from \"{old}\""));
+            Ok((Frame::fit(view, o, 0), Some(old)))
+        }
+    }
+}
+
+/// Copy the readable scanlines of a partial picture (rpict's salvage);
+/// the old file is removed when they are copied. Returns how many.
+fn salvage(old: &str, frame: &Frame, writer: &mut FrameWriter) -> Result<i32> {
+    let Ok(f) = std::fs::File::open(old) else {
+        warning(format!("cannot open recover file \"{old}\""));
+        return Ok(0);
+    };
+    let mut r = io::BufReader::new(f);
+    let res = crate::io::picture::read_picture_info(&mut r)
+        .ok()
+        .and_then(|_| crate::io::picture::read_resolution(&mut r).ok().flatten())
+        .map(|(res, _)| res);
+    let Some(res) = res.filter(|res| *res == Resolution::standard(res.xr, res.yr)) else {
+        warning(format!("bad recover file \"{old}\" - not removed"));
+        return Ok(0);
+    };
+    if (res.xr as i32, res.yr as i32) != (frame.width, frame.height) {
+        return Err(Error::user(format!("resolution mismatch in recover file \"{old}\"")));
+    }
+    let mut scan = vec![[0u8; 4]; res.xr];
+    let mut n = 0;
+    while n < frame.height && crate::io::picture::read_scanline(&mut r, &mut scan).is_ok() {
+        writer.encoded_row(&scan)?;
+        n += 1;
+    }
+    writer.flush()?;
+    drop(r);
+    let _ = std::fs::remove_file(old);
+    Ok(n)
 }
 
 /// `BufRead::read_line` with our error type.
@@ -348,9 +425,13 @@ fn render_frame(
     output: Option<&str>,
     depth_file: Option<String>,
     head: &str,
+    recover: Option<&str>,
 ) -> Result<()> {
     let o = &setup.options;
     let format = o.format.or(output.map(PictureFormat::from_file_name)).unwrap_or(PictureFormat::Hdr);
+    if recover.is_some() && format != PictureFormat::Hdr {
+        return Err(Error::unsupported("recovering (-r) is built for Radiance pictures only"));
+    }
     let header = format!("{head}{}", frame.header_tail(SystemTime::now()));
     let mut writer = FrameWriter::open(format, output, header, frame, o.exposure)?;
     if frame.width <= 0 || frame.height <= 0 {
@@ -370,6 +451,19 @@ fn render_frame(
         None => None,
     };
     writer.begin(Resolution::standard(frame.width as usize, frame.height as usize))?;
+    let salvaged = match recover {
+        Some(old) => salvage(old, frame, &mut writer)?,
+        None => 0,
+    };
+    if salvaged >= frame.height {
+        writer.flush()?;
+        return writer.finish();
+    }
+    if let Some(z) = depth.as_mut() {
+        use std::io::Seek;
+        let at = salvaged as u64 * frame.width as u64 * 4;
+        z.seek(io::SeekFrom::Start(at)).map_err(|e| Error::io("z-file seek error in render", &e))?;
+    }
     let rays = PixelRays {
         tracer: opened.tracer.as_ref(),
         frame,
@@ -377,11 +471,13 @@ fn render_frame(
         request: Request { shade: true, ..Request::default() },
     };
     let mut progress = Progress::new(o.report_interval);
+    let done_before = salvaged as f64 / frame.height as f64;
     if o.report_interval > 0 {
-        progress.report(0.0);
+        progress.report(100.0 * done_before);
     }
     let threshold = sample::Threshold { value: o.threshold, depth: depth_file.is_some() };
-    let mut sampler = Sampler::new(frame.width, frame.height, psample, threshold, &rays);
+    // After a recovery, sampling starts below the salvaged scanlines.
+    let mut sampler = Sampler::new(frame.width, frame.height - salvaged, psample, threshold, &rays);
     let mut emit = |rows: &[Vec<Sample>], done: f64| -> Result<()> {
         if let Some(z) = depth.as_mut() {
             let bytes: Vec<u8> = rows.iter().flatten().flat_map(|s| s.1.to_ne_bytes()).collect();
@@ -390,7 +486,7 @@ fn render_frame(
         writer.rows(rows)?;
         progress.rays += rows.iter().map(|r| r.len() as u64).sum::<u64>();
         writer.flush()?;
-        progress.update(100.0 * done);
+        progress.update(100.0 * (done_before + (1.0 - done_before) * done));
         Ok(())
     };
     sampler.render(&mut emit)?;

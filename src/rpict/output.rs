@@ -120,6 +120,13 @@ impl FrameWriter {
         Ok(())
     }
 
+    /// One scanline already in RGBE (salvaged by `-r`).
+    pub fn encoded_row(&mut self, pixels: &[[u8; 4]]) -> Result<()> {
+        let mut buf = Vec::with_capacity(pixels.len() * 4 + 4);
+        write_scanline(&mut buf, pixels);
+        self.out.write_all(&buf).map_err(|e| write_error(&e))
+    }
+
     pub fn flush(&mut self) -> Result<()> {
         self.out.flush().map_err(|e| write_error(&e))
     }
