@@ -96,12 +96,26 @@ struct Cache {
     rows: i32,
     width: i32,
     data: Vec<Option<Sample>>,
+    /// The speculation's base lines: y, the line, each interval's count.
+    lines: Vec<(i32, Vec<Sample>, Vec<i32>)>,
+    /// The speculation's bands: base y, the two base lines it used, its
+    /// columns (column-major, size + 1 per column) and their counts.
+    bars: Vec<SpecBar>,
+}
+
+/// One band as the speculation filled it.
+struct SpecBar {
+    y: i32,
+    lo: Vec<Sample>,
+    hi: Vec<Sample>,
+    columns: Vec<Sample>,
+    counts: Vec<i32>,
 }
 
 impl Cache {
     fn new(ylo: i32, yhi: i32, width: i32) -> Cache {
         let rows = (yhi - ylo + 1).max(0);
-        Cache { ylo, rows, width, data: vec![None; (rows * width) as usize] }
+        Cache { ylo, rows, width, data: vec![None; (rows * width) as usize], lines: Vec::new(), bars: Vec::new() }
     }
 
     fn index(&self, x: i32, y: i32) -> Option<usize> {
@@ -154,7 +168,7 @@ struct Params<'a> {
 /// the band above the first using the exact line `top`.
 fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, i32)], top: Option<(i32, &[Sample])>) -> Option<(i32, Vec<Sample>)> {
     let (w, source, maxdiff, hstep) = (p.width, p.source, p.maxdiff, p.hstep);
-    let spec_lines: Vec<(i32, Vec<Sample>, Vec<(i32, i32, Sample)>)> = lines
+    let spec_lines: Vec<(i32, Vec<Sample>, Vec<(i32, i32, Sample)>, Vec<i32>)> = lines
         .par_iter()
         .map(|&(y, odd)| {
             let mut taken = Vec::new();
@@ -170,53 +184,59 @@ fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, 
                 taken.push((px, py, s));
                 s
             };
+            let mut counts = Vec::with_capacity(grid.len());
             for &(_, start, len) in &grid[1..] {
                 let seg = &mut line[start as usize..=(start + len) as usize];
-                fill_interval(seg, start, y, true, 0, maxdiff, &mut fetch);
+                counts.push(fill_interval(seg, start, y, true, 0, maxdiff, &mut fetch));
             }
-            (y, line, taken)
+            (y, line, taken, counts)
         })
         .collect();
     let line_at = |y: i32| -> Option<&[Sample]> {
         match top {
             Some((ty, l)) if ty == y => Some(l),
-            _ => spec_lines.iter().find(|(ly, _, _)| *ly == y).map(|(_, l, _)| l.as_slice()),
+            _ => spec_lines.iter().find(|l| l.0 == y).map(|l| l.1.as_slice()),
         }
     };
-    let bar_taken: Vec<Vec<(i32, i32, Sample)>> = bands
+    let bars: Vec<(Vec<(i32, i32, Sample)>, Option<SpecBar>)> = bands
         .par_iter()
         .map(|&(y, ysize)| {
             let mut taken = Vec::new();
-            let (Some(lo), Some(hi)) = (line_at(y), line_at(y + ysize)) else { return taken };
+            let (Some(lo), Some(hi)) = (line_at(y), line_at(y + ysize)) else { return (taken, None) };
             if ysize <= 1 {
-                return taken;
+                return (taken, None);
             }
             let n = ysize as usize;
-            let mut v = vec![([0f32; 3], 0f32); n + 1];
+            let mut columns = vec![([0f32; 3], 0f32); (n + 1) * w as usize];
+            let mut counts = Vec::with_capacity(w as usize);
             let mut fetch = |px: i32, py: i32| {
                 let s = source.sample(px, py);
                 taken.push((px, py, s));
                 s
             };
-            for x in 0..w as usize {
+            for (x, v) in columns.chunks_mut(n + 1).enumerate() {
                 v[0] = lo[x];
                 v[n] = hi[x];
-                fill_interval(&mut v, x as i32, y, false, 0, maxdiff, &mut fetch);
+                counts.push(fill_interval(v, x as i32, y, false, 0, maxdiff, &mut fetch));
             }
-            taken
+            let bar = SpecBar { y, lo: lo.to_vec(), hi: hi.to_vec(), columns, counts };
+            (taken, Some(bar))
         })
         .collect();
-    for (_, _, taken) in &spec_lines {
+    for (_, _, taken, _) in &spec_lines {
         for &(x, y, s) in taken {
             cache.put(x, y, s);
         }
     }
-    for taken in &bar_taken {
-        for &(x, y, s) in taken {
+    for (taken, bar) in bars {
+        for &(x, y, s) in &taken {
             cache.put(x, y, s);
         }
+        cache.bars.extend(bar);
     }
-    spec_lines.into_iter().min_by_key(|l| l.0).map(|(y, l, _)| (y, l))
+    let last = spec_lines.iter().min_by_key(|l| l.0).map(|l| (l.0, l.1.clone()));
+    cache.lines = spec_lines.into_iter().map(|(y, l, _, c)| (y, l, c)).collect();
+    last
 }
 
 /// Scanlines of a chunk of bands this many at a time.
@@ -251,6 +271,7 @@ impl<'a> Sampler<'a> {
         self.calls += 1;
         let odd = self.calls & 1 == 1;
         let source = self.source;
+        let spec = cache.lines.iter().position(|l| l.0 == y).map(|k| cache.lines.swap_remove(k));
         let mut fetch = |px: i32, py: i32| {
             cache.get(px, py).unwrap_or_else(|| {
                 let s = source.sample(px, py);
@@ -269,8 +290,20 @@ impl<'a> Sampler<'a> {
                 let mut bl = self.hstep;
                 for (k, &(_, start, len)) in intervals.iter().enumerate() {
                     let b = sd[k].max(sd[k + 1]);
-                    let seg = &mut line[start as usize..=(start + len) as usize];
-                    let n = fill_interval(seg, start, y, true, b / 2, self.maxdiff, &mut fetch);
+                    let range = start as usize..=(start + len) as usize;
+                    let seg = &mut line[range.clone()];
+                    // Unforced, with the same ends: the speculation's answer.
+                    let same = b / 2 == 0
+                        && spec.as_ref().is_some_and(|(_, l, c)| {
+                            k < c.len() && l[*range.start()] == seg[0] && l[*range.end()] == seg[len as usize]
+                        });
+                    let n = match (&spec, same) {
+                        (Some((_, l, c)), true) => {
+                            seg.copy_from_slice(&l[range]);
+                            c[k]
+                        }
+                        _ => fill_interval(seg, start, y, true, b / 2, self.maxdiff, &mut fetch),
+                    };
                     sd[k] = if odd { bl } else { n };
                     bl = n;
                 }
@@ -296,6 +329,7 @@ impl<'a> Sampler<'a> {
         }
         let n = ysize as usize;
         let source = self.source;
+        let spec = cache.bars.iter().position(|b| b.y == y).map(|k| cache.bars.swap_remove(k));
         let mut fetch = |px: i32, py: i32| {
             cache.get(px, py).unwrap_or_else(|| {
                 let s = source.sample(px, py);
@@ -308,7 +342,15 @@ impl<'a> Sampler<'a> {
         for x in 0..self.width as usize {
             v[0] = rows[0][x];
             v[n] = rows[n][x];
-            b = fill_interval(&mut v, x as i32, y, false, b / 2, self.maxdiff, &mut fetch);
+            // Unforced, with the same ends: the speculation's column.
+            let reuse = spec.as_ref().filter(|s| b / 2 == 0 && s.lo[x] == v[0] && s.hi[x] == v[n]);
+            b = match reuse {
+                Some(s) => {
+                    v.copy_from_slice(&s.columns[x * (n + 1)..(x + 1) * (n + 1)]);
+                    s.counts[x]
+                }
+                None => fill_interval(&mut v, x as i32, y, false, b / 2, self.maxdiff, &mut fetch),
+            };
             for j in 1..n {
                 rows[j][x] = v[j];
             }
