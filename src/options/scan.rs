@@ -1,7 +1,7 @@
 //! The option loop rtrace and rpict share (`rtrace-rpict-cli.md` §1.1):
 //! argv[0] reduced, each word `@`/`$`-expanded before it is read,
 //! `-version`, `-defaults`/`-help` (reflecting the options so far), GNU
-//! `--help` and `--threads N`, then the tool's own options up to the first
+//! `--help`, `--threads N` and `--no-gradients`, then the tool's own options up to the first
 //! word that does not start with `-`; at most one word may follow.
 
 use super::args::command_line_error;
@@ -19,6 +19,8 @@ pub trait OptionScanner {
     fn set_threads(&mut self, n: usize);
     /// The option at `words[at]`: how many value words it took.
     fn option(&mut self, words: &[String], at: usize) -> Result<usize>;
+    /// The rendering options (for GNU-style rendering switches).
+    fn render(&mut self) -> &mut crate::render::RenderOptions;
 }
 
 /// The scan's outcome.
@@ -50,6 +52,10 @@ pub fn scan_options(args: &mut Vec<String>, tool: &mut dyn OptionScanner) -> Res
             "--threads" => {
                 tool.set_threads(parse_threads(args, at)?);
                 at += 2;
+            }
+            "--no-gradients" => {
+                tool.render().no_gradients = true;
+                at += 1;
             }
             _ => at += 1 + tool.option(args, at)?,
         }

@@ -31,6 +31,16 @@ pub struct RenderScene {
     pub options: RenderOptions,
     /// Header lines of the octree the scene came from (without FORMAT=).
     pub header: Vec<String>,
+    /// Per object: a surface whose material stops every shadow ray not
+    /// aimed at it (plastic, metal, rough trans, mirror, emitters).
+    pub blocks_shadows: Vec<bool>,
+    /// Does any surface bend rays (dielectric, interface)? Then a blocker
+    /// behind it may not be on the shadow ray's path.
+    pub has_refractors: bool,
+    /// The irradiance cache shared by all threads (`-ab` > 0).
+    pub ambient: crate::ambient::AmbientCache,
+    /// Which surfaces get an ambient calculation (`-ae/-ai`).
+    pub ambient_set: crate::ambient::compute::AmbientSet,
 }
 
 fn not_built(obj: &Object, what: &str) -> Error {
@@ -96,7 +106,9 @@ fn find_material_with(scene: &Scene, names: &ModifierNames, obj: ObjIndex) -> Op
 }
 
 impl RenderScene {
-    pub fn new(scene: Scene, options: RenderOptions, header: Vec<String>) -> Result<RenderScene> {
+    /// `cube`: the octree's cube (origin, size), which sets the ambient
+    /// radius limits and the cache's tree.
+    pub fn new(scene: Scene, options: RenderOptions, header: Vec<String>, cube: (crate::Vec3, f64)) -> Result<RenderScene> {
         check_options(&options)?;
         let names = ModifierNames::new(&scene);
         let mut shapes = Vec::new();
@@ -129,7 +141,27 @@ impl RenderScene {
         let material_of = |obj: ObjIndex| surface_material[obj];
         let sources = collect_sources(&scene, &material_of)?;
         let bvh = Bvh::build(shapes);
-        Ok(RenderScene { scene, bvh, sources, materials, shaders, surface_material, options, header })
+        let ambient = crate::ambient::compute::cache_for(cube.0, cube.1, &options);
+        let ambient_set = crate::ambient::compute::AmbientSet::new(&scene, &options.ambient_modifiers);
+        let mut rs = RenderScene {
+            scene,
+            bvh,
+            sources,
+            materials,
+            shaders,
+            surface_material,
+            options,
+            header,
+            blocks_shadows: Vec::new(),
+            has_refractors: false,
+            ambient,
+            ambient_set,
+        };
+        let bv = rs.options.backface_visible;
+        rs.blocks_shadows = (0..rs.scene.len()).map(|o| rs.surface_shader(o).is_some_and(|m| m.blocks_shadows(bv))).collect();
+        rs.has_refractors = (0..rs.scene.len())
+            .any(|o| rs.surface_shader(o).is_some_and(|m| matches!(m.model, Model::Dielectric(_))));
+        Ok(rs)
     }
 
     /// The decoded material of a modifier object, following pure aliases.
@@ -151,16 +183,8 @@ impl RenderScene {
 
 /// Options this build cannot honour yet fail loudly instead of being ignored.
 fn check_options(o: &RenderOptions) -> Result<()> {
-    if o.ambient_bounces > 0 {
-        return Err(Error::unsupported(
-            "-ab > 0: the indirect (ambient) calculation is not built yet; use -ab 0 with -av",
-        ));
-    }
     if o.mist_extinction != crate::Color::ZERO || o.mist_albedo != crate::Color::ZERO {
         return Err(Error::unsupported("-me/-ma: participating media are not built yet"));
-    }
-    if o.ambient_file.is_some() {
-        return Err(Error::unsupported("-af: ambient files are not built yet"));
     }
     Ok(())
 }

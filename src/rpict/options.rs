@@ -123,6 +123,7 @@ Radiance rpict options (see rpict(1)); -defaults prints them with their values.
 Options of this implementation:
   --threads N           render with N threads (default: all cores)
   --format hdr|exr|png  picture format (default: from the -o name, else hdr)
+  --no-gradients        interpolate cached ambient values without their gradients
   --exposure F          PNG: multiply values by F before the sRGB curve
                         (default: the average luminance becomes 0.5)
   --help                print this text
@@ -276,6 +277,10 @@ impl OptionScanner for Scanner {
 
     fn set_threads(&mut self, n: usize) {
         self.opts.threads = Some(n);
+    }
+
+    fn render(&mut self) -> &mut RenderOptions {
+        &mut self.opts.render
     }
 
     fn option(&mut self, words: &[String], at: usize) -> Result<usize> {

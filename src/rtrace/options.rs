@@ -86,8 +86,10 @@ pub const USAGE: &str = "\
 usage: rtrace [options] octree < rays
 Radiance rtrace options (see rtrace(1)); -defaults prints them with their values.
 Options of this implementation:
-  --threads N   trace with N threads (default: all cores); output order is kept
-  --help        print this text
+  --threads N     trace with N threads (default: all cores); output order is kept
+  --no-gradients  interpolate cached ambient values without their gradients
+                  (same records, placement and radii; Ward & Heckbert's comparison)
+  --help          print this text
 ";
 
 fn format_name(letter: u8) -> &'static str {
@@ -220,6 +222,10 @@ impl OptionScanner for RtraceOptions {
 
     fn set_threads(&mut self, n: usize) {
         self.threads = Some(n);
+    }
+
+    fn render(&mut self) -> &mut RenderOptions {
+        &mut self.render
     }
 
     fn option(&mut self, words: &[String], at: usize) -> Result<usize> {
