@@ -6,14 +6,16 @@
 # Each case is run REPS times (default 3) and the best wall time kept.
 # Writes the table to docs/rpict-benchmark.md (and prints it).
 #
-#   benches/rpict.sh [REPS] [RESOLUTION]       (default 3 and 1024)
+#   benches/rpict.sh [REPS] [RESOLUTION] [AB1_RESOLUTION]
+#                                   (default 3, 1024, and 512 for -ab 1)
 #
 # Real Radiance is found by RADIANCE_ORACLE_BIN or in its cache folder.
 # Leaves no process running. Needs the machine to itself for honest numbers.
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 reps="${1:-3}"
-res="${2:-1024}"
+res0="${2:-1024}"
+res1="${3:-512}"
 bin="${RADIANCE_ORACLE_BIN:-${XDG_CACHE_HOME:-$HOME/.cache}/radiance-oracle/${PYRADIANCE_VERSION:-1.3.1}/pyradiance/bin}"
 if [ ! -x "$bin/rpict" ]; then
   echo "rpict.sh: no real rpict (set RADIANCE_ORACLE_BIN)" >&2
@@ -44,6 +46,8 @@ for scene in room outdoor; do
   dir="$repo/radiance-scenes/$scene"
   (cd "$dir" && "$bin/oconv" -f scene.rad) > "$work/$scene.oct"
   for ab in 0 1; do
+    res=$res0
+    [ "$ab" = 1 ] && res=$res1
     for ps in "" "-ps 1 -pj 0"; do
       opts="-vf $dir/view.vf -x $res -y $res -ab $ab $ps"
       if ! "$ours" $opts -x 8 -y 8 "$work/$scene.oct" > /dev/null 2>&1; then
@@ -65,7 +69,7 @@ echo "$table"
 {
   echo "# rpict benchmark"
   echo
-  echo "Made by \`benches/rpict.sh $reps $res\` on $(nproc) cores ($(date -u +%Y-%m-%d)); best of $reps runs,"
+  echo "Made by \`benches/rpict.sh $reps $res0 $res1\` on $(nproc) cores ($(date -u +%Y-%m-%d)); best of $reps runs,"
   echo "wall time, real rpict (one process) against ours (release, all cores)."
   echo
   echo "$table"

@@ -43,8 +43,9 @@ pub fn rgbe(c: [f64; 3]) -> [u8; 4] {
     if !m.is_finite() || m <= 1e-32 {
         return [0; 4];
     }
-    let (f, e) = frexp(m);
-    let s = f * 256.0 / m;
+    let (_, e) = frexp(m);
+    // Radiance scales by f·256/m with m = f·2^e: exactly 2^(8−e).
+    let s = f64::from_bits(((1023 + 8 - e) as u64) << 52);
     let byte = |v: f64| if v > 0.0 { (v * s) as u8 } else { 0 };
     [byte(c[0]), byte(c[1]), byte(c[2]), (e + 128) as u8]
 }
@@ -435,6 +436,25 @@ mod tests {
         let back = rgbe_decode([0x80, 0, 0, 0x81]);
         assert_eq!(back, [1.00390625, 0.00390625, 0.00390625]);
         assert_eq!(rgbe_decode([5, 5, 5, 0]), [0.0; 3]);
+    }
+
+    #[test]
+    fn power_of_two_scale_equals_radiances_division() {
+        let mut state = 0x9e3779b97f4a7c15u64;
+        for _ in 0..100_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let v = f32::from_bits((state >> 32) as u32 & 0x7fff_ffff) as f64;
+            let c = [v, v * 0.37, v * 0.999];
+            if !(v.is_finite() && v > 1e-32) {
+                continue;
+            }
+            let (f, e) = frexp(v);
+            let s = f * 256.0 / v;
+            let slow = [(c[0] * s) as u8, (c[1] * s) as u8, (c[2] * s) as u8, (e + 128) as u8];
+            assert_eq!(rgbe(c), slow, "{v:e}");
+        }
     }
 
     #[test]
