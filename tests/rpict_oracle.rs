@@ -98,3 +98,31 @@ fn every_scene_and_view_type_matches_real_rpict() {
     eprintln!("{}", report.join("\n"));
     std::fs::remove_dir_all(&tmp).ok();
 }
+
+/// -i, clipping planes, shift and lift, -pa 0, -dv-: every pixel within 1%
+/// on a scene without random sampling.
+#[test]
+fn view_and_irradiance_options_match_real_rpict() {
+    let Some((bin, raypath)) = oracle() else { return };
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("radiance-scenes/curved_backfaces");
+    let tmp = std::env::temp_dir().join(format!("rpict-oracle-opts-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let oct = tmp.join("scene.oct");
+    let out = Command::new(bin.join("oconv")).args(["-f", "scene.rad"]).current_dir(&scene).env("RAYPATH", &raypath).output().unwrap();
+    std::fs::write(&oct, out.stdout).unwrap();
+    let ours = PathBuf::from(env!("CARGO_BIN_EXE_rpict"));
+    for extra in ["-i", "-vo 1 -va 6", "-vs 0.2 -vl -0.1", "-pa 0 -x 40 -y 30", "-dv-", "-vth -vh 180 -vv 180 -vo 0.5"] {
+        let mut args = vec!["-vf".to_string(), scene.join("view.vf").display().to_string()];
+        args.extend("-x 48 -y 48 -ps 1 -pj 0".split_whitespace().map(str::to_string));
+        args.extend(extra.split_whitespace().map(str::to_string));
+        args.push(oct.display().to_string());
+        let real = render(&bin.join("rpict"), &scene, &raypath, &args);
+        let mine = render(&ours, &scene, &raypath, &args);
+        assert_eq!((mine.width, mine.height), (real.width, real.height), "{extra}");
+        assert_eq!(mine.info.views, real.info.views, "{extra}");
+        assert_eq!(mine.info.pixaspect, real.info.pixaspect, "{extra}");
+        let (median, share) = compare(&mine, &real);
+        assert!(median == 0.0 && share == 1.0, "{extra}: median {median}, {:.1}% within 1%", 100.0 * share);
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}
