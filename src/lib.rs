@@ -17,8 +17,10 @@ pub mod oconv;
 pub mod options;
 pub mod pattern;
 pub mod render;
+pub mod rpict;
 pub mod rtrace;
 pub mod scene;
+pub mod view;
 
 /// Radiance's geometric tolerance (`FTINY` in double-precision builds).
 pub const FTINY: f64 = 1e-6;

@@ -1,0 +1,516 @@
+//! rpict's adaptive image sampling (`rtrace-rpict-cli.md` §5.5): a coarse
+//! quincunx grid of samples, intervals subdivided where their ends differ
+//! by more than `-pt` (in a channel or in depth) or where the previous
+//! scanline needed subdivision, linear interpolation elsewhere.
+//!
+//! The decisions are Radiance's, made in its order; the pixel values are a
+//! pure function of the pixel, so independent samples are computed in
+//! parallel: the grid of each base scanline, each interval of it, and the
+//! columns of each band (speculatively, recomputing the few columns that
+//! the previous column's subdivision forces).
+
+use rayon::prelude::*;
+
+/// A pixel value in single precision, as Radiance's COLOR.
+pub type Col = [f32; 3];
+
+/// Largest sample spacing (`MAXDIV`).
+pub const MAX_DIVISIONS: i32 = 16;
+
+/// What a sample returns: colour and ray distance (0 when no ray).
+pub type Sample = (Col, f32);
+
+/// The value of pixel (x, y), y counted from the bottom.
+pub trait PixelSource: Sync {
+    fn sample(&self, x: i32, y: i32) -> Sample;
+}
+
+impl<F: Fn(i32, i32) -> Sample + Sync> PixelSource for F {
+    fn sample(&self, x: i32, y: i32) -> Sample {
+        self(x, y)
+    }
+}
+
+/// Radiance's `bigdiff`: does any channel differ by more than `md` relatively?
+fn big_diff(a: &Col, b: &Col, md: f64) -> bool {
+    (0..3).any(|i| {
+        let (x, y) = (a[i] as f64, b[i] as f64);
+        x - y > md * y || y - x > md * x
+    })
+}
+
+/// `-pt`, and whether depth differences count too (only when a depth file
+/// is written: Radiance keeps depths only then).
+#[derive(Clone, Copy, Debug)]
+pub struct Threshold {
+    pub value: f64,
+    pub depth: bool,
+}
+
+/// Subdivide one interval of `line` (len = line.len() − 1) starting at
+/// pixel (x, y) along x (`along_x`) or y. `fetch` gives sample values.
+/// Returns the number of samples taken (Radiance's fillsample).
+fn fill_interval(
+    line: &mut [Sample],
+    x: i32,
+    y: i32,
+    along_x: bool,
+    b: i32,
+    maxdiff: Threshold,
+    fetch: &mut dyn FnMut(i32, i32) -> Sample,
+) -> i32 {
+    let len = line.len() as i32 - 1;
+    if len <= 1 {
+        return 0;
+    }
+    let half = len >> 1;
+    let (z0, zl) = (line[0].1 as f64, line[len as usize].1 as f64);
+    let depth_differs = maxdiff.depth && 2.0 * (z0 - zl).abs() > maxdiff.value * (z0 + zl);
+    let ncut = if b > 0 || depth_differs || big_diff(&line[0].0, &line[len as usize].0, maxdiff.value) {
+        let (px, py) = if along_x { (x + half, y) } else { (x, y + half) };
+        line[half as usize] = fetch(px, py);
+        1
+    } else {
+        let ratio = half as f64 / len as f64;
+        let (c0, cl) = (line[0].0, line[len as usize].0);
+        let mut c = [0f32; 3];
+        for i in 0..3 {
+            // COLOR arithmetic is single precision: scale, then add.
+            let a = (cl[i] as f64 * ratio) as f32;
+            let b = (c0[i] as f64 * (1.0 - ratio)) as f32;
+            c[i] = a + b;
+        }
+        let z = (zl * ratio) as f32 + (z0 * (1.0 - ratio)) as f32;
+        line[half as usize] = (c, z);
+        0
+    };
+    let n1 = fill_interval(&mut line[..=half as usize], x, y, along_x, (b - 1) / 2, maxdiff, fetch);
+    let (nx, ny) = if along_x { (x + half, y) } else { (x, y + half) };
+    let n2 = fill_interval(&mut line[half as usize..], nx, ny, along_x, b / 2, maxdiff, fetch);
+    ncut + n1 + n2
+}
+
+/// Samples already taken for a run of rows (`ylo` … `ylo + rows − 1`).
+struct Cache {
+    ylo: i32,
+    rows: i32,
+    width: i32,
+    data: Vec<Option<Sample>>,
+    /// The speculation's base lines: y, the line, each interval's count.
+    lines: Vec<(i32, Vec<Sample>, Vec<i32>)>,
+    /// The speculation's bands: base y, the two base lines it used, its
+    /// columns (column-major, size + 1 per column) and their counts.
+    bars: Vec<SpecBar>,
+}
+
+/// One band as the speculation filled it.
+struct SpecBar {
+    y: i32,
+    lo: Vec<Sample>,
+    hi: Vec<Sample>,
+    columns: Vec<Sample>,
+    counts: Vec<i32>,
+}
+
+impl Cache {
+    fn new(ylo: i32, yhi: i32, width: i32) -> Cache {
+        let rows = (yhi - ylo + 1).max(0);
+        Cache { ylo, rows, width, data: vec![None; (rows * width) as usize], lines: Vec::new(), bars: Vec::new() }
+    }
+
+    fn index(&self, x: i32, y: i32) -> Option<usize> {
+        let r = y - self.ylo;
+        (r >= 0 && r < self.rows && x >= 0 && x < self.width).then(|| (r * self.width + x) as usize)
+    }
+
+    fn get(&self, x: i32, y: i32) -> Option<Sample> {
+        self.index(x, y).and_then(|i| self.data[i])
+    }
+
+    fn put(&mut self, x: i32, y: i32, s: Sample) {
+        if let Some(i) = self.index(x, y) {
+            self.data[i] = Some(s);
+        }
+    }
+}
+
+/// The grid of one base scanline: (pixel, interval start, interval length)
+/// for pixel 0 and every `hstep` from a start staggered by the call's
+/// parity, the last one moved to the end of the line.
+fn line_grid(width: i32, hstep: i32, odd: bool) -> Vec<(i32, i32, i32)> {
+    let mut xstep = hstep;
+    let mut grid = vec![(0, 0, xstep)];
+    let mut i = if odd { xstep } else { xstep / 2 };
+    while i < width - 1 + xstep {
+        if i >= width {
+            xstep += width - 1 - i;
+            i = width - 1;
+        }
+        let start = if i <= xstep { 0 } else { i - xstep };
+        grid.push((i, start, i - start));
+        i += xstep;
+    }
+    grid
+}
+
+/// What speculative sampling needs of a sampler (shared with its replay).
+#[derive(Clone, Copy)]
+struct Params<'a> {
+    width: i32,
+    hstep: i32,
+    maxdiff: Threshold,
+    source: &'a dyn PixelSource,
+}
+
+/// Take, in parallel, the samples the chunk will most likely need: each
+/// base line's grid and unforced subdivisions (`lines`: y and call
+/// parity), then each band's unforced columns (`bands`: base y, size),
+/// the band above the first using the exact line `top`.
+fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, i32)], top: Option<(i32, &[Sample])>) -> Option<(i32, Vec<Sample>)> {
+    let (w, source, maxdiff, hstep) = (p.width, p.source, p.maxdiff, p.hstep);
+    let spec_lines: Vec<(i32, Vec<Sample>, Vec<(i32, i32, Sample)>, Vec<i32>)> = lines
+        .par_iter()
+        .map(|&(y, odd)| {
+            let mut taken = Vec::new();
+            let mut line = vec![([0f32; 3], 0f32); w as usize];
+            let grid = line_grid(w, hstep, odd);
+            for &(x, _, _) in &grid {
+                let s = source.sample(x, y);
+                taken.push((x, y, s));
+                line[x as usize] = s;
+            }
+            let mut fetch = |px: i32, py: i32| {
+                let s = source.sample(px, py);
+                taken.push((px, py, s));
+                s
+            };
+            let mut counts = Vec::with_capacity(grid.len());
+            for &(_, start, len) in &grid[1..] {
+                let seg = &mut line[start as usize..=(start + len) as usize];
+                counts.push(fill_interval(seg, start, y, true, 0, maxdiff, &mut fetch));
+            }
+            (y, line, taken, counts)
+        })
+        .collect();
+    let line_at = |y: i32| -> Option<&[Sample]> {
+        match top {
+            Some((ty, l)) if ty == y => Some(l),
+            _ => spec_lines.iter().find(|l| l.0 == y).map(|l| l.1.as_slice()),
+        }
+    };
+    let bars: Vec<(Vec<(i32, i32, Sample)>, Option<SpecBar>)> = bands
+        .par_iter()
+        .map(|&(y, ysize)| {
+            let mut taken = Vec::new();
+            let (Some(lo), Some(hi)) = (line_at(y), line_at(y + ysize)) else { return (taken, None) };
+            if ysize <= 1 {
+                return (taken, None);
+            }
+            let n = ysize as usize;
+            let mut columns = vec![([0f32; 3], 0f32); (n + 1) * w as usize];
+            let mut counts = Vec::with_capacity(w as usize);
+            let mut fetch = |px: i32, py: i32| {
+                let s = source.sample(px, py);
+                taken.push((px, py, s));
+                s
+            };
+            for (x, v) in columns.chunks_mut(n + 1).enumerate() {
+                v[0] = lo[x];
+                v[n] = hi[x];
+                counts.push(fill_interval(v, x as i32, y, false, 0, maxdiff, &mut fetch));
+            }
+            let bar = SpecBar { y, lo: lo.to_vec(), hi: hi.to_vec(), columns, counts };
+            (taken, Some(bar))
+        })
+        .collect();
+    for (_, _, taken, _) in &spec_lines {
+        for &(x, y, s) in taken {
+            cache.put(x, y, s);
+        }
+    }
+    for (taken, bar) in bars {
+        for &(x, y, s) in &taken {
+            cache.put(x, y, s);
+        }
+        cache.bars.extend(bar);
+    }
+    let last = spec_lines.iter().min_by_key(|l| l.0).map(|l| (l.0, l.1.clone()));
+    cache.lines = spec_lines.into_iter().map(|(y, l, _, c)| (y, l, c)).collect();
+    last
+}
+
+/// Scanlines of a chunk of bands this many at a time.
+const BANDS_PER_CHUNK: usize = 24;
+
+/// One picture's sampler state.
+pub struct Sampler<'a> {
+    pub width: i32,
+    pub height: i32,
+    pub hstep: i32,
+    pub ystep: i32,
+    pub maxdiff: Threshold,
+    pub source: &'a dyn PixelSource,
+    /// Calls of the scanline filler (its parity staggers the grid).
+    calls: u32,
+    /// Previous scanline's subdivision counts per interval (`sampdens`).
+    density: Option<Vec<i32>>,
+}
+
+impl<'a> Sampler<'a> {
+    /// `psample` already limited to 1…16.
+    pub fn new(width: i32, height: i32, psample: i32, maxdiff: Threshold, source: &'a dyn PixelSource) -> Sampler<'a> {
+        let hstep = (psample * 140 + 49) / 99;
+        let ystep = (psample * 99 + 70) / 140;
+        let density = (hstep > 2).then(|| vec![hstep; (width / hstep + 2) as usize]);
+        Sampler { width, height, hstep, ystep, maxdiff, source, calls: 0, density }
+    }
+
+    /// Fill scanline `y` exactly as Radiance's fillscanline decides,
+    /// taking samples from `cache` where it has them.
+    fn fill_line(&mut self, cache: &mut Cache, line: &mut [Sample], y: i32) {
+        self.calls += 1;
+        let odd = self.calls & 1 == 1;
+        let source = self.source;
+        let spec = cache.lines.iter().position(|l| l.0 == y).map(|k| cache.lines.swap_remove(k));
+        let mut fetch = |px: i32, py: i32| {
+            cache.get(px, py).unwrap_or_else(|| {
+                let s = source.sample(px, py);
+                cache.put(px, py, s);
+                s
+            })
+        };
+        let grid = line_grid(self.width, self.hstep, odd);
+        for &(x, _, _) in &grid {
+            line[x as usize] = fetch(x, y);
+        }
+        let intervals = &grid[1..];
+        match self.density.as_mut() {
+            Some(sd) => {
+                // Each interval's forcing comes from the previous line.
+                let mut bl = self.hstep;
+                for (k, &(_, start, len)) in intervals.iter().enumerate() {
+                    let b = sd[k].max(sd[k + 1]);
+                    let range = start as usize..=(start + len) as usize;
+                    let seg = &mut line[range.clone()];
+                    // Unforced, with the same ends: the speculation's answer.
+                    let same = b / 2 == 0
+                        && spec.as_ref().is_some_and(|(_, l, c)| {
+                            k < c.len() && l[*range.start()] == seg[0] && l[*range.end()] == seg[len as usize]
+                        });
+                    let n = match (&spec, same) {
+                        (Some((_, l, c)), true) => {
+                            seg.copy_from_slice(&l[range]);
+                            c[k]
+                        }
+                        _ => fill_interval(seg, start, y, true, b / 2, self.maxdiff, &mut fetch),
+                    };
+                    sd[k] = if odd { bl } else { n };
+                    bl = n;
+                }
+                if odd {
+                    sd[intervals.len()] = bl;
+                }
+            }
+            None => {
+                let mut b = self.hstep;
+                for &(_, start, len) in intervals {
+                    let seg = &mut line[start as usize..=(start + len) as usize];
+                    b = fill_interval(seg, start, y, true, b / 2, self.maxdiff, &mut fetch);
+                }
+            }
+        }
+    }
+
+    /// Fill the rows between base lines `rows[0]` (at y) and `rows[ysize]`
+    /// column by column (Radiance's fillscanbar).
+    fn fill_bar(&self, cache: &mut Cache, rows: &mut [Vec<Sample>], y: i32, ysize: i32) {
+        if ysize <= 1 {
+            return;
+        }
+        let n = ysize as usize;
+        let source = self.source;
+        let spec = cache.bars.iter().position(|b| b.y == y).map(|k| cache.bars.swap_remove(k));
+        let mut fetch = |px: i32, py: i32| {
+            cache.get(px, py).unwrap_or_else(|| {
+                let s = source.sample(px, py);
+                cache.put(px, py, s);
+                s
+            })
+        };
+        let mut b = ysize;
+        let mut v = vec![([0f32; 3], 0f32); n + 1];
+        for x in 0..self.width as usize {
+            v[0] = rows[0][x];
+            v[n] = rows[n][x];
+            // Unforced, with the same ends: the speculation's column.
+            let reuse = spec.as_ref().filter(|s| b / 2 == 0 && s.lo[x] == v[0] && s.hi[x] == v[n]);
+            b = match reuse {
+                Some(s) => {
+                    v.copy_from_slice(&s.columns[x * (n + 1)..(x + 1) * (n + 1)]);
+                    s.counts[x]
+                }
+                None => fill_interval(&mut v, x as i32, y, false, b / 2, self.maxdiff, &mut fetch),
+            };
+            for j in 1..n {
+                rows[j][x] = v[j];
+            }
+        }
+    }
+
+    /// Render the picture band by band from the top; `emit` gets each
+    /// finished run of rows, top row first, and the fraction done.
+    ///
+    /// Chunks of bands are sampled speculatively in parallel, then replayed
+    /// in Radiance's order (which takes the few samples the speculation
+    /// missed); the replay of one chunk runs beside the speculation for
+    /// the next.
+    pub fn render(&mut self, emit: &mut dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()>) -> crate::Result<()> {
+        let h = self.height;
+        if self.hstep == 1 && self.ystep == 1 {
+            return self.render_every_pixel(emit);
+        }
+        // The bands, as rpict walks them: (base line y, band height).
+        let mut bands = Vec::new();
+        let mut ystep = self.ystep;
+        let mut ypos = h - 1 - ystep;
+        while ypos > -ystep {
+            if ypos < 0 {
+                ystep += ypos;
+                ypos = 0;
+            }
+            bands.push((ypos, ystep));
+            ypos -= ystep;
+        }
+        let chunks: Vec<&[(i32, i32)]> = bands.chunks(BANDS_PER_CHUNK).collect();
+        let params = Params { width: self.width, hstep: self.hstep, maxdiff: self.maxdiff, source: self.source };
+        // Speculation for chunk k: its lines with their call parity.
+        let plan = |k: usize| -> (Vec<(i32, bool)>, i32, i32) {
+            let mut call = 0u32;
+            let mut lines = Vec::new();
+            let top = if k == 0 { h - 1 } else { chunks[k - 1].last().map_or(h - 1, |b| b.0) };
+            // The first line was call 1; each band's base line one more.
+            call += 1 + chunks[..k].iter().map(|c| c.len() as u32).sum::<u32>();
+            for &(y, _) in chunks[k] {
+                call += 1;
+                lines.push((y, call & 1 == 1));
+            }
+            let ylo = chunks[k].last().map_or(top, |b| b.0);
+            (lines, ylo, top)
+        };
+        let speculate = |k: usize, top_line: Option<(i32, Vec<Sample>)>| -> (Cache, Option<(i32, Vec<Sample>)>) {
+            if k >= chunks.len() {
+                return (Cache::new(0, -1, 0), None);
+            }
+            let (lines, ylo, top) = plan(k);
+            let mut cache = Cache::new(ylo, top, params.width);
+            let top_ref = top_line.as_ref().map(|(y, l)| (*y, l.as_slice()));
+            let last = prefetch(params, &mut cache, &lines, chunks[k], top_ref);
+            (cache, last)
+        };
+        let w = self.width as usize;
+        let mut rows: Vec<Vec<Sample>> = vec![vec![([0.0; 3], 0.0); w]; (self.ystep + 1) as usize];
+        // The first line, then each chunk.
+        let mut first_cache = Cache::new(h - 1, h - 1, self.width);
+        prefetch(params, &mut first_cache, &[(h - 1, true)], &[], None);
+        let mut base = std::mem::take(&mut rows[0]);
+        self.fill_line(&mut first_cache, &mut base, h - 1);
+        rows[0] = base;
+        let mut next = speculate(0, Some((h - 1, rows[0].clone())));
+        for k in 0..chunks.len() {
+            let (mut cache, last) = std::mem::replace(&mut next, (Cache::new(0, -1, 0), None));
+            let chunk = chunks[k];
+            let (out, spec) = rayon::join(
+                || {
+                    let mut out: Vec<Vec<Sample>> = Vec::new();
+                    for &(ypos, ystep) in chunk {
+                        rows.swap(0, ystep as usize);
+                        let mut base = std::mem::take(&mut rows[0]);
+                        self.fill_line(&mut cache, &mut base, ypos);
+                        rows[0] = base;
+                        self.fill_bar(&mut cache, &mut rows[..=ystep as usize], ypos, ystep);
+                        out.extend((1..=ystep as usize).rev().map(|i| rows[i].clone()));
+                    }
+                    out
+                },
+                || speculate(k + 1, last),
+            );
+            next = spec;
+            let ypos = chunk.last().map_or(0, |b| b.0);
+            emit(&out, (h - 1 - ypos) as f64 / h as f64)?;
+        }
+        emit(&rows[..1], 1.0)
+    }
+
+    /// `-ps 1`: every pixel is a grid sample; compute bands of rows at once.
+    fn render_every_pixel(&mut self, emit: &mut dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()>) -> crate::Result<()> {
+        let (w, h) = (self.width, self.height);
+        let band = 8;
+        let mut top = h - 1;
+        while top >= 0 {
+            let n = band.min(top + 1);
+            let source = self.source;
+            let rows: Vec<Vec<Sample>> = (0..n)
+                .into_par_iter()
+                .map(|k| (0..w).map(|x| source.sample(x, top - k)).collect())
+                .collect();
+            top -= n;
+            emit(&rows, (h - 1 - top) as f64 / h as f64)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    fn run(w: i32, h: i32, ps: i32, f: &(dyn Fn(i32, i32) -> Sample + Sync)) -> Vec<Vec<Sample>> {
+        let mut out = Vec::new();
+        let mut s = Sampler::new(w, h, ps, Threshold { value: 0.05, depth: false }, &f);
+        s.render(&mut |rows, _| {
+            out.extend_from_slice(rows);
+            Ok(())
+        })
+        .unwrap();
+        out
+    }
+
+    #[test]
+    fn every_pixel_at_ps_1() {
+        let f = |x: i32, y: i32| ([x as f32, y as f32, 1.0], 1.0);
+        let img = run(7, 5, 1, &f);
+        assert_eq!(img.len(), 5);
+        assert_eq!(img[0][3].0, [3.0, 4.0, 1.0]);
+        assert_eq!(img[4][6].0, [6.0, 0.0, 1.0]);
+    }
+
+    #[test]
+    fn smooth_images_are_interpolated_and_edges_sampled() {
+        let calls = AtomicUsize::new(0);
+        // A linear ramp: interpolation is exact, few samples needed.
+        let ramp = |x: i32, y: i32| {
+            calls.fetch_add(1, Ordering::Relaxed);
+            ([100.0 + 0.1 * x as f32, 100.0 + 0.1 * y as f32, 1.0], 1.0)
+        };
+        let img = run(64, 40, 4, &ramp);
+        assert_eq!(img.len(), 40);
+        let n = calls.load(Ordering::Relaxed);
+        assert!(n < 64 * 40 / 3, "{n} samples");
+        for (r, row) in img.iter().enumerate() {
+            for (x, p) in row.iter().enumerate() {
+                let want = [100.0 + 0.1 * x as f32, 100.0 + 0.1 * (39 - r) as f32, 1.0];
+                for i in 0..3 {
+                    assert!((p.0[i] - want[i]).abs() < 1e-3, "pixel {x},{r}: {:?}", p.0);
+                }
+            }
+        }
+        // A sharp edge is found exactly: every pixel on each side is right.
+        let edge = |x: i32, _y: i32| if x < 23 { ([1.0; 3], 1.0) } else { ([5.0; 3], 1.0) };
+        for row in run(64, 40, 4, &edge) {
+            for (x, p) in row.iter().enumerate() {
+                assert_eq!(p.0[0], if x < 23 { 1.0 } else { 5.0 }, "x {x}");
+            }
+        }
+    }
+}

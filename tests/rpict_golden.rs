@@ -1,0 +1,287 @@
+//! Our rpict against pictures real rpict made (tests/data/picture, see
+//! regenerate.sh): one per view type at -ab 0 -ps 1 -pj 0 -dj 0, one with
+//! the default adaptive sampling; the header, -defaults, and errors.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use radiance::io::picture::{read_picture, Picture};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/picture").join(name)
+}
+
+fn rpict(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rpict"))
+        .args(args)
+        .current_dir(data(""))
+        .output()
+        .unwrap()
+}
+
+fn views() -> Vec<(String, Vec<String>)> {
+    std::fs::read_to_string(data("views.txt"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut w = l.split_whitespace().map(str::to_string);
+            let t = w.next().unwrap();
+            (t, w.collect())
+        })
+        .collect()
+}
+
+/// Relative difference of two pixels: largest channel difference over the
+/// largest channel value.
+fn pixel_diff(a: [f32; 3], b: [f32; 3]) -> f64 {
+    let m = a.iter().chain(&b).fold(0f32, |m, &v| m.max(v)) as f64;
+    let d = (0..3).map(|i| (a[i] - b[i]).abs() as f64).fold(0.0, f64::max);
+    if m <= 1e-30 { 0.0 } else { d / m }
+}
+
+/// Same size; the median pixel within 1% and `share` of pixels within 1%.
+pub fn assert_pictures_agree(ours: &Picture, real: &Picture, share: f64, what: &str) {
+    assert_eq!((ours.width, ours.height), (real.width, real.height), "{what}: size");
+    let mut diffs: Vec<f64> = (0..real.height)
+        .flat_map(|y| (0..real.width).map(move |x| (x, y)))
+        .map(|(x, y)| pixel_diff(ours.value(x, y), real.value(x, y)))
+        .collect();
+    diffs.sort_by(f64::total_cmp);
+    let median = diffs[diffs.len() / 2];
+    let close = diffs.iter().filter(|&&d| d <= 0.01).count() as f64 / diffs.len() as f64;
+    assert!(median <= 0.01, "{what}: median difference {median}");
+    assert!(close >= share, "{what}: only {:.1}% of pixels within 1%", 100.0 * close);
+}
+
+#[test]
+fn every_view_type_matches_real_rpict() {
+    for (t, view) in views() {
+        let mut args: Vec<&str> = view.iter().map(String::as_str).collect();
+        args.extend(["-x", "32", "-y", "32", "-ab", "0", "-ps", "1", "-pj", "0", "-dj", "0", "scene.oct"]);
+        let out = rpict(&args);
+        assert!(out.status.success(), "{t}: {}", String::from_utf8_lossy(&out.stderr));
+        let ours = read_picture(&mut &out.stdout[..]).unwrap();
+        let real = read_picture(&mut &std::fs::read(data(&format!("view_{t}.hdr"))).unwrap()[..]).unwrap();
+        assert_pictures_agree(&ours, &real, 0.97, &format!("-vt{t}"));
+        // The header: same VIEW= line, same order of lines as real rpict.
+        let view_line = |p: &Picture| p.info.lines.iter().find(|l| l.starts_with("VIEW=")).cloned();
+        assert_eq!(view_line(&ours), view_line(&real), "-vt{t}");
+        let names = |p: &Picture| -> Vec<String> {
+            p.info.lines.iter().map(|l| l.split(['=', ' ']).next().unwrap_or("").to_string()).collect()
+        };
+        assert_eq!(names(&ours), names(&real), "-vt{t}");
+        assert_eq!(ours.info.lines[..2], real.info.lines[..2]);
+        assert_eq!(ours.info.lines[2], real.info.lines[2], "command line");
+    }
+}
+
+#[test]
+fn adaptive_sampling_matches_real_rpict() {
+    let (_, view) = views().into_iter().find(|(t, _)| t == "v").unwrap();
+    let mut args: Vec<&str> = view.iter().map(String::as_str).collect();
+    args.extend(["-x", "32", "-y", "32", "-pj", "0", "scene.oct"]);
+    let out = rpict(&args);
+    assert!(out.status.success());
+    let ours = read_picture(&mut &out.stdout[..]).unwrap();
+    let real = read_picture(&mut &std::fs::read(data("adaptive_v.hdr")).unwrap()[..]).unwrap();
+    assert_pictures_agree(&ours, &real, 0.95, "-ps 4");
+}
+
+#[test]
+fn defaults_tables_are_real_rpicts() {
+    let out = rpict(&["-defaults"]);
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), std::fs::read_to_string(data("rpict.defaults")).unwrap());
+    let out = rpict(&["-vth", "-x", "100", "-ps", "2", "-pj", "0", "-i", "-w-", "-defaults", "-x", "5"]);
+    assert_eq!(
+        String::from_utf8(out.stdout).unwrap(),
+        std::fs::read_to_string(data("rpict-options.defaults")).unwrap()
+    );
+    assert_eq!(rpict(&["-version"]).stdout, b"RADIANCE 6.0a\n");
+}
+
+#[test]
+fn resolution_fit_pixel_aspect_and_empty_pictures() {
+    let res = |args: &[&str]| {
+        let out = rpict(args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let p = read_picture(&mut &out.stdout[..]).unwrap();
+        (p.width, p.height, p.info.pixaspect)
+    };
+    assert_eq!(res(&["-vh", "60", "-vv", "40", "-x", "16", "-y", "8", "-ps", "1", "scene.oct"]), (13, 8, 1.0));
+    assert_eq!(res(&["-pa", "2", "-x", "4", "-y", "4", "scene.oct"]), (4, 2, 2.0));
+    let (w, h, pa) = res(&["-pa", "0", "-vh", "60", "-vv", "40", "-x", "10", "-y", "10", "scene.oct"]);
+    assert_eq!((w, h), (10, 10));
+    assert!((pa - 0.6303).abs() < 1e-3, "{pa}");
+    let out = rpict(&["-x", "0", "scene.oct"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("warning - empty output picture"));
+    assert!(out.stdout.ends_with(b"FORMAT=32-bit_rle_rgbe\n\n-Y        0 +X        0\n"));
+}
+
+#[test]
+fn octree_from_standard_input_and_output_files() {
+    let dir = std::env::temp_dir().join(format!("rpict-golden-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pic = dir.join("a.hdr");
+    let z = dir.join("a.z");
+    let oct = std::fs::File::open(data("scene.oct")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rpict"))
+        .args(["-x", "8", "-y", "8", "-ps", "1", "-o"])
+        .arg(&pic)
+        .arg("-z")
+        .arg(&z)
+        .stdin(oct)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stdout.is_empty());
+    let p = read_picture(&mut &std::fs::read(&pic).unwrap()[..]).unwrap();
+    assert_eq!((p.width, p.height), (8, 8));
+    assert_eq!(std::fs::metadata(&z).unwrap().len(), 8 * 8 * 4);
+    // The output file is created exclusively.
+    let again = rpict(&["-x", "8", "-y", "8", "-o", pic.to_str().unwrap(), "scene.oct"]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains(&format!("cannot open output file \"{}\": File exists", pic.display())));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn view_files_and_errors() {
+    // A picture is a view file: its rpict line and VIEW= apply.
+    let out = rpict(&["-vf", "view_h.hdr", "-x", "16", "-y", "16", "-ps", "1", "scene.oct"]);
+    assert!(out.status.success());
+    let p = read_picture(&mut &out.stdout[..]).unwrap();
+    assert!(p.info.lines.iter().any(|l| l.starts_with("VIEW= -vth -vp 0 -3 1.5")));
+    let err = |args: &[&str]| {
+        let out = rpict(args);
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    assert_eq!(err(&["-vtq", "scene.oct"]), (Some(1), "rpict: fatal - unknown view type\n".into()));
+    assert_eq!(err(&["-vh", "190", "scene.oct"]), (Some(1), "rpict: fatal - illegal horizontal view size\n".into()));
+    assert_eq!(err(&["-vf", "views.txt", "scene.oct"]), (Some(1), "rpict: fatal - bad view file \"views.txt\"\n".into()));
+    assert_eq!(err(&["-vf", "nope.vf", "scene.oct"]).0, Some(2));
+    assert_eq!(err(&["-vp", "1", "scene.oct"]), (Some(1), "rpict: fatal - command line error at '-vp'\n".into()));
+    let (code, msg) = err(&["-ps", "20", "-x", "4", "-y", "4", "scene.oct"]);
+    assert_eq!(code, Some(0));
+    assert!(msg.contains("rpict: warning - pixel sampling reduced from 20 to 16"));
+}
+
+#[test]
+fn exr_and_png_beside_hdr() {
+    let dir = std::env::temp_dir().join(format!("rpict-formats-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, view) = views().into_iter().find(|(t, _)| t == "v").unwrap();
+    let render = |extra: &[&str]| {
+        let mut args: Vec<&str> = view.iter().map(String::as_str).collect();
+        args.extend(["-x", "24", "-y", "24", "-ps", "1", "--threads", "1"]);
+        args.extend(extra);
+        args.push("scene.oct");
+        let out = rpict(&args);
+        assert!(out.status.success(), "{extra:?}: {}", String::from_utf8_lossy(&out.stderr));
+        out.stdout
+    };
+    let exr_path = dir.join("a.exr");
+    let png_path = dir.join("a.png");
+    render(&["-o", exr_path.to_str().unwrap()]);
+    render(&["-o", png_path.to_str().unwrap(), "--exposure", "2"]);
+    let png_stdout = render(&["--format", "png", "--exposure", "2"]);
+    assert_eq!(png_stdout, std::fs::read(&png_path).unwrap());
+    let hdr = read_picture(&mut &render(&[])[..]).unwrap();
+
+    // EXR: float RGB of the same pixels (the .hdr holds them in RGBE), the view kept.
+    let image = exr::prelude::read_first_flat_layer_from_file(&exr_path).unwrap();
+    let layer = &image.layer_data;
+    assert_eq!((layer.size.0, layer.size.1), (hdr.width, hdr.height));
+    let view_attr = layer.attributes.other.get(&exr::prelude::Text::from("radiance_view")).unwrap();
+    let hdr_view = hdr.info.views[0].trim().to_string();
+    assert_eq!(format!("{view_attr:?}"), format!("Text(exr::Text(\"{hdr_view}\"))"));
+    let channel = |name: &str| -> Vec<f32> {
+        let c = layer.channel_data.list.iter().find(|c| c.name == exr::prelude::Text::from(name)).unwrap();
+        (0..hdr.width * hdr.height).map(|i| c.sample_data.value_by_flat_index(i).to_f32()).collect()
+    };
+    let (r, g, b) = (channel("R"), channel("G"), channel("B"));
+    let mut floats = Vec::new();
+    for y in 0..hdr.height {
+        for x in 0..hdr.width {
+            let i = y * hdr.width + x;
+            let f = [r[i], g[i], b[i]];
+            assert_eq!(radiance::io::picture::rgbe_f32(f), hdr.pixels[i], "pixel {x},{y}");
+            floats.push(f);
+        }
+    }
+
+    // PNG: 8-bit sRGB of value × exposure.
+    let png = image::load_from_memory(&png_stdout).unwrap().to_rgb8();
+    assert_eq!((png.width() as usize, png.height() as usize), (hdr.width, hdr.height));
+    for (i, p) in png.pixels().enumerate() {
+        let want = floats[i].map(|c| radiance::rpict::output::srgb(c as f64 * 2.0));
+        assert_eq!(p.0, want, "pixel {i}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn sequences_and_progress_reports() {
+    use std::io::Write;
+    let views = "VIEW= -vtv -vp 0 -4 2 -vd 0 1 -0.3\njunk line\nrpict -vth -vh 180 -vv 180\nVIEW= -vtl -vh 6 -vv 6\n";
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rpict"))
+        .args(["-S", "2", "-x", "8", "-y", "8", "-ps", "1", "-t", "1", "scene.oct"])
+        .current_dir(data(""))
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(views.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    // As real rpict: the first frame has the full header, later ones start at FRAME=.
+    let mut rest = &out.stdout[..];
+    let mut frames = Vec::new();
+    while !rest.is_empty() {
+        let p = read_picture(&mut rest).unwrap();
+        frames.push(p);
+    }
+    assert_eq!(frames.len(), 3);
+    assert_eq!(frames[0].info.lines[0], "#?RADIANCE");
+    assert_eq!(frames[0].info.lines[4], "FRAME=2");
+    assert_eq!(frames[1].info.lines[0], "FRAME=3");
+    assert_eq!(frames[2].info.lines[0], "FRAME=4");
+    assert_eq!(frames[2].info.views[0], " -vtl -vp 0 -4 2 -vd 0 1 -0.3 -vu 0 0 1 -vh 6 -vv 6 -vo 0 -va 0 -vs 0 -vl 0");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.lines().any(|l| l.starts_with("rpict: ") && l.contains(" rays, 100.00% after ")), "{err}");
+}
+
+#[test]
+fn recovery_finishes_a_partial_picture() {
+    let dir = std::env::temp_dir().join(format!("rpict-recover-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Real rpict's -ps 1 picture, cut off after a few scanlines.
+    let full = std::fs::read(data("view_v.hdr")).unwrap();
+    let part = dir.join("part.hdr");
+    std::fs::write(&part, &full[..1500]).unwrap();
+    // -ro: view and size come from the file; -x/-y here are overridden.
+    let out = rpict(&["-x", "10", "-y", "10", "-ab", "0", "-ps", "1", "-pj", "0", "-dj", "0", "-ro", part.to_str().unwrap(), "scene.oct"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let done = read_picture(&mut &std::fs::read(&part).unwrap()[..]).unwrap();
+    let real = read_picture(&mut &full[..]).unwrap();
+    assert_eq!(view_of(&done), view_of(&real));
+    assert_pictures_agree(&done, &real, 0.97, "recovered");
+    // The salvaged scanlines are copied as they were.
+    let old = read_picture(&mut &full[..]).unwrap();
+    let body = |bytes: &[u8]| {
+        let h = bytes.windows(2).position(|w| w == b"\n\n").unwrap() + 2;
+        bytes[h..].to_vec()
+    };
+    let salvaged = body(&full[..1500]);
+    assert!(body(&std::fs::read(&part).unwrap()).starts_with(&salvaged[..salvaged.len() - 200]));
+    assert_eq!((old.width, old.height), (done.width, done.height));
+    // Only part.hdr is left: the renamed old file was removed.
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, ["part.hdr"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn view_of(p: &Picture) -> Option<String> {
+    p.info.lines.iter().find(|l| l.starts_with("VIEW=")).cloned()
+}
