@@ -38,6 +38,45 @@ pub struct DirectBuffers {
     cells: Vec<Cell>,
     /// The function evaluator's state between rays.
     pub(crate) eval_state: crate::cal::EvalState,
+    /// Per source and direction cell, the surface that last blocked a
+    /// shadow ray (`NO_BLOCKER` if none yet).
+    blockers: Vec<u32>,
+}
+
+/// Direction cells per source in the shadow cache: 6 cube faces of 8 × 8.
+const BLOCKER_CELLS: usize = 6 * 64;
+const NO_BLOCKER: u32 = u32::MAX;
+
+/// The cube-map cell of a unit direction.
+fn direction_cell(d: crate::Vec3) -> usize {
+    let a = d.abs();
+    let (face, u, v, m) = if a.x >= a.y && a.x >= a.z {
+        (usize::from(d.x < 0.0), d.y, d.z, a.x)
+    } else if a.y >= a.z {
+        (2 + usize::from(d.y < 0.0), d.z, d.x, a.y)
+    } else {
+        (4 + usize::from(d.z < 0.0), d.x, d.y, a.z)
+    };
+    let cell = |w: f64| (((w / m + 1.0) * 4.0) as usize).min(7);
+    face * 64 + cell(u) * 8 + cell(v)
+}
+
+impl DirectBuffers {
+    /// Does the cached blocker of `slot` stop this shadow ray strictly before
+    /// its source (the test `local_hit_or_blocked` applies)?
+    fn blocks_again(&mut self, rs: &crate::render::scene::RenderScene, slot: usize, source_obj: usize, sr: &Ray, until: f64) -> bool {
+        let need = rs.sources.len() * BLOCKER_CELLS;
+        if self.blockers.len() != need {
+            self.blockers = vec![NO_BLOCKER; need];
+        }
+        let cached = self.blockers[slot];
+        if cached == NO_BLOCKER || cached as usize == source_obj {
+            return false;
+        }
+        let Some(shape) = rs.bvh.shape(cached as usize) else { return false };
+        let limit = if sr.rmax > FTINY { sr.rmax.min(until - FTINY) } else { until - FTINY };
+        shape.intersect(sr.org, sr.dir, limit).is_some()
+    }
 }
 
 impl Tracer<'_> {
@@ -131,8 +170,17 @@ impl Tracer<'_> {
                 // Without refracting surfaces a shadow ray goes straight, so
                 // any certain blocker before the source ends the test.
                 let early = !rs.has_refractors && self.trace_log.is_none();
+                // Radiance's shadow cache: the surface that last blocked this
+                // source in about this direction is tried first.
+                let slot = c.source * BLOCKER_CELLS + direction_cell(c.dir);
+                if early && self.buffers.blocks_again(rs, slot, src.obj, &sr, c.distance) {
+                    hwt += self.buffers.stats[c.source].hit_ratio();
+                    sn += 1;
+                    continue;
+                }
                 let found = self.local_hit_or_blocked(&mut sr, early.then_some((src.obj, c.distance)));
-                if found == Hit::Blocked {
+                if let Hit::Blocked(by) = found {
+                    self.buffers.blockers[slot] = by as u32;
                     hwt += self.buffers.stats[c.source].hit_ratio();
                     sn += 1;
                     continue;

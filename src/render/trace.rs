@@ -17,8 +17,8 @@ use crate::{Color, Vec3, FTINY};
 pub enum Hit {
     Nothing,
     Surface,
-    /// A shadow ray certainly blocked before its source.
-    Blocked,
+    /// A shadow ray certainly blocked before its source, by this object.
+    Blocked(ObjIndex),
 }
 
 /// A material's direct-lighting coefficient for a source sample: BRDF × cos × ω.
@@ -159,7 +159,7 @@ impl<'a> Tracer<'a> {
             None => (rs.bvh.closest_hit(org, dir, tmax, |_| false, prefer), false),
         };
         if blocked {
-            return Hit::Blocked;
+            return hit.map_or(Hit::Nothing, |h| Hit::Blocked(h.obj));
         }
         match hit {
             Some(h) => {
