@@ -41,6 +41,9 @@ pub struct DirectBuffers {
     /// Per source and direction cell, the surface that last blocked a
     /// shadow ray (`NO_BLOCKER` if none yet).
     blockers: Vec<u32>,
+    /// round(n^dc) for small n, and the `-dc` it was made for.
+    checks: Vec<usize>,
+    checks_for: f64,
 }
 
 /// Direction cells per source in the shadow cache: 6 cube faces of 8 × 8.
@@ -62,6 +65,17 @@ fn direction_cell(d: crate::Vec3) -> usize {
 }
 
 impl DirectBuffers {
+    /// How many of `n` sorted contributions to test at least before the
+    /// threshold may stop the tests: round(n^dc) (`-dc`), from a table.
+    fn shadow_checks(&mut self, n: usize, certainty: f64) -> usize {
+        let count = |k: usize| ((k as f64).powf(certainty) + 0.5) as usize;
+        if self.checks_for != certainty {
+            self.checks = (0..256).map(count).collect();
+            self.checks_for = certainty;
+        }
+        self.checks.get(n).copied().unwrap_or_else(|| count(n))
+    }
+
     /// Does the cached blocker of `slot` stop this shadow ray strictly before
     /// its source (the test `local_hit_or_blocked` applies)?
     fn blocks_again(&mut self, rs: &crate::render::scene::RenderScene, slot: usize, source_obj: usize, sr: &Ray, until: f64) -> bool {
@@ -142,7 +156,7 @@ impl Tracer<'_> {
             contribs[k - 1].brightness += contribs[k].brightness;
         }
         let ncnts = contribs.len();
-        let nshadcheck = ((ncnts as f64).powf(rs.options.direct_certainty) + 0.5) as usize;
+        let nshadcheck = self.buffers.shadow_checks(ncnts, rs.options.direct_certainty);
         let threshold = rs.options.direct_threshold / r.weight;
         // 3. Shadow tests while the rest could still matter.
         let mut nhits = 0usize;
