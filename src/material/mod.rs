@@ -1,11 +1,17 @@
 //! Materials: how a surface answers a ray. Each kind lives in its own file.
 
+pub mod aniso;
+pub mod brdf;
+pub mod brtdfunc;
 pub mod dielectric;
 pub mod emitter;
 pub mod glass;
 pub mod mirror;
 pub mod normal;
 
+pub use aniso::{Aniso, AnisoKind};
+pub use brdf::{Brdf, BrdfKind};
+pub use brtdfunc::BrtdFunc;
 pub use dielectric::Dielectric;
 pub use emitter::{Alternate, Emitter, EmitterKind};
 pub use glass::Glass;
@@ -24,6 +30,9 @@ pub enum Model {
     Emitter(Emitter),
     Glass(Glass),
     Dielectric(Dielectric),
+    Aniso(Aniso),
+    Brdf(Brdf),
+    BrtdFunc(BrtdFunc),
 }
 
 /// A material ready to shade: the object that defines it (named by `-oM`),
@@ -45,6 +54,9 @@ impl Material {
             Model::Emitter(m) => m.shade(tracer, r, self.omod),
             Model::Glass(m) => m.shade(tracer, r, self.omod),
             Model::Dielectric(m) => m.shade(tracer, r, self.omod),
+            Model::Aniso(m) => m.shade(tracer, r, self.omod),
+            Model::Brdf(m) => m.shade(tracer, r, self.omod),
+            Model::BrtdFunc(m) => m.shade(tracer, r, self.omod),
         }
     }
 
@@ -56,7 +68,10 @@ impl Material {
             Model::Normal(n) => n.kind != NormalKind::Trans || (n.rough > 0.001 && backface_visible),
             Model::Mirror(m) => m.alternate == Alternate::None,
             Model::Emitter(e) => e.kind != EmitterKind::Illum,
-            Model::Glass(_) | Model::Dielectric(_) => false,
+            // plastic2, metal2, trans2 and the *func/*data types block all.
+            Model::Aniso(_) | Model::Brdf(_) => true,
+            // BRTDfunc passes shadow rays with its through coefficient.
+            Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) => false,
         }
     }
 

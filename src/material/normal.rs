@@ -358,7 +358,7 @@ impl Normal {
 
 /// How many specular samples `-ss` asks for, scaling the child's
 /// coefficient and weight to share them.
-fn sample_count(ss: f64, parent_weight: f64, sr: &mut Ray, minweight: f64) -> usize {
+pub(crate) fn sample_count(ss: f64, parent_weight: f64, sr: &mut Ray, minweight: f64) -> usize {
     if ss <= 1.5 {
         return 1;
     }

@@ -49,11 +49,33 @@ impl FunctionSpace {
     }
 }
 
+/// The variables of BRDF materials (§3.13), channels after the ray's:
+/// perturbed normal and dot product, pattern-modified colour.
+pub const BRDF_CHANNELS: [(&str, u32); 7] =
+    [("NxP", 28), ("NyP", 29), ("NzP", 30), ("RdotP", 31), ("CrP", 32), ("CgP", 33), ("CbP", 34)];
+
+/// Define the BRDF variables in the global context once (Radiance sets
+/// them with `varset` when such a material is first shaded).
+pub fn define_brdf_variables(calc: &mut Calc) -> Result<()> {
+    if calc.is_defined(BRDF_CHANNELS[0].0).is_some() {
+        return Ok(());
+    }
+    let saved = calc.context().to_string();
+    calc.set_context("");
+    let vars: String = BRDF_CHANNELS.iter().map(|(n, c)| format!("{n}=${c};")).collect();
+    let r = calc.compile_str(&vars, None);
+    calc.set_context(&saved);
+    r
+}
+
 /// The ray variables `$1`…`$27` of one ray in one function space, and the
-/// primitive's real arguments for `arg(n)`.
+/// primitive's real arguments for `arg(n)`; for BRDF materials also
+/// `$28`…`$34` (`BRDF_CHANNELS`).
+#[derive(Clone, Copy)]
 pub struct RayHost<'a> {
-    pub chan: [f64; 28],
+    pub chan: [f64; 35],
     pub args: &'a [f64],
+    pub brdf: bool,
 }
 
 impl<'a> RayHost<'a> {
@@ -61,7 +83,7 @@ impl<'a> RayHost<'a> {
         let x = &fs.inverse;
         let m = &x.m;
         let sca = x.scale;
-        let mut c = [0.0; 28];
+        let mut c = [0.0; 35];
         let d = x.vector(r.dir) / sca;
         let n = x.vector(r.normal) / sca;
         let p = if r.t >= FHUGE * 0.99 { crate::Vec3::ZERO } else { x.point(r.point) };
@@ -80,7 +102,17 @@ impl<'a> RayHost<'a> {
         c[25] = (r.t + r.shadow_length) * sca;
         c[26] = r.uv[0];
         c[27] = r.uv[1];
-        RayHost { chan: c, args }
+        RayHost { chan: c, args, brdf: false }
+    }
+
+    /// Set the BRDF variables: the perturbed normal `pnorm` (world, mapped
+    /// into function space `fs`), its dot product and the material colour.
+    pub fn set_brdf(&mut self, fs: &FunctionSpace, pnorm: crate::Vec3, pdot: f64, color: crate::Color) {
+        let n = fs.inverse.vector(pnorm) / fs.inverse.scale;
+        self.chan[28..31].copy_from_slice(&n.to_array());
+        self.chan[31] = pdot;
+        self.chan[32..35].copy_from_slice(&color.to_array());
+        self.brdf = true;
     }
 }
 
@@ -88,6 +120,7 @@ impl Host for RayHost<'_> {
     fn channel(&self, n: u32) -> Result<f64> {
         match n {
             1..=27 => Ok(self.chan[n as usize]),
+            28..=34 if self.brdf => Ok(self.chan[n as usize]),
             _ => Err(Error::user("illegal channel number")),
         }
     }

@@ -108,14 +108,14 @@ pub fn is_built(t: ObjType) -> bool {
 }
 
 impl Patterns {
-    fn calc(&mut self) -> Result<&mut Calc> {
+    pub(crate) fn calc(&mut self) -> Result<&mut Calc> {
         if self.calc.is_none() {
             self.calc = Some(Calc::for_renderer()?);
         }
         Ok(self.calc.as_mut().expect("set above"))
     }
 
-    fn table(&mut self, name: &str) -> Result<usize> {
+    pub(crate) fn table(&mut self, name: &str) -> Result<usize> {
         if let Some(&i) = self.table_index.get(name) {
             return Ok(i);
         }
@@ -127,7 +127,7 @@ impl Patterns {
 
     /// A function a primitive names, looked up from its file's context
     /// (Radiance's `funvalue` looks it up there at each call).
-    fn function(&mut self, name: &str) -> Result<SlotId> {
+    pub(crate) fn function(&mut self, name: &str) -> Result<SlotId> {
         Ok(self.calc()?.reference(name))
     }
 
@@ -216,7 +216,7 @@ impl Patterns {
         Ok(self.mods.len() - 1)
     }
 
-    fn compile(&mut self, o: &Object, ffile: usize, exprs: &[usize]) -> Result<Vec<Expr>> {
+    pub(crate) fn compile(&mut self, o: &Object, ffile: usize, exprs: &[usize]) -> Result<Vec<Expr>> {
         // The context stays the file's until `add` has looked up the
         // functions the primitive names.
         let file = o.sargs.get(ffile).ok_or_else(|| o.error("too few string arguments"))?;

@@ -5,7 +5,7 @@ use crate::accel::Bvh;
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
 use crate::light::{collect_sources, LightSource};
-use crate::material::{Alternate, Dielectric, Emitter, Glass, Material, Mirror, Model, Normal};
+use crate::material::{Alternate, Aniso, Brdf, BrtdFunc, Dielectric, Emitter, Glass, Material, Mirror, Model, Normal};
 use crate::render::RenderOptions;
 use crate::scene::modifiers::ModifierTable;
 use crate::scene::{Class, ObjIndex, ObjType, Object, Scene};
@@ -344,6 +344,16 @@ impl Preparer<'_> {
                 let alt = if o.otype == ObjType::Illum { alternate(self.names)? } else { Alternate::None };
                 Model::Emitter(Emitter::new(o, alt).map_err(|e| e.context(&o.loc))?)
             }
+            ObjType::Plastic2 | ObjType::Metal2 | ObjType::Trans2 => {
+                Model::Aniso(Aniso::decode(obj, o, &mut self.patterns)?)
+            }
+            ObjType::Plasfunc
+            | ObjType::Metfunc
+            | ObjType::Transfunc
+            | ObjType::Plasdata
+            | ObjType::Metdata
+            | ObjType::Transdata => Model::Brdf(Brdf::decode(obj, o, &mut self.patterns)?),
+            ObjType::BRTDfunc => Model::BrtdFunc(BrtdFunc::decode(obj, o, &mut self.patterns)?),
             t => return Err(not_built(o, t.name())),
         };
         if let Model::Emitter(Emitter { alternate: Alternate::Modifier(a), .. })
