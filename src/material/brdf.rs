@@ -190,7 +190,7 @@ impl Brdf {
         };
         let (ffile, table) = if kind.has_data() { (2, Some(patterns.table(&o.sargs[1])?)) } else { (1, None) };
         let nd = table.map_or(0, |t| patterns.tables[t].dimensions());
-        if o.sargs.len() < 3 + nd {
+        if table.is_some() && o.sargs.len() < 3 + nd {
             return Err(o.error("bad # arguments"));
         }
         compile_material(patterns, o, ffile, &[])?;
