@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 
 use crate::cal::Expr;
 use crate::error::{warning, Result};
-use crate::material::brdf::{compile_material, done, Functions};
+use crate::material::brdf::{compile_material, done, face_ray, Functions};
 use crate::material::normal::sample_count;
 use crate::pattern::func::{FunctionSpace, RayHost};
 use crate::pattern::Patterns;
@@ -178,18 +178,8 @@ fn fixed_perpendicular(n: Vec3) -> Vec3 {
 impl Aniso {
     /// Shade a ray (`m_aniso`).
     pub fn shade(&self, tracer: &mut Tracer, r: &mut Ray, omod: Option<ObjIndex>) -> bool {
-        if r.crtype & rtype::SHADOW != 0 {
+        if !face_ray(tracer, r, omod) {
             return true;
-        }
-        if r.rod < 0.0 {
-            if !tracer.options().backface_visible {
-                tracer.raytrans(r);
-                return true;
-            }
-            tracer.raytexture(r, omod);
-            r.flip_surface();
-        } else {
-            tracer.raytexture(r, omod);
         }
         let (pnorm, pdot) = r.perturbed_normal();
         let mut nd = AnisoHit {

@@ -99,6 +99,27 @@ impl<'a> Functions<'a> {
     }
 }
 
+/// The start of shading for the types that block shadow rays and turn to
+/// face the ray: false when done (a shadow ray, or a back face passed
+/// through with `-bv-`); else the textures are applied and the surface
+/// faces the ray.
+pub(crate) fn face_ray(tracer: &mut Tracer, r: &mut Ray, omod: Option<ObjIndex>) -> bool {
+    if r.crtype & rtype::SHADOW != 0 {
+        return false;
+    }
+    if r.rod < 0.0 {
+        if !tracer.options().backface_visible {
+            tracer.raytrans(r);
+            return false;
+        }
+        tracer.raytexture(r, omod);
+        r.flip_surface();
+    } else {
+        tracer.raytexture(r, omod);
+    }
+    true
+}
+
 /// Radiance's warning for a math error in a material's function.
 pub(crate) fn compute_error(tracer: &Tracer, obj: ObjIndex) {
     warning(format!("compute error for {}", tracer.rs.scene.objects[obj].describe()));
@@ -217,18 +238,8 @@ impl Brdf {
     /// Shade a ray (`m_brdf2`): reoriented to face the ray, Lambertian
     /// ambient, the function only in the direct part.
     pub fn shade(&self, tracer: &mut Tracer, r: &mut Ray, omod: Option<ObjIndex>) -> bool {
-        if r.crtype & rtype::SHADOW != 0 {
+        if !face_ray(tracer, r, omod) {
             return true;
-        }
-        if r.rod < 0.0 {
-            if !tracer.options().backface_visible {
-                tracer.raytrans(r);
-                return true;
-            }
-            tracer.raytexture(r, omod);
-            r.flip_surface();
-        } else {
-            tracer.raytexture(r, omod);
         }
         let (pnorm, pdot) = r.perturbed_normal();
         let mcolor = self.color * r.pcol;
