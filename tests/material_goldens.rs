@@ -1,5 +1,6 @@
 //! plastic2, metal2, trans2, plasfunc … transdata and BRTDfunc against real
-//! rtrace (tests/data/material, goldens made by regenerate.sh there). Each
+//! rtrace (tests/data/material, goldens made by regenerate.sh there, a link to
+//! tests/data/pattern/regenerate.sh, which works on the folder it is run from). Each
 //! case folder holds scene.rad, rays.txt and opts (deterministic settings:
 //! `-ab 0 -dj 0 -dt 0 -ds 0 -ss 0`, so the specular sample is the mirror
 //! direction), real oconv's real.oct and real rtrace's golden.txt. Ours runs
