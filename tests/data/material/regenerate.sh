@@ -1,0 +1,1 @@
+../pattern/regenerate.sh
