@@ -4,14 +4,17 @@
 //! weight. A record lives in the first node, going down from the root, whose
 //! size s has s/2 ≤ aa·rad1.
 //!
-//! Concurrency: each node's list is behind its own `RwLock` and a node's
-//! children are created once (`OnceLock`), so lookups only take short read
-//! locks on the nodes they visit and an insertion write-locks one list for
-//! the time of a `Vec::insert`. A hemisphere is computed outside any lock;
+//! Concurrency: each node's list is an immutable vector behind an
+//! `ArcSwap` and a node's children are created once (`OnceLock`), so
+//! lookups read without locks or shared-counter writes (an `RwLock` read
+//! bumps a counter every thread shares, which stalled two cores on the tree's
+//! top nodes), and an insertion copies one list with the record added. A hemisphere is computed outside any lock;
 //! two threads may compute values near the same point at the same time, and
 //! both records are kept, as with several Radiance processes sharing a file.
 
-use std::sync::{Mutex, OnceLock, RwLock};
+use std::sync::{Arc, Mutex, OnceLock};
+
+use arc_swap::ArcSwap;
 
 use crate::ambient::record::AmbientRecord;
 use crate::color::bright;
@@ -45,7 +48,7 @@ pub fn radius_limits(resolution: i32, cube_size: f64) -> (f64, f64) {
 
 #[derive(Default)]
 pub(crate) struct Node {
-    pub(crate) records: RwLock<Vec<AmbientRecord>>,
+    pub(crate) records: ArcSwap<Vec<AmbientRecord>>,
     pub(crate) kids: OnceLock<Box<[Node; 8]>>,
 }
 
@@ -178,12 +181,18 @@ impl AmbientCache {
             }
             node = &kids[branch];
         }
-        let mut list = node.records.write().unwrap();
-        let at = list
-            .iter()
-            .position(|r| r.level > rec.level || (r.level == rec.level && r.weight <= rec.weight))
-            .unwrap_or(list.len());
-        list.insert(at, rec);
+        // Writers take turns (`rcu` retries if another thread swapped first).
+        node.records.rcu(|list| {
+            let at = list
+                .iter()
+                .position(|r| r.level > rec.level || (r.level == rec.level && r.weight <= rec.weight))
+                .unwrap_or(list.len());
+            let mut new = Vec::with_capacity(list.len() + 1);
+            new.extend_from_slice(&list[..at]);
+            new.push(rec);
+            new.extend_from_slice(&list[at..]);
+            Arc::new(new)
+        });
     }
 
     /// ln-brightness sum and count of the stored records (for `-aw`).
@@ -195,7 +204,7 @@ impl AmbientCache {
     /// Every record held, in tree order (for tests and diagnostics).
     pub fn records(&self) -> Vec<AmbientRecord> {
         fn walk(n: &Node, out: &mut Vec<AmbientRecord>) {
-            out.extend(n.records.read().unwrap().iter().copied());
+            out.extend(n.records.load().iter().copied());
             if let Some(k) = n.kids.get() {
                 k.iter().for_each(|c| walk(c, out));
             }
@@ -244,12 +253,12 @@ mod tests {
         c.add_new(rec(Vec3::splat(1.0), 0, 0.8, 1.0));
         c.add_new(rec(Vec3::splat(7.0), 0, 1.0, 100.0)); // stays at the root
         assert_eq!(c.len(), 4);
-        assert_eq!(c.root.records.read().unwrap().len(), 1);
+        assert_eq!(c.root.records.load().len(), 1);
         let mut node = &c.root;
         for _ in 0..3 {
             node = &node.kids.get().unwrap()[0];
         }
-        let list = node.records.read().unwrap();
+        let list = node.records.load();
         let order: Vec<_> = list.iter().map(|r| (r.level, r.weight)).collect();
         assert_eq!(order, vec![(0, 1.0), (0, 0.8), (1, 0.5)]);
         assert_eq!(c.drain_new().len(), 4);

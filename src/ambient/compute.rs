@@ -227,8 +227,11 @@ impl Tracer<'_> {
     fn default_ambient(&self, coef: Color) -> Color {
         let o = &self.rs.options;
         let av = o.ambient_value;
+        if o.ambient_value_weight <= 0 {
+            return coef * av; // the common case: no lock on the shared sum
+        }
         let (sum, n) = self.rs.ambient.log_brightness_sum();
-        if o.ambient_value_weight <= 0 || n == 0 {
+        if n == 0 {
             return coef * av;
         }
         let l = bright(av);

@@ -117,7 +117,7 @@ fn sum_node(
             return wsum;
         }
     }
-    let list = node.records.read().unwrap();
+    let list = node.records.load();
     let sgn = if q.ray_normal.dot(q.normal) < 0.0 { -1.0 } else { 1.0 };
     let mut max_angle = MIN_ANGLE + aa;
     if let Some(first) = list.first() {

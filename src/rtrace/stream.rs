@@ -10,6 +10,7 @@
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 use std::sync::mpsc::{Receiver, RecvError, SyncSender, TryRecvError, channel, sync_channel};
 
 use crate::render::{RayRecord, RayTracer, Request};
@@ -73,9 +74,31 @@ enum Answer {
     Failed(Error),
 }
 
-/// Most rays handed to one worker job: enough to amortise the hand-off,
-/// few enough to keep all cores busy.
-const BATCH: usize = 64;
+/// Most rays handed to one worker job: enough to amortise the hand-off.
+const BATCH: usize = 512;
+/// Rays in a job until the first jobs tell what a ray costs.
+const FIRST_BATCH: usize = 16;
+/// Aim for jobs of about this many nanoseconds, so that expensive rays
+/// (-ab) still keep all cores busy to the end.
+const JOB_NANOS: u64 = 2_000_000;
+
+/// How many rays the next job gets, from the running mean cost of a ray.
+fn batch_size(cost: &AtomicU64) -> usize {
+    match cost.load(Relaxed) {
+        0 => FIRST_BATCH,
+        ns => ((JOB_NANOS / ns) as usize).clamp(1, BATCH),
+    }
+}
+
+/// Fold a job's cost per ray into the running mean.
+fn record_cost(cost: &AtomicU64, rays: usize, elapsed: std::time::Duration) {
+    if rays == 0 {
+        return;
+    }
+    let per_ray = (elapsed.as_nanos() as u64 / rays as u64).max(1);
+    let old = cost.load(Relaxed);
+    cost.store(if old == 0 { per_ray } else { (old * 3 + per_ray) / 4 }, Relaxed);
+}
 
 /// Trace every input ray with `tracer`, writing answers to `out` in order.
 /// A closed output (broken pipe) ends quietly with `Ok`.
@@ -131,6 +154,7 @@ fn read_rays(
     permits: SyncSender<()>,
 ) {
     let writer = Arc::new(plan.writer.clone());
+    let cost = Arc::new(AtomicU64::new(0));
     let mut reader = RayReader::new(input, plan.input_format);
     let limit = plan.record_limit();
     let mut index = 0u64;
@@ -138,7 +162,8 @@ fn read_rays(
         if permits.send(()).is_err() {
             return; // the writer has stopped
         }
-        let mut items = Vec::with_capacity(BATCH);
+        let size = batch_size(&cost);
+        let mut items = Vec::with_capacity(size);
         let mut last = None;
         loop {
             if limit.is_some_and(|n| index >= n) {
@@ -165,7 +190,7 @@ fn read_rays(
                 break;
             }
             index += 1;
-            if items.len() >= BATCH
+            if items.len() >= size
                 || matches!(items.last(), Some(Item::Flush))
                 || reader.get_ref().buffered() == 0
             {
@@ -173,9 +198,11 @@ fn read_rays(
             }
         }
         let done = last.is_some();
-        let (tx, writer, request) = (answers.clone(), writer.clone(), plan.request);
+        let (tx, writer, request, cost) = (answers.clone(), writer.clone(), plan.request, cost.clone());
         pool.spawn(move || {
-            let mut bytes = Vec::with_capacity(BATCH * 64);
+            let started = std::time::Instant::now();
+            let rays = items.len();
+            let mut bytes = Vec::with_capacity(rays * 64);
             let mut out: Vec<Answer> = Vec::with_capacity(items.len() + 1);
             let mut failed = false;
             for item in items {
@@ -198,6 +225,7 @@ fn read_rays(
             if !failed {
                 out.extend(last);
             }
+            record_cost(&cost, rays, started.elapsed());
             let _ = tx.send((batch, Batch { bytes, answers: out }));
         });
         if done {
