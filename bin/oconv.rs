@@ -6,21 +6,6 @@ use std::io::Write;
 use radiance::error::{exit_with, set_progname, set_warnings, Error, Result};
 use radiance::oconv::{oconv, Options};
 
-/// C `atoi`: leading blanks, sign, digits; anything else ends it.
-fn atoi(s: &str) -> i64 {
-    let t = s.trim_start();
-    let (neg, digits) = match t.as_bytes().first() {
-        Some(b'-') => (true, &t[1..]),
-        Some(b'+') => (false, &t[1..]),
-        _ => (false, t),
-    };
-    let n = digits
-        .bytes()
-        .take_while(u8::is_ascii_digit)
-        .fold(0i64, |a, d| a.saturating_mul(10).saturating_add((d - b'0') as i64));
-    if neg { -n } else { n }
-}
-
 fn run(argv: &[String]) -> Result<()> {
     let mut opts = Options::default();
     let mut i = 1;
@@ -45,11 +30,11 @@ fn run(argv: &[String]) -> Result<()> {
             }
             Some(b'n') => {
                 i += 1;
-                opts.objlim = atoi(value(i)?);
+                opts.objlim = radiance::io::cformat::c_atoi(value(i)?);
             }
             Some(b'r') => {
                 i += 1;
-                opts.resolu = atoi(value(i)?);
+                opts.resolu = radiance::io::cformat::c_atoi(value(i)?);
             }
             Some(b'f') => opts.freeze = true,
             Some(b'w') => set_warnings(false),

@@ -82,20 +82,6 @@ pub enum HeaderError {
     Spectral(usize),
 }
 
-/// C `atoi`: blanks, sign, digits; anything else ends the number.
-fn c_atoi(s: &str) -> i64 {
-    let t = s.trim_start_matches(header::is_c_space);
-    let (neg, digits) = match t.as_bytes().first() {
-        Some(b'-') => (true, &t[1..]),
-        Some(b'+') => (false, &t[1..]),
-        _ => (false, t),
-    };
-    let n = digits
-        .bytes()
-        .take_while(u8::is_ascii_digit)
-        .fold(0i64, |a, d| a.saturating_mul(10).saturating_add((d - b'0') as i64));
-    if neg { -n } else { n }
-}
 
 /// Parse the header and magic at the start of `data` (§1.1–1.2).
 pub fn parse_header(data: &[u8]) -> std::result::Result<AmbientHeader, HeaderError> {
@@ -112,7 +98,7 @@ pub fn parse_header(data: &[u8]) -> std::result::Result<AmbientHeader, HeaderErr
     let mut splits = None;
     for line in head.lines {
         if let Some(v) = line.strip_prefix("NCOMP=") {
-            let n = c_atoi(v);
+            let n = crate::io::cformat::c_atoi(v);
             if !(3..=MAX_CHANNELS as i64).contains(&n) {
                 return Err(HeaderError::Bad);
             }
@@ -428,7 +414,7 @@ impl Scanner<'_> {
         }
         self.pos = p;
         let t = std::str::from_utf8(&self.s[start..p]).ok()?;
-        Some(c_atoi(t))
+        Some(crate::io::cformat::c_atoi(t))
     }
 
     /// `%X`: hexadecimal, with optional sign and `0x`.

@@ -58,6 +58,21 @@ fn strip_zeros(s: &str) -> &str {
     }
 }
 
+/// C `atoi`: blanks, sign, digits; anything else ends the number.
+pub fn c_atoi(s: &str) -> i64 {
+    let t = s.trim_start_matches(crate::io::header::is_c_space);
+    let (neg, digits) = match t.as_bytes().first() {
+        Some(b'-') => (true, &t[1..]),
+        Some(b'+') => (false, &t[1..]),
+        _ => (false, t),
+    };
+    let n = digits
+        .bytes()
+        .take_while(u8::is_ascii_digit)
+        .fold(0i64, |a, d| a.saturating_mul(10).saturating_add((d - b'0') as i64));
+    if neg { -n } else { n }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
