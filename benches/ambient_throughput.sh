@@ -10,15 +10,7 @@
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 scene="${1:-room}"
-if [ -n "${RADIANCE_ORACLE_BIN:-}" ]; then
-  bin="$RADIANCE_ORACLE_BIN"
-elif [ -f "$repo/../shared/tools/radiance-oracle" ]; then
-  bin="$(bash "$repo/../shared/tools/radiance-oracle")"
-else
-  echo "ambient_throughput.sh: no oracle (set RADIANCE_ORACLE_BIN or provide ../shared)" >&2
-  exit 1
-fi
-export RAYPATH=".:$(cd "$bin/../lib" && pwd)"
+. "$repo/tests/oracle/oracle-bin.sh"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 (cd "$repo" && cargo build --release --quiet --bin rtrace --bin oconv)

@@ -12,17 +12,7 @@
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 reps="${1:-3}"
-if [ -n "${RADIANCE_ORACLE_BIN:-}" ]; then
-  bin="$RADIANCE_ORACLE_BIN"
-elif [ -f "$repo/../shared/tools/radiance-oracle" ]; then
-  bin="$(bash "$repo/../shared/tools/radiance-oracle")"
-elif [ -x "${XDG_CACHE_HOME:-$HOME/.cache}/radiance-oracle/${PYRADIANCE_VERSION:-1.3.1}/pyradiance/bin/rtrace" ]; then
-  bin="${XDG_CACHE_HOME:-$HOME/.cache}/radiance-oracle/${PYRADIANCE_VERSION:-1.3.1}/pyradiance/bin"
-else
-  echo "rtrace_throughput.sh: no oracle (set RADIANCE_ORACLE_BIN or provide ../shared)" >&2
-  exit 1
-fi
-export RAYPATH=".:$(cd "$bin/../lib" && pwd)"
+. "$repo/tests/oracle/oracle-bin.sh"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 

@@ -14,16 +14,7 @@
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
 golden="$repo/tests/golden"
-if [ -n "${RADIANCE_ORACLE_BIN:-}" ]; then
-  bin="$RADIANCE_ORACLE_BIN"
-elif [ -f "$repo/../shared/tools/radiance-oracle" ]; then
-  bin="$(bash "$repo/../shared/tools/radiance-oracle")"
-elif [ -x "${XDG_CACHE_HOME:-$HOME/.cache}/radiance-oracle/${PYRADIANCE_VERSION:-1.3.1}/pyradiance/bin/rtrace" ]; then
-  bin="${XDG_CACHE_HOME:-$HOME/.cache}/radiance-oracle/${PYRADIANCE_VERSION:-1.3.1}/pyradiance/bin"
-else
-  echo "regenerate.sh: no oracle: set RADIANCE_ORACLE_BIN or provide ../shared/tools" >&2
-  exit 1
-fi
+. "$repo/tests/oracle/oracle-bin.sh"
 lib="$(cd "$bin/../lib" && pwd)"
 export RAYPATH=".:$lib"
 
