@@ -11,8 +11,6 @@
 //! both to the 1992 paper; [`paper_gradients`] is the paper's own estimator
 //! on its M×N stratification.
 
-use glam::DMat3;
-
 use crate::ambient::sample::{Hemisphere, MIN_DIVISIONS};
 use crate::color::mean;
 use crate::{Vec3, FTINY};
@@ -84,8 +82,10 @@ impl Edge {
         (0.5 / PI) * (n.cross(self.e) * self.i1 + self.w * f1)
     }
 
-    /// The edge's term of the form factor's Hessian.
-    fn hessian(&self, n: Vec3) -> DMat3 {
+    /// The edge's term of the form factor's Hessian, projected on the
+    /// tangent axes (ux, uy): (ux·H·ux, ux·H·uy, uy·H·uy). Only that part
+    /// sets the radii, so the 3×3 matrix is never formed.
+    fn tangent_hessian(&self, n: Vec3, ux: Vec3, uy: Vec3) -> TangentHessian {
         let d1 = 1.0 / self.r0.dot(self.r0);
         let r1 = self.r0 + self.e;
         let d2 = 1.0 / r1.dot(r1);
@@ -94,19 +94,33 @@ impl Edge {
         let i3 = (self.e.dot(r1) * d2 * d2 - d4 * d1 * d1 + 3.0 / d3 * self.i2) / (4.0 * self.c.dot(self.c));
         let j3 = 0.25 * d3 * (d1 * d1 - d2 * d2) - d4 * d3 * i3;
         let k3 = d3 * (self.i2 - i3 / d1 - 2.0 * d4 * j3);
-        let ncp = n.cross(self.e);
         let nc = n.dot(self.c);
-        let m = sym(ncp, self.w)
-            + (sym(self.r0, self.r0) * i3 + sym(self.e, self.e) * k3 + sym(self.r0, self.e) * (2.0 * j3)) * (2.0 * nc)
-            - DMat3::IDENTITY * (nc * self.i2);
-        m * (-1.0 / PI)
+        // H = −(1/π)·[sym(n×e, w) + 2(n·c)(i3 sym(r0,r0) + k3 sym(e,e)
+        //     + 2 j3 sym(r0,e)) − (n·c) i2 I], with sym(a,b) = abᵀ + baᵀ.
+        let at = |a: Vec3| (a.dot(ux), a.dot(uy));
+        let (p, q) = (at(n.cross(self.e)), at(self.w));
+        let (r, e) = (at(self.r0), at(self.e));
+        let sym = |a: (f64, f64), b: (f64, f64)| [2.0 * a.0 * b.0, a.0 * b.1 + a.1 * b.0, 2.0 * a.1 * b.1];
+        let (s_pq, s_rr, s_ee, s_re) = (sym(p, q), sym(r, r), sym(e, e), sym(r, e));
+        let f = 2.0 * nc;
+        let diag = nc * self.i2;
+        let m = |k: usize, id: f64| {
+            -(s_pq[k] + f * (i3 * s_rr[k] + k3 * s_ee[k] + 2.0 * j3 * s_re[k]) - id * diag) / PI
+        };
+        TangentHessian([m(0, 1.0), m(1, 0.0), m(2, 1.0)])
     }
 }
 
-/// a bᵀ + b aᵀ.
-fn sym(a: Vec3, b: Vec3) -> DMat3 {
-    let outer = |p: Vec3, q: Vec3| DMat3::from_cols(p * q.x, p * q.y, p * q.z);
-    outer(a, b) + outer(b, a)
+/// A symmetric 2×2 matrix in the tangent frame (ux, uy): [h00, h01, h11].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TangentHessian(pub [f64; 3]);
+
+impl TangentHessian {
+    fn add_scaled(&mut self, o: TangentHessian, k: f64) {
+        for (a, b) in self.0.iter_mut().zip(o.0) {
+            *a += b * k;
+        }
+    }
 }
 
 /// Normalised scalar values of the cells, v = 0.99·L/⟨L⟩ + 0.01, or all 1
@@ -134,43 +148,45 @@ fn farthest(h: &Hemisphere, v: &[f64], n1: usize, n2: usize, n3: usize) -> f64 {
     }
 }
 
-/// Translational gradient (3-vector) and Hessian of the relative irradiance
-/// of the hemisphere's triangle mesh (`ambHessian` before its projection).
-/// Each shared edge is evaluated once and negated for the other direction.
-pub fn mesh_gradient_hessian(h: &Hemisphere, v: &[f64], want_hessian: bool) -> (Vec3, DMat3) {
+/// Translational gradient (3-vector) and tangent-plane Hessian of the
+/// relative irradiance of the hemisphere's triangle mesh (`ambHessian`
+/// before its eigen-analysis). Each triangle (value b) sums its three
+/// directed edges; an edge shared by two triangles is traversed once each
+/// way and its term is odd in the direction, so it is evaluated once and
+/// weighted by (b of the triangle it runs forward in − b of the other).
+pub fn mesh_gradient_hessian(h: &Hemisphere, v: &[f64], want_hessian: bool) -> (Vec3, TangentHessian) {
     let ns = h.ns;
-    let x = h.origin;
-    let n = h.normal;
+    let (x, n) = (h.origin, h.normal);
     let at = |i: usize, j: usize| i * ns + j;
-    let edge = |a: usize, b: usize| -> (Vec3, DMat3) {
-        let e = Edge::new(x, h.samples[a].p, h.samples[b].p);
-        let hess = if want_hessian { e.hessian(n) } else { DMat3::ZERO };
-        (e.gradient(n), hess)
-    };
-    let neg = |p: (Vec3, DMat3)| (-p.0, p.1 * -1.0);
+    // T1(i,j) = (i,j)→(i,j+1)→(i+1,j); T2(i,j) = (i+1,j+1)→(i+1,j)→(i,j+1).
+    let t1 = |i: usize, j: usize| farthest(h, v, at(i, j), at(i, j + 1), at(i + 1, j));
+    let t2 = |i: usize, j: usize| farthest(h, v, at(i + 1, j + 1), at(i + 1, j), at(i, j + 1));
     let mut grad = Vec3::ZERO;
-    let mut hess = DMat3::ZERO;
-    // Edges (i, j) → (i, j+1) of the current row of triangles.
-    let mut row: Vec<(Vec3, DMat3)> = (0..ns - 1).map(|j| edge(at(0, j), at(0, j + 1))).collect();
-    for i in 0..ns - 1 {
-        // Edge (i, j) → (i+1, j) on the left of the current cell.
-        let mut col = edge(at(i, 0), at(i + 1, 0));
-        for j in 0..ns - 1 {
-            // T1 = (i,j) → (i,j+1) → (i+1,j) → (i,j).
-            let b1 = farthest(h, v, at(i, j), at(i, j + 1), at(i + 1, j));
-            let dia = edge(at(i, j + 1), at(i + 1, j));
-            let back = neg(col);
-            grad += (row[j].0 + dia.0 + back.0) * b1;
-            hess += (row[j].1 + dia.1 + back.1) * b1;
-            // T2 = (i+1,j+1) → (i+1,j) → (i,j+1) → (i+1,j+1).
-            let bottom = edge(at(i + 1, j + 1), at(i + 1, j));
-            let b2 = farthest(h, v, at(i + 1, j + 1), at(i + 1, j), at(i, j + 1));
-            col = edge(at(i, j + 1), at(i + 1, j + 1));
-            let dia_back = neg(dia);
-            grad += (bottom.0 + dia_back.0 + col.0) * b2;
-            hess += (bottom.1 + dia_back.1 + col.1) * b2;
-            // The next row's T1 uses this edge the other way round.
-            row[j] = neg(bottom);
+    let mut hess = TangentHessian::default();
+    let mut add = |a: usize, b: usize, k: f64| {
+        let e = Edge::new(x, h.samples[a].p, h.samples[b].p);
+        grad += e.gradient(n) * k;
+        if want_hessian {
+            hess.add_scaled(e.tangent_hessian(n, h.ux, h.uy), k);
+        }
+    };
+    let last = ns - 1;
+    for i in 0..ns {
+        for j in 0..ns {
+            // (i,j)→(i,j+1): forward in T1(i,j), backward in T2(i−1,j).
+            if j < last {
+                let k = if i < last { t1(i, j) } else { 0.0 } - if i > 0 { t2(i - 1, j) } else { 0.0 };
+                add(at(i, j), at(i, j + 1), k);
+            }
+            // (i,j)→(i+1,j): forward in T2(i,j−1), backward in T1(i,j).
+            if i < last {
+                let k = if j > 0 { t2(i, j - 1) } else { 0.0 } - if j < last { t1(i, j) } else { 0.0 };
+                add(at(i, j), at(i + 1, j), k);
+            }
+            // (i,j+1)→(i+1,j): forward in T1(i,j), backward in T2(i,j).
+            if i < last && j < last {
+                add(at(i, j + 1), at(i + 1, j), t1(i, j) - t2(i, j));
+            }
         }
     }
     (grad, hess)
@@ -179,13 +195,9 @@ pub fn mesh_gradient_hessian(h: &Hemisphere, v: &[f64], want_hessian: bool) -> (
 /// Radii and axes from the Hessian projected on the tangent plane
 /// (`eigenvectors`): returns (u, v) and (rad0 ≤ rad1), both maxarad when
 /// the projection is degenerate.
-pub fn radii_from_hessian(hess: &DMat3, ux: Vec3, uy: Vec3, max_radius: f64) -> ([Vec3; 2], [f64; 2]) {
-    let a = *hess * ux;
-    let b = *hess * uy;
-    let h00 = ux.dot(a);
-    let h01 = ux.dot(b);
-    let h10 = uy.dot(a);
-    let h11 = uy.dot(b);
+pub fn radii_from_hessian(hess: &TangentHessian, ux: Vec3, uy: Vec3, max_radius: f64) -> ([Vec3; 2], [f64; 2]) {
+    let [h00, h01, h11] = hess.0;
+    let h10 = h01;
     let (mut ev, nroots) = crate::geometry::quadratic(1.0, -h00 - h11, h00 * h11 - h01 * h10);
     if nroots == 1 {
         ev[1] = ev[0];
