@@ -153,7 +153,9 @@ impl<'a> Tracer<'a> {
         let prefer = |cand, best| prefer_hit(rs, org, dir, cand, best);
         let (hit, blocked) = match shadow_until {
             // Strictly before the source: ties with it are left to `prefer`.
-            Some((src, until)) => rs.bvh.closest_hit_or_stop(org, dir, tmax, |_| false, prefer, |obj, t| {
+            // Nothing beyond the source can be the closest hit: the source
+            // itself is found at `until`, so the search is cut just past it.
+            Some((src, until)) => rs.bvh.closest_hit_or_stop(org, dir, tmax.min(until + 2.0 * FTINY), |_| false, prefer, |obj, t| {
                 rs.blocks_shadows[obj] && obj != src && t < until - FTINY
             }),
             None => (rs.bvh.closest_hit(org, dir, tmax, |_| false, prefer), false),
