@@ -47,6 +47,21 @@ pub struct Derived {
     pub corral: u32,
 }
 
+/// A mesh vertex seen from the sampled point: its offset r and 1/|r|².
+#[derive(Clone, Copy)]
+struct Vertex {
+    p: Vec3,
+    r: Vec3,
+    inv_r2: f64,
+}
+
+impl Vertex {
+    fn new(x: Vec3, p: Vec3) -> Vertex {
+        let r = p - x;
+        Vertex { p, r, inv_r2: 1.0 / r.dot(r) }
+    }
+}
+
 /// Per-edge terms of the form-factor derivatives (`FFTRI`).
 struct Edge {
     r0: Vec3,
@@ -56,24 +71,28 @@ struct Edge {
     i2: f64,
     /// I2·r0 + J2·e.
     w: Vec3,
+    /// 1/|r0|², 1/|r1|², 1/|c|², |e|², e·r0.
+    rdot_r0: f64,
+    rdot_r1: f64,
+    rdot_c: f64,
+    dot_e: f64,
+    dot_er: f64,
 }
 
 impl Edge {
-    fn new(x: Vec3, a: Vec3, b: Vec3) -> Edge {
-        let r0 = a - x;
-        let r1 = b - x;
-        let e = b - a;
+    fn new(a: &Vertex, b: &Vertex) -> Edge {
+        let (r0, r1) = (a.r, b.r);
+        let e = b.p - a.p;
         let c = r0.cross(r1);
         let rdot_c = 1.0 / c.dot(c);
         let dot_e = e.dot(e);
         let dot_er = e.dot(r0);
-        let rdot_r0 = 1.0 / r0.dot(r0);
-        let rdot_r1 = 1.0 / r1.dot(r1);
+        let (rdot_r0, rdot_r1) = (a.inv_r2, b.inv_r2);
         let cosang = (r0.dot(r1) * (rdot_r0 * rdot_r1).sqrt()).clamp(-1.0, 1.0);
         let i1 = cosang.acos() * rdot_c.sqrt();
         let i2 = (e.dot(r1) * rdot_r1 - dot_er * rdot_r0 + dot_e * i1) * 0.5 * rdot_c;
         let j2 = (0.5 * (rdot_r0 - rdot_r1) - dot_er * i2) / dot_e;
-        Edge { r0, e, c, i1, i2, w: r0 * i2 + e * j2 }
+        Edge { r0, e, c, i1, i2, w: r0 * i2 + e * j2, rdot_r0, rdot_r1, rdot_c, dot_e, dot_er }
     }
 
     /// The edge's term of the form factor's translational gradient.
@@ -86,14 +105,12 @@ impl Edge {
     /// tangent axes (ux, uy): (ux·H·ux, ux·H·uy, uy·H·uy). Only that part
     /// sets the radii, so the 3×3 matrix is never formed.
     fn tangent_hessian(&self, n: Vec3, ux: Vec3, uy: Vec3) -> TangentHessian {
-        let d1 = 1.0 / self.r0.dot(self.r0);
+        let (d1, d2, d4) = (self.rdot_r0, self.rdot_r1, self.dot_er);
+        let d3 = 1.0 / self.dot_e;
         let r1 = self.r0 + self.e;
-        let d2 = 1.0 / r1.dot(r1);
-        let d3 = 1.0 / self.e.dot(self.e);
-        let d4 = self.e.dot(self.r0);
-        let i3 = (self.e.dot(r1) * d2 * d2 - d4 * d1 * d1 + 3.0 / d3 * self.i2) / (4.0 * self.c.dot(self.c));
+        let i3 = (self.e.dot(r1) * d2 * d2 - d4 * d1 * d1 + 3.0 * self.dot_e * self.i2) * (0.25 * self.rdot_c);
         let j3 = 0.25 * d3 * (d1 * d1 - d2 * d2) - d4 * d3 * i3;
-        let k3 = d3 * (self.i2 - i3 / d1 - 2.0 * d4 * j3);
+        let k3 = d3 * (self.i2 - i3 * self.r0.dot(self.r0) - 2.0 * d4 * j3);
         let nc = n.dot(self.c);
         // H = −(1/π)·[sym(n×e, w) + 2(n·c)(i3 sym(r0,r0) + k3 sym(e,e)
         //     + 2 j3 sym(r0,e)) − (n·c) i2 I], with sym(a,b) = abᵀ + baᵀ.
@@ -163,8 +180,9 @@ pub fn mesh_gradient_hessian(h: &Hemisphere, v: &[f64], want_hessian: bool) -> (
     let t2 = |i: usize, j: usize| farthest(h, v, at(i + 1, j + 1), at(i + 1, j), at(i, j + 1));
     let mut grad = Vec3::ZERO;
     let mut hess = TangentHessian::default();
+    let verts: Vec<Vertex> = h.samples.iter().map(|s| Vertex::new(x, s.p)).collect();
     let mut add = |a: usize, b: usize, k: f64| {
-        let e = Edge::new(x, h.samples[a].p, h.samples[b].p);
+        let e = Edge::new(&verts[a], &verts[b]);
         grad += e.gradient(n) * k;
         if want_hessian {
             hess.add_scaled(e.tangent_hessian(n, h.ux, h.uy), k);
