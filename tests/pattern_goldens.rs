@@ -118,3 +118,46 @@ fn goldens_are_current_with_the_oracle() {
         assert_eq!(String::from_utf8_lossy(&out.stdout), golden, "{}: rerun tests/data/pattern/regenerate.sh", case.display());
     }
 }
+
+/// Picture files colorpict cannot use fail with Radiance's messages
+/// (measured: `cannot find picture file "nosuch.hdr"`, `bad picture file
+/// "./x.hdr"` for an XYZE or truncated picture), naming the primitive.
+#[test]
+fn unusable_pictures_are_fatal() {
+    let dir = std::env::temp_dir().join(format!("pattern-pict-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut xyze = b"#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 2\n".to_vec();
+    xyze.extend_from_slice(&[128, 128, 128, 129, 128, 128, 128, 129]);
+    std::fs::write(dir.join("x.hdr"), xyze).unwrap();
+    std::fs::write(dir.join("t.hdr"), b"#?RADIANCE\n\n-Y 2 +X 2\nabc").unwrap();
+    for (picture, message) in [
+        ("nosuch.hdr", "cannot find picture file \"nosuch.hdr\""),
+        ("x.hdr", "bad picture file \"./x.hdr\""),
+        ("t.hdr", "bad picture file \"./t.hdr\""),
+    ] {
+        let scene = format!(
+            "void colorpict p 7 red green blue {picture} . Px Py\n0\n0\np glow g 0 0 4 1 1 1 0\n\
+             g polygon f 0 0 12 -1 -1 0 3 -1 0 3 2 0 -1 2 0\n"
+        );
+        std::fs::write(dir.join("scene.rad"), scene).unwrap();
+        let oct = Command::new(env!("CARGO_BIN_EXE_oconv")).arg("scene.rad").current_dir(&dir).output().unwrap();
+        assert!(oct.status.success(), "{}", String::from_utf8_lossy(&oct.stderr));
+        std::fs::write(dir.join("scene.oct"), oct.stdout).unwrap();
+        let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+            .args(["-h", "scene.oct"])
+            .current_dir(&dir)
+            .env("RAYPATH", ".")
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        use std::io::Write;
+        child.stdin.take().unwrap().write_all(b"1 1 1 0 0 -1\n").unwrap();
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{picture}: rtrace succeeded");
+        assert!(err.contains(message) && err.contains("scene.rad:1"), "{picture}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

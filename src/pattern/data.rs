@@ -158,7 +158,7 @@ impl DataTable {
 
     /// Read a data file found through RAYPATH (`getdata`).
     pub fn load(name: &str) -> Result<DataTable> {
-        let path = crate::cal::getpath(name, &std::env::var("RAYPATH").unwrap_or_else(|_| crate::cal::DEFAULT_RAYPATH.to_string()))
+        let path = crate::cal::getpath(name, &crate::cal::raypath())
             .ok_or_else(|| Error::system(format!("cannot find data file \"{name}\"")))?;
         let bytes = std::fs::read(&path).map_err(|_| Error::system(format!("cannot open data file \"{path}\"")))?;
         DataTable::parse(name, &path, &String::from_utf8_lossy(&bytes))
@@ -186,9 +186,13 @@ impl DataTable {
         let (i, x) = match &axis.points {
             None => {
                 let x = (p - axis.origin as f64) / axis.span as f64 * (n - 1) as f64;
-                // Truncation toward zero, as C's (int) cast.
-                let i = if x.is_nan() { 0 } else { x.clamp(i32::MIN as f64, i32::MAX as f64) as i64 };
-                (i.clamp(0, n as i64 - 2), x)
+                // C's (int) cast: truncation toward zero, INT_MIN for NaN
+                // and values out of range (as x86 converts them); then
+                // below 0 → 0, else above n−2 → n−2. A one-row picture
+                // (n = 1) so gets cell −1, whose first node has weight 0.
+                let i = if x.is_nan() || !(-2147483648.0..2147483648.0).contains(&x) { i32::MIN as i64 } else { x as i64 };
+                let last = n as i64 - 2;
+                (if i < 0 { 0 } else if i > last { last } else { i }, x)
             }
             Some(pts) => {
                 let (mut lower, mut upper) = if axis.span > 0.0 { (0usize, n) } else { (n, 0usize) };
@@ -223,14 +227,16 @@ impl DataTable {
         }
         c0 *= coef;
         c1 *= coef;
-        let i = i as usize;
+        // Node i (absent at i = −1, where its weight is 0) and node i + 1.
+        let next = (i + 1) as usize;
         if d + 1 < self.axes.len() {
             let stride: usize = self.axes[d + 1..].iter().map(|a| a.count).product();
-            let y0 = self.interp(d + 1, base + i * stride, pt, c0);
-            let y1 = self.interp(d + 1, base + (i + 1) * stride, pt, c1);
+            let y0 = if i >= 0 { self.interp(d + 1, base + (next - 1) * stride, pt, c0) } else { 0.0 };
+            let y1 = self.interp(d + 1, base + next * stride, pt, c1);
             y0 + y1
         } else {
-            self.values[base + i] as f64 * c0 + self.values[base + i + 1] as f64 * c1
+            let y0 = if i >= 0 { self.values[base + next - 1] as f64 * c0 } else { 0.0 };
+            y0 + self.values[base + next] as f64 * c1
         }
     }
 }

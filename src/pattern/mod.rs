@@ -1,15 +1,18 @@
 //! Patterns, textures and mixtures (scene-language.md §2.3–2.5, §3.14):
-//! brightfunc, colorfunc, texfunc, mixfunc and their data-file forms
-//! brightdata, colordata, texdata, mixdata.
+//! brightfunc, colorfunc, texfunc, mixfunc, their data-file forms
+//! brightdata, colordata, texdata, mixdata, and the picture forms colorpict
+//! and mixpict.
 //!
 //! [`Patterns`] is built once per scene: one [`Calc`] holding every
 //! function file (each loaded once, in its own context) and every
-//! primitive's compiled expressions, the data tables (each file read once),
+//! primitive's compiled expressions, the data tables and pictures (each
+//! file read once),
 //! and per modifier object its decoded form. Shading evaluates them with a
 //! per-thread [`Evaluator`] and the ray variables of [`func::RayHost`].
 
 pub mod data;
 pub mod func;
+pub mod pict;
 
 use std::collections::HashMap;
 
@@ -42,6 +45,12 @@ pub enum Kind {
     TextureData { funcs: [SlotId; 3], tables: [usize; 3], coords: Vec<Expr> },
     /// `mixdata`: blend by func(value).
     MixData { fore: Option<ObjIndex>, back: Option<ObjIndex>, func: SlotId, table: usize, coords: Vec<Expr> },
+    /// `colorpict`: pcol ×= (rf, gf, bf) of the picture's pixel at (u, v),
+    /// with colordata's rule for the functions' arguments; `picture` is
+    /// the first of its three channel tables.
+    ColorPict { funcs: [SlotId; 3], own_channel: [bool; 3], picture: usize, coords: [Expr; 2] },
+    /// `mixpict`: blend by func(r, g, b) of the pixel at (u, v).
+    MixPict { fore: Option<ObjIndex>, back: Option<ObjIndex>, func: SlotId, picture: usize, coords: [Expr; 2] },
 }
 
 /// A decoded pattern, texture or mixture object.
@@ -54,13 +63,15 @@ pub struct Modifier {
 
 impl Modifier {
     pub fn is_mixture(&self) -> bool {
-        matches!(self.kind, Kind::Mix { .. } | Kind::MixData { .. })
+        matches!(self.kind, Kind::Mix { .. } | Kind::MixData { .. } | Kind::MixPict { .. })
     }
 
     /// The two modifiers a mixture blends.
     pub fn branches(&self) -> Option<[Option<ObjIndex>; 2]> {
         match self.kind {
-            Kind::Mix { fore, back, .. } | Kind::MixData { fore, back, .. } => Some([fore, back]),
+            Kind::Mix { fore, back, .. } | Kind::MixData { fore, back, .. } | Kind::MixPict { fore, back, .. } => {
+                Some([fore, back])
+            }
             _ => None,
         }
     }
@@ -82,6 +93,8 @@ pub struct Patterns {
     pub mods: Vec<Modifier>,
     pub tables: Vec<DataTable>,
     table_index: HashMap<String, usize>,
+    /// Picture name → its first channel table in `tables`.
+    picture_index: HashMap<String, usize>,
     embedded_loaded: std::collections::HashSet<String>,
 }
 
@@ -104,6 +117,8 @@ pub fn is_built(t: ObjType) -> bool {
             | ObjType::Colordata
             | ObjType::Texdata
             | ObjType::Mixdata
+            | ObjType::Colorpict
+            | ObjType::Mixpict
     )
 }
 
@@ -123,6 +138,31 @@ impl Patterns {
         self.tables.push(t);
         self.table_index.insert(name.to_string(), self.tables.len() - 1);
         Ok(self.tables.len() - 1)
+    }
+
+    /// The picture file `name` as three channel tables (read once): the
+    /// index of the red one, green and blue following.
+    pub(crate) fn picture(&mut self, name: &str) -> Result<usize> {
+        if let Some(&i) = self.picture_index.get(name) {
+            return Ok(i);
+        }
+        let i = self.tables.len();
+        self.tables.extend(pict::load(name)?);
+        self.picture_index.insert(name.to_string(), i);
+        Ok(i)
+    }
+
+    /// The red, green and blue functions of colordata and colorpict, and
+    /// which of them take their own channel alone: green and blue when
+    /// they have fewer than 3 parameters (`fundefined` < 3).
+    fn color_functions(&mut self, names: &[String]) -> Result<([SlotId; 3], [bool; 3])> {
+        let mut funcs = [0; 3];
+        let mut own_channel = [false; 3];
+        for k in 0..3 {
+            funcs[k] = self.function(&names[k])?;
+            own_channel[k] = k > 0 && self.calc()?.function_params(&names[k]).is_none_or(|n| n < 3);
+        }
+        Ok((funcs, own_channel))
     }
 
     /// A function a primitive names, looked up from its file's context
@@ -183,18 +223,29 @@ impl Patterns {
                     }
                 }
                 let coords = self.compile(o, 6, &(7..7 + nd).collect::<Vec<_>>())?;
-                let mut funcs = [0; 3];
-                let mut own_channel = [false; 3];
-                for k in 0..3 {
-                    funcs[k] = self.function(&o.sargs[k])?;
-                    let calc = self.calc()?;
-                    own_channel[k] = k > 0 && calc.function_params(&o.sargs[k]).is_none_or(|n| n < 3);
-                }
+                let (funcs, own_channel) = self.color_functions(&o.sargs)?;
                 if o.otype == ObjType::Colordata {
                     (Kind::ColorData { funcs, own_channel, tables, coords }, 6)
                 } else {
                     (Kind::TextureData { funcs, tables, coords }, 6)
                 }
+            }
+            ObjType::Colorpict | ObjType::Mixpict => {
+                // rf gf bf picture ffile u v xf / fore back func picture ffile u v xf
+                need(7)?;
+                let mix = o.otype == ObjType::Mixpict;
+                let (fore, back) = if mix { (lastmod(&o.sargs[0])?, lastmod(&o.sargs[1])?) } else { (None, None) };
+                let picture = self.picture(&o.sargs[3]).map_err(|e| e.context(&o.loc))?;
+                let coords: [Expr; 2] =
+                    self.compile(o, 4, &[5, 6])?.try_into().map_err(|_| o.error("too few string arguments"))?;
+                let kind = if mix {
+                    let func = self.function(&o.sargs[2])?;
+                    Kind::MixPict { fore, back, func, picture, coords }
+                } else {
+                    let (funcs, own_channel) = self.color_functions(&o.sargs)?;
+                    Kind::ColorPict { funcs, own_channel, picture, coords }
+                };
+                (kind, 4)
             }
             ObjType::Mixdata => {
                 need(6)?;
@@ -228,7 +279,7 @@ impl Patterns {
     /// Select a function file's context, loading the file the first time:
     /// from RAYPATH, else our own copy of a Radiance library file.
     fn use_function_file(&mut self, file: &str) -> Result<()> {
-        let raypath = std::env::var("RAYPATH").unwrap_or_else(|_| crate::cal::DEFAULT_RAYPATH.to_string());
+        let raypath = crate::cal::raypath();
         if file != "." && crate::cal::getpath(file, &raypath).is_none() {
             if let Some(&(_, text)) = LIBRARY.iter().find(|(n, _)| *n == file) {
                 let first = self.embedded_loaded.insert(file.to_string());
@@ -269,6 +320,18 @@ impl Patterns {
         };
         let compute_error = || warning(format!("compute error for {}", o.describe()));
         let mut pt = [0.0; data::MAX_DIMENSIONS];
+        // A picture's pixel at (u, v), u evaluated first (`p_pdata`); None
+        // after a math error in either.
+        let pixel = |ev: &mut Evaluator, picture: usize, coords: &[Expr; 2]| -> Result<Option<[f64; 3]>> {
+            let u = eval(ev, &coords[0])?;
+            let v = eval(ev, &coords[1])?;
+            if raised.get() {
+                return Ok(None);
+            }
+            // Rows (v) are the first dimension.
+            let pt = [v, u];
+            Ok(Some(std::array::from_fn(|k| self.tables[picture + k].value(&pt))))
+        };
         match &m.kind {
             Kind::Bright(e) => {
                 let v = eval(ev, e)?;
@@ -332,16 +395,32 @@ impl Patterns {
                 }
                 let pt = &pt[..coords.len()];
                 let col = [self.tables[tables[0]].value(pt), self.tables[tables[1]].value(pt), self.tables[tables[2]].value(pt)];
-                let mut c = [0.0; 3];
-                for k in 0..3 {
-                    c[k] = if own_channel[k] { ev.call(funcs[k], &col[k..k + 1], &host)? } else { ev.call(funcs[k], &col, &host)? };
-                    raised.set(raised.get() | ev.errno().is_some());
+                match color_of(ev, funcs, own_channel, &col, &host)? {
+                    Some(c) => r.pcol *= c,
+                    None => compute_error(),
                 }
-                if raised.get() {
+            }
+            Kind::ColorPict { funcs, own_channel, picture, coords } => {
+                let Some(col) = pixel(ev, *picture, coords)? else {
                     compute_error();
-                } else {
-                    r.pcol *= Color::from_array(c);
+                    return Ok(Outcome::Done);
+                };
+                match color_of(ev, funcs, own_channel, &col, &host)? {
+                    Some(c) => r.pcol *= c,
+                    None => compute_error(),
                 }
+            }
+            Kind::MixPict { fore, back, func, picture, coords } => {
+                let Some(col) = pixel(ev, *picture, coords)? else {
+                    compute_error();
+                    return Ok(Outcome::Done);
+                };
+                let c = ev.call(*func, &col, &host)?;
+                if ev.errno().is_some() {
+                    compute_error();
+                    return Ok(Outcome::Done);
+                }
+                return Ok(Outcome::Mix { fore: *fore, back: *back, coef: c });
             }
             Kind::TextureData { funcs, tables, coords } => {
                 for k in 0..coords.len() {
@@ -383,4 +462,23 @@ impl Patterns {
         }
         Ok(Outcome::Done)
     }
+}
+
+/// The colour of colordata and colorpict: the red function gets (r, g, b),
+/// green and blue their own channel or all three (`own_channel`); None
+/// after a math error in any.
+fn color_of(
+    ev: &mut Evaluator,
+    funcs: &[SlotId; 3],
+    own_channel: &[bool; 3],
+    col: &[f64; 3],
+    host: &RayHost,
+) -> Result<Option<Color>> {
+    let mut c = [0.0; 3];
+    let mut raised = false;
+    for k in 0..3 {
+        c[k] = if own_channel[k] { ev.call(funcs[k], &col[k..k + 1], host)? } else { ev.call(funcs[k], col, host)? };
+        raised |= ev.errno().is_some();
+    }
+    Ok((!raised).then(|| Color::from_array(c)))
 }
