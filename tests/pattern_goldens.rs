@@ -1,10 +1,12 @@
 //! Patterns, textures, mixtures and data tables against real rtrace
 //! (tests/data/pattern, goldens made by regenerate.sh there). Each case
 //! folder holds scene.rad, rays.txt, opts, real oconv's real.oct and real
-//! rtrace's golden.txt / golden.err; our rtrace runs on the same octree
-//! with RAYPATH=. so that our own library files (source.cal, skybright.cal)
-//! are used. `tolerance` in a folder switches from per-ray agreement to a
-//! median relative difference (whole scenes with noise-driven sampling).
+//! rtrace's golden.txt / golden.err; a folder with irradiance.rays also
+//! holds golden_irradiance.txt, real rtrace's answers to them with `-I`.
+//! Our rtrace runs on the same octree with RAYPATH=. so that our own
+//! library files (source.cal, skybright.cal, perezlum.cal) are used.
+//! `tolerance` in a folder switches from per-ray agreement to a median
+//! relative difference (whole scenes with noise-driven sampling).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -24,9 +26,18 @@ fn values(text: &str) -> Vec<f64> {
     text.split_ascii_whitespace().map(|w| w.parse::<f64>().unwrap()).collect()
 }
 
-fn run_ours(case: &Path) -> (String, String) {
+/// The runs of a case: rays, golden answers, extra rtrace option.
+fn runs(case: &Path) -> Vec<(&'static str, &'static str, Option<&'static str>)> {
+    let mut v = vec![("rays.txt", "golden.txt", None)];
+    if case.join("irradiance.rays").exists() {
+        v.push(("irradiance.rays", "golden_irradiance.txt", Some("-I")));
+    }
+    v
+}
+
+fn run_ours(case: &Path, rays: &str, extra: Option<&str>) -> (String, String) {
     let opts = std::fs::read_to_string(case.join("opts")).unwrap();
-    let rays = std::fs::File::open(case.join("rays.txt")).unwrap();
+    let rays = std::fs::File::open(case.join(rays)).unwrap();
     // Scenes run `!gensky` and friends: ours, from beside our rtrace.
     let bin = Path::new(env!("CARGO_BIN_EXE_rtrace")).parent().unwrap().to_path_buf();
     let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
@@ -34,6 +45,7 @@ fn run_ours(case: &Path) -> (String, String) {
         .env("PATH", path)
         .arg("-h")
         .args(opts.split_ascii_whitespace())
+        .args(extra)
         .arg("real.oct")
         .current_dir(case)
         .env("RAYPATH", ".")
@@ -48,10 +60,10 @@ fn pattern_cases_match_real_rtrace() {
     let cases = cases();
     assert!(cases.len() >= 5, "pattern cases are missing");
     let mut failures = Vec::new();
-    for case in &cases {
-        let name = case.file_name().unwrap().to_string_lossy().into_owned();
-        let golden = values(&std::fs::read_to_string(case.join("golden.txt")).unwrap());
-        let (stdout, stderr) = run_ours(case);
+    for (case, (rays, golden, extra)) in cases.iter().flat_map(|c| runs(c).into_iter().map(move |r| (c, r))) {
+        let name = format!("{}/{rays}", case.file_name().unwrap().to_string_lossy());
+        let golden = values(&std::fs::read_to_string(case.join(golden)).unwrap());
+        let (stdout, stderr) = run_ours(case, rays, extra);
         let ours = values(&stdout);
         if ours.len() != golden.len() {
             failures.push(format!("{name}: {} values, real rtrace gave {}; stderr: {stderr}", ours.len(), golden.len()));
@@ -77,8 +89,9 @@ fn pattern_cases_match_real_rtrace() {
                 }
             }
         }
-        // The compute-error warnings Radiance prints, we print.
-        let real_err = std::fs::read_to_string(case.join("golden.err")).unwrap();
+        // The compute-error warnings Radiance prints, we print (golden.err
+        // is the standard error of the rays.txt run).
+        let real_err = if extra.is_none() { std::fs::read_to_string(case.join("golden.err")).unwrap() } else { String::new() };
         for line in real_err.lines().filter(|l| l.contains("compute error")) {
             if !stderr.contains(line) {
                 failures.push(format!("{name}: missing warning {line:?}; ours: {stderr}"));
@@ -99,19 +112,20 @@ fn goldens_are_current_with_the_oracle() {
         return;
     }
     let lib = bin.join("../lib");
-    for case in cases() {
+    for (case, (rays, golden, extra)) in cases().iter().flat_map(|c| runs(c).into_iter().map(move |r| (c.clone(), r))) {
         let opts = std::fs::read_to_string(case.join("opts")).unwrap();
         let out = Command::new(bin.join("rtrace"))
             .arg("-h")
             .args(opts.split_ascii_whitespace())
+            .args(extra)
             .arg("real.oct")
             .current_dir(&case)
             .env("RAYPATH", format!(".:{}", lib.display()))
             .env("PATH", format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default()))
-            .stdin(Stdio::from(std::fs::File::open(case.join("rays.txt")).unwrap()))
+            .stdin(Stdio::from(std::fs::File::open(case.join(rays)).unwrap()))
             .output()
             .unwrap();
-        let golden = std::fs::read_to_string(case.join("golden.txt")).unwrap();
+        let golden = std::fs::read_to_string(case.join(golden)).unwrap();
         if case.join("tolerance").exists() {
             continue; // sampled values: compared by median only
         }
@@ -143,18 +157,14 @@ fn unusable_pictures_are_fatal() {
         let oct = Command::new(env!("CARGO_BIN_EXE_oconv")).arg("scene.rad").current_dir(&dir).output().unwrap();
         assert!(oct.status.success(), "{}", String::from_utf8_lossy(&oct.stderr));
         std::fs::write(dir.join("scene.oct"), oct.stdout).unwrap();
-        let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        std::fs::write(dir.join("rays.txt"), "1 1 1 0 0 -1\n").unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_rtrace"))
             .args(["-h", "scene.oct"])
             .current_dir(&dir)
             .env("RAYPATH", ".")
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
+            .stdin(Stdio::from(std::fs::File::open(dir.join("rays.txt")).unwrap()))
+            .output()
             .unwrap();
-        use std::io::Write;
-        child.stdin.take().unwrap().write_all(b"1 1 1 0 0 -1\n").unwrap();
-        let out = child.wait_with_output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{picture}: rtrace succeeded");
         assert!(err.contains(message) && err.contains("scene.rad:1"), "{picture}: {err}");

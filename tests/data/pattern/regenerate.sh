@@ -4,6 +4,8 @@
 #   real.oct     real `oconv scene.rad`
 #   golden.txt   real `rtrace -h $(cat opts) real.oct < rays.txt`
 #   golden.err   its standard error
+#   golden_irradiance.txt  real `rtrace -h $(cat opts) -I real.oct < irradiance.rays`
+#                when the folder has irradiance.rays
 # run in the case folder with RAYPATH=.:<oracle lib> (the test runs ours
 # with RAYPATH=. so that our own library files are the ones used).
 #
@@ -25,6 +27,10 @@ for d in "$here"/*/; do
     # shellcheck disable=SC2046
     "$bin/rtrace" -h $(cat opts) real.oct < rays.txt > golden.txt 2> golden.err || true
     sed -i "s#$lib#LIB#g" golden.err
+    if [ -f irradiance.rays ]; then
+      # shellcheck disable=SC2046
+      "$bin/rtrace" -h $(cat opts) -I real.oct < irradiance.rays > golden_irradiance.txt
+    fi
   )
   echo "$(basename "$d"): $(wc -l < "$d/golden.txt") rays"
 done
