@@ -33,7 +33,7 @@ pub use builtin::Builtin;
 pub use eval::{Errno, EvalState, Evaluator, Host, NoHost, Slots};
 pub use expr::{Call, Callee, Def, Expr, SlotId};
 pub use lex::Origin;
-pub use path::{DEFAULT_RAYPATH, getpath};
+pub use path::{DEFAULT_RAYPATH, getpath, raypath};
 
 use crate::error::warning;
 use crate::{Error, Result};

@@ -158,7 +158,7 @@ impl DataTable {
 
     /// Read a data file found through RAYPATH (`getdata`).
     pub fn load(name: &str) -> Result<DataTable> {
-        let path = crate::cal::getpath(name, &std::env::var("RAYPATH").unwrap_or_else(|_| crate::cal::DEFAULT_RAYPATH.to_string()))
+        let path = crate::cal::getpath(name, &crate::cal::raypath())
             .ok_or_else(|| Error::system(format!("cannot find data file \"{name}\"")))?;
         let bytes = std::fs::read(&path).map_err(|_| Error::system(format!("cannot open data file \"{path}\"")))?;
         DataTable::parse(name, &path, &String::from_utf8_lossy(&bytes))

@@ -19,6 +19,11 @@ pub struct FunctionSpace {
 }
 
 impl FunctionSpace {
+    /// No transform: function space is world space.
+    pub fn identity() -> FunctionSpace {
+        FunctionSpace { inverse: Transform::identity(), forward: Transform::identity() }
+    }
+
     /// The transform in a primitive's string arguments: the first
     /// transform option after the function file (index `ffile`) starts it
     /// and it must parse to the end.
@@ -29,7 +34,7 @@ impl FunctionSpace {
             i += 1;
         }
         if i >= na {
-            return Ok(FunctionSpace { inverse: Transform::identity(), forward: Transform::identity() });
+            return Ok(FunctionSpace::identity());
         }
         let (full, used) = transform::parse_full(&o.sargs[i..]);
         if used != na - i || full.inverse.scale == 0.0 || !full.inverse.scale.is_finite() {

@@ -1,6 +1,7 @@
 //! Patterns, textures and mixtures (scene-language.md §2.3–2.5, §3.14):
-//! brightfunc, colorfunc, texfunc, mixfunc and their data-file forms
-//! brightdata, colordata, texdata, mixdata.
+//! brightfunc, colorfunc, texfunc, mixfunc, their data-file forms
+//! brightdata, colordata, texdata, mixdata, and the text types colortext,
+//! brighttext, mixtext (fonts in font.rs, text layout in text.rs).
 //!
 //! [`Patterns`] is built once per scene: one [`Calc`] holding every
 //! function file (each loaded once, in its own context) and every
@@ -9,7 +10,9 @@
 //! per-thread [`Evaluator`] and the ray variables of [`func::RayHost`].
 
 pub mod data;
+pub mod font;
 pub mod func;
+pub mod text;
 
 use std::collections::HashMap;
 
@@ -42,6 +45,11 @@ pub enum Kind {
     TextureData { funcs: [SlotId; 3], tables: [usize; 3], coords: Vec<Expr> },
     /// `mixdata`: blend by func(value).
     MixData { fore: Option<ObjIndex>, back: Option<ObjIndex>, func: SlotId, table: usize, coords: Vec<Expr> },
+    /// `colortext`, `brighttext`: pcol ×= `fore` on a glyph, else `back`
+    /// (`text` indexes `Patterns::texts`).
+    Text { text: usize, fore: Color, back: Color },
+    /// `mixtext`: shade with `fore` on a glyph, else with `back`.
+    MixText { text: usize, fore: Option<ObjIndex>, back: Option<ObjIndex> },
 }
 
 /// A decoded pattern, texture or mixture object.
@@ -54,13 +62,15 @@ pub struct Modifier {
 
 impl Modifier {
     pub fn is_mixture(&self) -> bool {
-        matches!(self.kind, Kind::Mix { .. } | Kind::MixData { .. })
+        matches!(self.kind, Kind::Mix { .. } | Kind::MixData { .. } | Kind::MixText { .. })
     }
 
     /// The two modifiers a mixture blends.
     pub fn branches(&self) -> Option<[Option<ObjIndex>; 2]> {
         match self.kind {
-            Kind::Mix { fore, back, .. } | Kind::MixData { fore, back, .. } => Some([fore, back]),
+            Kind::Mix { fore, back, .. } | Kind::MixData { fore, back, .. } | Kind::MixText { fore, back, .. } => {
+                Some([fore, back])
+            }
             _ => None,
         }
     }
@@ -73,6 +83,9 @@ pub enum Outcome {
     Done,
     /// A mixture: shade `fore` and `back` and blend them by `coef`.
     Mix { fore: Option<ObjIndex>, back: Option<ObjIndex>, coef: f64 },
+    /// mixtext: shade with this modifier alone (None is `void`), then go on
+    /// with the mixture's own modifier if that found no material.
+    Select(Option<ObjIndex>),
 }
 
 /// Every pattern, texture and mixture of a scene, ready to evaluate.
@@ -82,6 +95,10 @@ pub struct Patterns {
     pub mods: Vec<Modifier>,
     pub tables: Vec<DataTable>,
     table_index: HashMap<String, usize>,
+    /// Fonts, each file read once (Radiance keeps loaded fonts by name).
+    pub fonts: Vec<font::Font>,
+    font_index: HashMap<String, usize>,
+    pub texts: Vec<text::Text>,
     embedded_loaded: std::collections::HashSet<String>,
 }
 
@@ -104,6 +121,9 @@ pub fn is_built(t: ObjType) -> bool {
             | ObjType::Colordata
             | ObjType::Texdata
             | ObjType::Mixdata
+            | ObjType::Colortext
+            | ObjType::Brighttext
+            | ObjType::Mixtext
     )
 }
 
@@ -123,6 +143,56 @@ impl Patterns {
         self.tables.push(t);
         self.table_index.insert(name.to_string(), self.tables.len() - 1);
         Ok(self.tables.len() - 1)
+    }
+
+    /// The font file `name`, read the first time it is asked for.
+    fn font(&mut self, name: &str) -> Result<usize> {
+        if let Some(&i) = self.font_index.get(name) {
+            return Ok(i);
+        }
+        self.fonts.push(font::Font::load(name)?);
+        self.font_index.insert(name.to_string(), self.fonts.len() - 1);
+        Ok(self.fonts.len() - 1)
+    }
+
+    /// Decode a text object (`gettext`): its arguments, text and font.
+    fn add_text(&mut self, o: &Object, lastmod: &dyn Fn(&str) -> Result<Option<ObjIndex>>) -> Result<Kind> {
+        let (fndx, tndx, sndx) = text::layout(o.otype);
+        if o.sargs.len() < tndx + 1 || o.rargs.len() < sndx {
+            return Err(o.error("bad # arguments"));
+        }
+        let lines = text::Text::lines_of(o)?;
+        // Radiance reports the font's problem, then "font load error" for
+        // the object (a user error); we say both in one line.
+        let f = self.font(&o.sargs[fndx]).map_err(|e| o.error(e.message))?;
+        let t = text::Text::new(o, lines, &self.fonts[f], f)?;
+        self.texts.push(t);
+        let text = self.texts.len() - 1;
+        let a = &o.rargs;
+        Ok(match o.otype {
+            ObjType::Mixtext => Kind::MixText { text, fore: lastmod(&o.sargs[0])?, back: lastmod(&o.sargs[1])? },
+            ObjType::Brighttext => Kind::Text { text, fore: Color::splat(a[9]), back: Color::splat(a[10]) },
+            _ => Kind::Text { text, fore: Color::new(a[9], a[10], a[11]), back: Color::new(a[12], a[13], a[14]) },
+        })
+    }
+
+    /// A text type's outcome for ray `r` (`do_text`), None for other
+    /// types. The hit point chooses: brighttext and colortext multiply
+    /// `pcol` by their foreground or background value, mixtext selects
+    /// its foreground or background modifier.
+    pub fn apply_text(&self, p: usize, r: &mut Ray) -> Option<Outcome> {
+        match self.mods[p].kind {
+            Kind::Text { text, fore, back } => {
+                let t = &self.texts[text];
+                r.pcol *= if t.contains(&self.fonts[t.font], r.point) { fore } else { back };
+                Some(Outcome::Done)
+            }
+            Kind::MixText { text, fore, back } => {
+                let t = &self.texts[text];
+                Some(Outcome::Select(if t.contains(&self.fonts[t.font], r.point) { fore } else { back }))
+            }
+            _ => None,
+        }
     }
 
     /// A function a primitive names, looked up from its file's context
@@ -206,6 +276,12 @@ impl Patterns {
                 let func = self.function(&o.sargs[2])?;
                 (Kind::MixData { fore, back, func, table, coords }, 4)
             }
+            ObjType::Colortext | ObjType::Brighttext | ObjType::Mixtext => {
+                let kind = self.add_text(o, lastmod)?;
+                // Text has no function file: its vectors are in object space.
+                self.mods.push(Modifier { obj, kind, space: FunctionSpace::identity() });
+                return Ok(self.mods.len() - 1);
+            }
             t => return Err(o.error(format!("{} is not a pattern, texture or mixture we build", t.name()))),
         };
         if let Some(c) = self.calc.as_mut() {
@@ -228,7 +304,7 @@ impl Patterns {
     /// Select a function file's context, loading the file the first time:
     /// from RAYPATH, else our own copy of a Radiance library file.
     fn use_function_file(&mut self, file: &str) -> Result<()> {
-        let raypath = std::env::var("RAYPATH").unwrap_or_else(|_| crate::cal::DEFAULT_RAYPATH.to_string());
+        let raypath = crate::cal::raypath();
         if file != "." && crate::cal::getpath(file, &raypath).is_none() {
             if let Some(&(_, text)) = LIBRARY.iter().find(|(n, _)| *n == file) {
                 let first = self.embedded_loaded.insert(file.to_string());
@@ -362,6 +438,11 @@ impl Patterns {
                     compute_error();
                 } else {
                     r.pert += m.space.displacement_to_world(Vec3::from_array(d));
+                }
+            }
+            Kind::Text { .. } | Kind::MixText { .. } => {
+                if let Some(out) = self.apply_text(p, r) {
+                    return Ok(out);
                 }
             }
             Kind::MixData { fore, back, func, table, coords } => {

@@ -227,10 +227,19 @@ impl<'a> Tracer<'a> {
                         r.pcol = Color::ONE;
                         return lambertian().shade(self, r, None);
                     }
-                    if let Outcome::Mix { fore, back, coef } = self.apply_modifier(r, p) {
-                        if self.raymixture(r, fore, back, coef) {
-                            return true;
+                    match self.apply_modifier(r, p) {
+                        Outcome::Mix { fore, back, coef } => {
+                            if self.raymixture(r, fore, back, coef) {
+                                return true;
+                            }
                         }
+                        // mixtext shades the ray with the modifier chosen.
+                        Outcome::Select(chosen) => {
+                            if self.rayshade(r, chosen) {
+                                return true;
+                            }
+                        }
+                        Outcome::Done => {}
                     }
                     m = rs.scene.objects[md.obj].modifier;
                 }
@@ -258,6 +267,9 @@ impl<'a> Tracer<'a> {
         let rs = self.rs;
         let md = &rs.patterns.mods[p];
         let o = &rs.scene.objects[md.obj];
+        if let Some(out) = rs.patterns.apply_text(p, r) {
+            return out;
+        }
         if self.eval.is_none() {
             self.eval = rs.patterns.evaluator(std::mem::take(&mut self.buffers.eval_state));
         }
@@ -324,8 +336,8 @@ impl<'a> Tracer<'a> {
 
     /// Apply the patterns and textures above a material (`raytexture`):
     /// each multiplies `pcol` or adds to `pert`; mixtures of patterns blend
-    /// them. (A material here is Radiance's "conflicting material"; the
-    /// scene preparation refuses mixtures of materials in such chains.)
+    /// them, mixtext applies the chain it selects. A mixture that reaches a
+    /// material here is Radiance's fatal "conflicting material".
     pub fn raytexture(&mut self, r: &mut Ray, omod: Option<ObjIndex>) {
         let rs = self.rs;
         let mut m = omod;
@@ -334,10 +346,19 @@ impl<'a> Tracer<'a> {
             match rs.shaders[mi] {
                 Some(Shader::Synonym(t)) => m = Some(t),
                 Some(Shader::Pattern(p)) => {
-                    if let Outcome::Mix { fore, back, coef } = self.apply_modifier(r, p) {
-                        self.raymixture(r, fore, back, coef);
+                    let shaded = match self.apply_modifier(r, p) {
+                        Outcome::Mix { fore, back, coef } => self.raymixture(r, fore, back, coef),
+                        Outcome::Select(chosen) => self.rayshade(r, chosen),
+                        Outcome::Done => false,
+                    };
+                    let obj = rs.patterns.mods[p].obj;
+                    if shaded && self.fatal.is_none() {
+                        let name = &rs.scene.objects[obj].name;
+                        let surface = r.target.object().map(|o| &rs.scene.objects[o]);
+                        let msg = format!("conflicting material \"{name}\"");
+                        self.fatal = Some(surface.map_or_else(|| crate::Error::user(msg.clone()), |o| o.error(&msg)));
                     }
-                    m = rs.scene.objects[rs.patterns.mods[p].obj].modifier;
+                    m = rs.scene.objects[obj].modifier;
                 }
                 None | Some(Shader::Material(_)) => return,
             }
