@@ -79,7 +79,9 @@ impl<'a> ModifierNames<'a> {
     }
 }
 
-/// Radiance's `findmaterial`: the first material up an object's modifier chain.
+/// Radiance's `findmaterial`: the first material up an object's modifier
+/// chain; a mixture whose own modifier is void counts as the material (so
+/// `-oM` names it and it is opaque to `rayreject` and ambient occlusion).
 pub fn find_material(scene: &Scene, obj: ObjIndex) -> Option<ObjIndex> {
     let names = ModifierNames::new(scene);
     find_material_with(scene, &names, obj)
@@ -103,6 +105,7 @@ fn find_material_with(scene: &Scene, names: &ModifierNames, obj: ObjIndex) -> Op
                     None => return None,
                 }
             }
+            Class::Mixture if o.modifier.is_none() => return Some(i),
             _ => m = o.modifier,
         }
     }
