@@ -2,8 +2,8 @@
 //! (tests/data/pattern, goldens made by regenerate.sh there). Each case
 //! folder holds scene.rad, rays.txt, opts, real oconv's real.oct and real
 //! rtrace's golden.txt / golden.err; our rtrace runs on the same octree
-//! with RAYPATH=. so that our own library files (source.cal, skybright.cal)
-//! are used. `tolerance` in a folder switches from per-ray agreement to a
+//! with RAYPATH=.:tests/data/text so that our own library files
+//! (source.cal, skybright.cal) are used, and the text cases find our font. `tolerance` in a folder switches from per-ray agreement to a
 //! median relative difference (whole scenes with noise-driven sampling).
 
 use std::path::{Path, PathBuf};
@@ -18,6 +18,11 @@ fn cases() -> Vec<PathBuf> {
         .collect();
     v.sort();
     v
+}
+
+/// tests/data/text: our font, blocky.fnt, for the text cases.
+fn text_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/text")
 }
 
 fn values(text: &str) -> Vec<f64> {
@@ -36,7 +41,7 @@ fn run_ours(case: &Path) -> (String, String) {
         .args(opts.split_ascii_whitespace())
         .arg("real.oct")
         .current_dir(case)
-        .env("RAYPATH", ".")
+        .env("RAYPATH", format!(".:{}", text_dir().display()))
         .stdin(Stdio::from(rays))
         .output()
         .unwrap();
@@ -106,7 +111,7 @@ fn goldens_are_current_with_the_oracle() {
             .args(opts.split_ascii_whitespace())
             .arg("real.oct")
             .current_dir(&case)
-            .env("RAYPATH", format!(".:{}", lib.display()))
+            .env("RAYPATH", format!(".:{}:{}", text_dir().display(), lib.display()))
             .env("PATH", format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default()))
             .stdin(Stdio::from(std::fs::File::open(case.join("rays.txt")).unwrap()))
             .output()

@@ -4,8 +4,10 @@
 #   real.oct     real `oconv scene.rad`
 #   golden.txt   real `rtrace -h $(cat opts) real.oct < rays.txt`
 #   golden.err   its standard error
-# run in the case folder with RAYPATH=.:<oracle lib> (the test runs ours
-# with RAYPATH=. so that our own library files are the ones used).
+# run in the case folder with RAYPATH=.:tests/data/text:<oracle lib> (the
+# test runs ours with RAYPATH=.:tests/data/text so that our own library
+# files are the ones used); tests/data/text holds our font, blocky.fnt.
+# The text cases' inputs are written by tests/data/text/make_cases.py.
 #
 # Usage: tests/data/pattern/regenerate.sh   (RADIANCE_ORACLE_BIN=dir to choose)
 set -euo pipefail
@@ -16,11 +18,12 @@ if [ ! -x "$bin/rtrace" ]; then
   exit 1
 fi
 lib="$(cd "$bin/../lib" && pwd)"
+text="$(cd "$here/../text" && pwd)"
 for d in "$here"/*/; do
   [ -f "$d/scene.rad" ] || continue
   (
     cd "$d"
-    export RAYPATH=".:$lib" PATH="$bin:$PATH"
+    export RAYPATH=".:$text:$lib" PATH="$bin:$PATH"
     "$bin/oconv" scene.rad > real.oct
     # shellcheck disable=SC2046
     "$bin/rtrace" -h $(cat opts) real.oct < rays.txt > golden.txt 2> golden.err || true
