@@ -289,7 +289,11 @@ impl<'a> Sampler<'a> {
                 // Each interval's forcing comes from the previous line.
                 let mut bl = self.hstep;
                 for (k, &(_, start, len)) in intervals.iter().enumerate() {
-                    let b = sd[k].max(sd[k + 1]);
+                    // The half-step start can make one interval more than
+                    // sampdens holds (23 pixels at -ps 4: 5 intervals, 5
+                    // entries); rpict then reads the byte after its array,
+                    // which we take as 0, no forcing from that side.
+                    let b = sd[k].max(sd.get(k + 1).copied().unwrap_or(0));
                     let range = start as usize..=(start + len) as usize;
                     let seg = &mut line[range.clone()];
                     // Unforced, with the same ends: the speculation's answer.
@@ -474,6 +478,16 @@ mod tests {
         })
         .unwrap();
         out
+    }
+
+    #[test]
+    fn widths_with_one_interval_more_than_the_density_array() {
+        // 23 pixels at -ps 4 (step 6): the half-step lines have 5
+        // intervals; this used to index past the densities.
+        for w in [11, 17, 23, 29, 47] {
+            let f = |x: i32, y: i32| ([(x * y % 5) as f32, 1.0, 1.0], 1.0);
+            assert_eq!(run(w, 9, 4, &f).len(), 9, "width {w}");
+        }
     }
 
     #[test]
