@@ -285,3 +285,26 @@ fn recovery_finishes_a_partial_picture() {
 fn view_of(p: &Picture) -> Option<String> {
     p.info.lines.iter().find(|l| l.starts_with("VIEW=")).cloned()
 }
+
+/// Without -t and with stderr a pipe, a run prints nothing on stderr (no
+/// bar, no percentage), as real rpict; with -t it prints Radiance's report
+/// lines only (no bar characters, no carriage returns).
+#[test]
+fn stderr_is_silent_in_pipes_without_t() {
+    for ps in ["1", "4"] {
+        let out = rpict(&["-x", "40", "-y", "40", "-ps", ps, "scene.oct"]);
+        assert!(out.status.success());
+        assert!(out.stderr.is_empty(), "-ps {ps}: {:?}", String::from_utf8_lossy(&out.stderr));
+    }
+    let out = rpict(&["-x", "16", "-y", "16", "-t", "100", "scene.oct"]);
+    assert!(out.status.success());
+    let err = String::from_utf8(out.stderr).unwrap();
+    let lines: Vec<&str> = err.lines().collect();
+    // A report at the start and one at the end, nothing else.
+    assert_eq!(lines.len(), 2, "{err:?}");
+    assert!(lines[0].starts_with("rpict: 0 rays, 0.00% after ") && lines[1].contains(" rays, 100.00% after "), "{err:?}");
+    for l in &lines {
+        assert!(l.ends_with(')') && l.contains(" hours on ") && l.contains(" (PID "), "{l:?}");
+    }
+    assert!(!err.contains('\r'), "{err:?}");
+}

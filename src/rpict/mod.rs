@@ -5,10 +5,11 @@
 
 pub mod options;
 pub mod output;
+pub mod progress;
 pub mod sample;
 
 use std::io::{self, Write};
-use std::time::{Instant, SystemTime};
+use std::time::SystemTime;
 
 use crate::error::warning;
 use crate::io::picture::Resolution;
@@ -20,6 +21,7 @@ use crate::{Error, Result, Vec3, FTINY};
 
 pub use options::{parse_command_line, Parsed, PictureFormat, RpictOptions, RpictSetup};
 use output::FrameWriter;
+use progress::{Progress, Rows};
 use sample::{Sample, Sampler, MAX_DIVISIONS};
 
 /// Radiance's standard primaries, as `PRIMARIES=` prints them.
@@ -124,83 +126,6 @@ impl sample::PixelSource for PixelRays<'_> {
     }
 }
 
-/// Progress: `-t` report lines as Radiance prints them, and a live
-/// percentage when stderr is a terminal.
-struct Progress {
-    interval: i32,
-    start: Instant,
-    last: Instant,
-    rays: u64,
-    terminal: bool,
-}
-
-impl Progress {
-    fn new(interval: i32) -> Progress {
-        // SAFETY: isatty only inspects the descriptor.
-        let terminal = unsafe { libc::isatty(2) } == 1;
-        let now = Instant::now();
-        Progress { interval, start: now, last: now, rays: 0, terminal }
-    }
-
-    fn report(&mut self, pct: f64) {
-        self.last = Instant::now();
-        let (u, s) = cpu_times();
-        let r = self.start.elapsed().as_secs_f64();
-        if self.terminal {
-            eprint!("\r");
-        }
-        eprintln!(
-            "{}: {} rays, {:4.2}% after {:.3}u {:.3}s {:.3}r hours on {} (PID {})",
-            crate::error::progname(),
-            self.rays,
-            pct,
-            u / 3600.0,
-            s / 3600.0,
-            r / 3600.0,
-            hostname(),
-            std::process::id()
-        );
-    }
-
-    fn update(&mut self, pct: f64) {
-        if self.interval > 0 && self.last.elapsed().as_secs() >= self.interval as u64 {
-            self.report(pct);
-        } else if self.terminal {
-            eprint!("\r{}: {:5.1}% done", crate::error::progname(), pct);
-        }
-    }
-
-    fn done(&mut self) {
-        if self.interval > 0 {
-            self.report(100.0);
-        } else if self.terminal {
-            eprint!("\r{:40}\r", "");
-        }
-    }
-}
-
-fn cpu_times() -> (f64, f64) {
-    // SAFETY: getrusage writes only into the struct we pass.
-    unsafe {
-        let mut ru: libc::rusage = std::mem::zeroed();
-        if libc::getrusage(libc::RUSAGE_SELF, &mut ru) != 0 {
-            return (0.0, 0.0);
-        }
-        let t = |tv: libc::timeval| tv.tv_sec as f64 + tv.tv_usec as f64 * 1e-6;
-        (t(ru.ru_utime), t(ru.ru_stime))
-    }
-}
-
-fn hostname() -> String {
-    let mut buf = [0u8; 256];
-    // SAFETY: gethostname writes at most buf.len() bytes.
-    if unsafe { libc::gethostname(buf.as_mut_ptr() as *mut libc::c_char, buf.len()) } != 0 {
-        return "localhost".to_string();
-    }
-    let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
-    String::from_utf8_lossy(&buf[..end]).into_owned()
-}
-
 /// Expand a `-o`/`-z` pattern for frame `n` (`%d`, `%0Nd`, `%%`).
 pub fn frame_name(pattern: &str, n: i32) -> String {
     let mut out = String::new();
@@ -269,29 +194,32 @@ pub fn run(args: Vec<String>, open: impl FnOnce(&RpictSetup) -> Result<Opened>) 
         warning(format!("pixel sampling reduced from {psample} to {MAX_DIVISIONS}"));
         psample = MAX_DIVISIONS;
     }
+    // rpict's clock starts before the octree is loaded; the mode is
+    // chosen after -e has redirected stderr.
+    let mut progress = Progress::new(o.report_interval);
     let opened = open(&setup)?;
     let pool = match o.threads {
         Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build().ok(),
         None => None,
     };
-    let go = || render_all(&setup, view, psample, &opened);
+    let go = || render_all(&setup, view, psample, &opened, &mut progress);
     match pool {
         Some(p) => p.install(go),
         None => go(),
     }
 }
 
-fn render_all(setup: &RpictSetup, view: View, psample: i32, opened: &Opened) -> Result<()> {
+fn render_all(setup: &RpictSetup, view: View, psample: i32, opened: &Opened, progress: &mut Progress) -> Result<()> {
     let o = &setup.options;
     let head = header_head(&opened.octree_header, &setup.command);
     if o.sequence_start <= 0 {
         let name = o.output.clone();
         let Some(old) = o.recover.clone() else {
             let frame = Frame::fit(view, o, 0);
-            return render_frame(setup, &frame, psample, opened, name.as_deref(), o.depth_file.clone(), &head, None);
+            return render_frame(setup, &frame, psample, opened, progress, name.as_deref(), o.depth_file.clone(), &head, None);
         };
         let (frame, old) = recovery_frame(view, o, &old)?;
-        return render_frame(setup, &frame, psample, opened, name.as_deref(), o.depth_file.clone(), &head, old.as_deref());
+        return render_frame(setup, &frame, psample, opened, progress, name.as_deref(), o.depth_file.clone(), &head, old.as_deref());
     }
     // A sequence: one frame per view line on standard input.
     let mut view = view;
@@ -322,7 +250,7 @@ fn render_all(setup: &RpictSetup, view: View, psample: i32, opened: &Opened) -> 
         }
         let zname = o.depth_file.as_deref().map(|p| frame_name(p, number));
         let first = if rendered == 0 || out.is_some() { head.as_str() } else { "" };
-        render_frame(setup, &frame, psample, opened, out.as_deref(), zname, first, None)?;
+        render_frame(setup, &frame, psample, opened, progress, out.as_deref(), zname, first, None)?;
         rendered += 1;
         number += 1;
     }
@@ -417,11 +345,13 @@ impl<R: io::BufRead> ReadLineCompat for R {
 }
 
 /// Render one frame to `output` (standard output when `None`).
+#[allow(clippy::too_many_arguments)]
 fn render_frame(
     setup: &RpictSetup,
     frame: &Frame,
     psample: i32,
     opened: &Opened,
+    progress: &mut Progress,
     output: Option<&str>,
     depth_file: Option<String>,
     head: &str,
@@ -470,14 +400,10 @@ fn render_frame(
         jitter: o.pixel_jitter,
         request: Request { shade: true, ..Request::default() },
     };
-    let mut progress = Progress::new(o.report_interval);
     let done_before = salvaged as f64 / frame.height as f64;
-    if o.report_interval > 0 {
-        progress.report(100.0 * done_before);
-    }
+    progress.begin(100.0 * done_before);
+    let mode = progress.mode;
     let threshold = sample::Threshold { value: o.threshold, depth: depth_file.is_some() };
-    // After a recovery, sampling starts below the salvaged scanlines.
-    let mut sampler = Sampler::new(frame.width, frame.height - salvaged, psample, threshold, &rays);
     let mut emit = |rows: &[Vec<Sample>], done: f64| -> Result<()> {
         if let Some(z) = depth.as_mut() {
             let bytes: Vec<u8> = rows.iter().flatten().flat_map(|s| s.1.to_ne_bytes()).collect();
@@ -489,11 +415,18 @@ fn render_frame(
         progress.update(100.0 * (done_before + (1.0 - done_before) * done));
         Ok(())
     };
-    sampler.render(&mut emit)?;
+    let rows = Rows::default();
+    let label = if frame.number > 0 { format!("frame {} ", frame.number) } else { String::new() };
+    let (total, salvaged_rows) = (frame.height as u64, salvaged as u64);
+    progress::with_bar(mode, &label, total, salvaged_rows, &rows, || {
+        let count = |n| rows.add(n);
+        // After a recovery, sampling starts below the salvaged scanlines.
+        Sampler::new(frame.width, frame.height - salvaged, psample, threshold, &rays).counting_rows(&count).render(&mut emit)
+    })?;
     if let Some(mut z) = depth {
         z.flush().map_err(|e| Error::io("write error in render", &e))?;
     }
-    progress.done();
+    progress.end();
     writer.finish()
 }
 

@@ -160,6 +160,9 @@ struct Params<'a> {
     hstep: i32,
     maxdiff: Threshold,
     source: &'a dyn PixelSource,
+    /// Told of each base line and each band's other rows as their
+    /// speculation is done.
+    rows_done: &'a (dyn Fn(u64) + Sync),
 }
 
 /// Take, in parallel, the samples the chunk will most likely need: each
@@ -189,6 +192,7 @@ fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, 
                 let seg = &mut line[start as usize..=(start + len) as usize];
                 counts.push(fill_interval(seg, start, y, true, 0, maxdiff, &mut fetch));
             }
+            (p.rows_done)(1);
             (y, line, taken, counts)
         })
         .collect();
@@ -198,29 +202,36 @@ fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, 
             _ => spec_lines.iter().find(|l| l.0 == y).map(|l| l.1.as_slice()),
         }
     };
-    let bars: Vec<(Vec<(i32, i32, Sample)>, Option<SpecBar>)> = bands
+    // One band's unforced columns, and the samples they took.
+    let bar_of = |y: i32, ysize: i32| -> (Vec<(i32, i32, Sample)>, Option<SpecBar>) {
+        let mut taken = Vec::new();
+        let (Some(lo), Some(hi)) = (line_at(y), line_at(y + ysize)) else { return (taken, None) };
+        if ysize <= 1 {
+            return (taken, None);
+        }
+        let n = ysize as usize;
+        let mut columns = vec![([0f32; 3], 0f32); (n + 1) * w as usize];
+        let mut counts = Vec::with_capacity(w as usize);
+        let mut fetch = |px: i32, py: i32| {
+            let s = source.sample(px, py);
+            taken.push((px, py, s));
+            s
+        };
+        for (x, v) in columns.chunks_mut(n + 1).enumerate() {
+            v[0] = lo[x];
+            v[n] = hi[x];
+            counts.push(fill_interval(v, x as i32, y, false, 0, maxdiff, &mut fetch));
+        }
+        let bar = SpecBar { y, lo: lo.to_vec(), hi: hi.to_vec(), columns, counts };
+        (taken, Some(bar))
+    };
+    let bars: Vec<_> = bands
         .par_iter()
         .map(|&(y, ysize)| {
-            let mut taken = Vec::new();
-            let (Some(lo), Some(hi)) = (line_at(y), line_at(y + ysize)) else { return (taken, None) };
-            if ysize <= 1 {
-                return (taken, None);
-            }
-            let n = ysize as usize;
-            let mut columns = vec![([0f32; 3], 0f32); (n + 1) * w as usize];
-            let mut counts = Vec::with_capacity(w as usize);
-            let mut fetch = |px: i32, py: i32| {
-                let s = source.sample(px, py);
-                taken.push((px, py, s));
-                s
-            };
-            for (x, v) in columns.chunks_mut(n + 1).enumerate() {
-                v[0] = lo[x];
-                v[n] = hi[x];
-                counts.push(fill_interval(v, x as i32, y, false, 0, maxdiff, &mut fetch));
-            }
-            let bar = SpecBar { y, lo: lo.to_vec(), hi: hi.to_vec(), columns, counts };
-            (taken, Some(bar))
+            let bar = bar_of(y, ysize);
+            // Its base line was counted with the lines.
+            (p.rows_done)(ysize as u64 - 1);
+            bar
         })
         .collect();
     for (_, _, taken, _) in &spec_lines {
@@ -254,6 +265,9 @@ pub struct Sampler<'a> {
     calls: u32,
     /// Previous scanline's subdivision counts per interval (`sampdens`).
     density: Option<Vec<i32>>,
+    /// Told how many scanlines were sampled, from whichever thread sampled
+    /// them (progress; once per scanline or band, never per pixel).
+    rows_done: &'a (dyn Fn(u64) + Sync),
 }
 
 impl<'a> Sampler<'a> {
@@ -262,7 +276,14 @@ impl<'a> Sampler<'a> {
         let hstep = (psample * 140 + 49) / 99;
         let ystep = (psample * 99 + 70) / 140;
         let density = (hstep > 2).then(|| vec![hstep; (width / hstep + 2) as usize]);
-        Sampler { width, height, hstep, ystep, maxdiff, source, calls: 0, density }
+        Sampler { width, height, hstep, ystep, maxdiff, source, calls: 0, density, rows_done: &|_| {} }
+    }
+
+    /// Report sampled scanlines to `rows_done` (which must be cheap: it is
+    /// called from the rendering threads); they add up to the height.
+    pub fn counting_rows(mut self, rows_done: &'a (dyn Fn(u64) + Sync)) -> Sampler<'a> {
+        self.rows_done = rows_done;
+        self
     }
 
     /// Fill scanline `y` exactly as Radiance's fillscanline decides,
@@ -386,7 +407,7 @@ impl<'a> Sampler<'a> {
             ypos -= ystep;
         }
         let chunks: Vec<&[(i32, i32)]> = bands.chunks(BANDS_PER_CHUNK).collect();
-        let params = Params { width: self.width, hstep: self.hstep, maxdiff: self.maxdiff, source: self.source };
+        let params = Params { width: self.width, hstep: self.hstep, maxdiff: self.maxdiff, source: self.source, rows_done: self.rows_done };
         // Speculation for chunk k: its lines with their call parity.
         let plan = |k: usize| -> (Vec<(i32, bool)>, i32, i32) {
             let mut call = 0u32;
@@ -415,6 +436,8 @@ impl<'a> Sampler<'a> {
         let mut rows: Vec<Vec<Sample>> = vec![vec![([0.0; 3], 0.0); w]; (self.ystep + 1) as usize];
         // The first line, then each chunk.
         let mut first_cache = Cache::new(h - 1, h - 1, self.width);
+        // Progress counts each line and band as its speculative sampling
+        // (the parallel bulk of the work) finishes, this line first.
         prefetch(params, &mut first_cache, &[(h - 1, true)], &[], None);
         let mut base = std::mem::take(&mut rows[0]);
         self.fill_line(&mut first_cache, &mut base, h - 1);
@@ -452,10 +475,14 @@ impl<'a> Sampler<'a> {
         let mut top = h - 1;
         while top >= 0 {
             let n = band.min(top + 1);
-            let source = self.source;
+            let (source, rows_done) = (self.source, self.rows_done);
             let rows: Vec<Vec<Sample>> = (0..n)
                 .into_par_iter()
-                .map(|k| (0..w).map(|x| source.sample(x, top - k)).collect())
+                .map(|k| {
+                    let row = (0..w).map(|x| source.sample(x, top - k)).collect();
+                    rows_done(1);
+                    row
+                })
                 .collect();
             top -= n;
             emit(&rows, (h - 1 - top) as f64 / h as f64)?;
@@ -487,6 +514,26 @@ mod tests {
         for w in [11, 17, 23, 29, 47] {
             let f = |x: i32, y: i32| ([(x * y % 5) as f32, 1.0, 1.0], 1.0);
             assert_eq!(run(w, 9, 4, &f).len(), 9, "width {w}");
+        }
+    }
+
+    #[test]
+    fn every_scanline_is_counted_once() {
+        let f = |x: i32, y: i32| ([(x * y % 7) as f32, 1.0, 1.0], 1.0);
+        for (h, ps) in [(5, 1), (40, 1), (40, 4), (37, 4), (100, 6), (2, 4), (1, 4)] {
+            let rows = AtomicUsize::new(0);
+            let count = |n: u64| {
+                rows.fetch_add(n as usize, Ordering::Relaxed);
+            };
+            let mut emitted = 0;
+            let mut s = Sampler::new(23, h, ps, Threshold { value: 0.05, depth: false }, &f).counting_rows(&count);
+            s.render(&mut |r, _| {
+                emitted += r.len();
+                Ok(())
+            })
+            .unwrap();
+            assert_eq!(emitted, h as usize, "height {h} -ps {ps}");
+            assert_eq!(rows.load(Ordering::Relaxed), h as usize, "height {h} -ps {ps}");
         }
     }
 
