@@ -308,3 +308,28 @@ fn stderr_is_silent_in_pipes_without_t() {
     }
     assert!(!err.contains('\r'), "{err:?}");
 }
+
+/// -pd is built: 0 is the pinhole picture (the same pixels as without it),
+/// a positive diameter blurs what is not at the focal distance.
+#[test]
+fn depth_of_field_is_rendered() {
+    let (_, view) = views().into_iter().find(|(t, _)| t == "v").unwrap();
+    let run = |extra: &[&str]| {
+        let mut args: Vec<&str> = view.iter().map(String::as_str).collect();
+        args.extend(["-x", "32", "-y", "32", "-ab", "0", "-ps", "1", "-pj", "0", "-dj", "0", "--threads", "1"]);
+        args.extend(extra);
+        args.push("scene.oct");
+        let out = rpict(&args);
+        assert!(out.status.success(), "{extra:?}: {}", String::from_utf8_lossy(&out.stderr));
+        read_picture(&mut &out.stdout[..]).unwrap()
+    };
+    let pinhole = run(&[]);
+    assert_eq!(run(&["-pd", "0"]).pixels, pinhole.pixels);
+    let real = read_picture(&mut &std::fs::read(data("view_v.hdr")).unwrap()[..]).unwrap();
+    assert_pictures_agree(&run(&["-pd", "0"]), &real, 0.97, "-pd 0");
+    let blurred = run(&["-pd", "0.4"]);
+    let changed = (0..pinhole.pixels.len()).filter(|&i| blurred.pixels[i] != pinhole.pixels[i]).count();
+    assert!(changed > pinhole.pixels.len() / 2, "only {changed} pixels changed");
+    // The same picture again: the lens points are a function of the pixel.
+    assert_eq!(run(&["-pd", "0.4"]).pixels, blurred.pixels);
+}

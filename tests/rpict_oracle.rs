@@ -99,17 +99,25 @@ fn every_scene_and_view_type_matches_real_rpict() {
     std::fs::remove_dir_all(&tmp).ok();
 }
 
+/// radiance-scenes/curved_backfaces (no random sampling) and its octree
+/// made by real oconv in a fresh folder: (scene, folder, octree).
+fn curved_backfaces(bin: &Path, raypath: &str, tag: &str) -> (PathBuf, PathBuf, PathBuf) {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("radiance-scenes/curved_backfaces");
+    let tmp = std::env::temp_dir().join(format!("rpict-oracle-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let oct = tmp.join("scene.oct");
+    let out = Command::new(bin.join("oconv")).args(["-f", "scene.rad"]).current_dir(&scene).env("RAYPATH", raypath).output().unwrap();
+    assert!(out.status.success(), "oconv curved_backfaces");
+    std::fs::write(&oct, out.stdout).unwrap();
+    (scene, tmp, oct)
+}
+
 /// -i, clipping planes, shift and lift, -pa 0, -dv-: every pixel within 1%
 /// on a scene without random sampling.
 #[test]
 fn view_and_irradiance_options_match_real_rpict() {
     let Some((bin, raypath)) = oracle() else { return };
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("radiance-scenes/curved_backfaces");
-    let tmp = std::env::temp_dir().join(format!("rpict-oracle-opts-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
-    let oct = tmp.join("scene.oct");
-    let out = Command::new(bin.join("oconv")).args(["-f", "scene.rad"]).current_dir(&scene).env("RAYPATH", &raypath).output().unwrap();
-    std::fs::write(&oct, out.stdout).unwrap();
+    let (scene, tmp, oct) = curved_backfaces(&bin, &raypath, "opts");
     let ours = PathBuf::from(env!("CARGO_BIN_EXE_rpict"));
     for extra in ["-i", "-vo 1 -va 6", "-vs 0.2 -vl -0.1", "-pa 0 -x 40 -y 30", "-dv-", "-vth -vh 180 -vv 180 -vo 0.5"] {
         let mut args = vec!["-vf".to_string(), scene.join("view.vf").display().to_string()];
@@ -124,5 +132,69 @@ fn view_and_irradiance_options_match_real_rpict() {
         let (median, share) = compare(&mine, &real);
         assert!(median == 0.0 && share == 1.0, "{extra}: median {median}, {:.1}% within 1%", 100.0 * share);
     }
+    std::fs::remove_dir_all(&tmp).ok();
+}
+
+/// Mean luminance (Radiance's 0.265 R + 0.670 G + 0.065 B) of each n×n
+/// block, left to right, top to bottom (the last blocks may be smaller).
+fn block_luminance(p: &Picture, n: usize) -> Vec<f64> {
+    let mut out = Vec::new();
+    for by in (0..p.height).step_by(n) {
+        for bx in (0..p.width).step_by(n) {
+            let (mut sum, mut count) = (0.0, 0);
+            for y in by..(by + n).min(p.height) {
+                for x in bx..(bx + n).min(p.width) {
+                    let c = p.value(x, y);
+                    sum += 0.265 * c[0] as f64 + 0.670 * c[1] as f64 + 0.065 * c[2] as f64;
+                    count += 1;
+                }
+            }
+            out.push(sum / count as f64);
+        }
+    }
+    out
+}
+
+/// Median relative difference of the 16×16 block luminances.
+fn block_median(ours: &Picture, real: &Picture) -> f64 {
+    let (a, b) = (block_luminance(ours, 16), block_luminance(real, 16));
+    let mut d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| (x - y).abs() / y.max(1e-30)).collect();
+    d.sort_by(f64::total_cmp);
+    d[d.len() / 2]
+}
+
+/// -pd: an aperture of 0.5 focused 1.04 m ahead (the length of -vd). Each
+/// pixel is one ray through a random lens point, so pixels are noise; the
+/// 16×16 block averages agree with real rpict's (median within 3%; real
+/// rpict against itself at another resolution differs by about 1.2%),
+/// while the pinhole picture is clearly outside that (about 7%), so the
+/// comparison sees the blur. Also for a fisheye (the other lens rule).
+#[test]
+fn depth_of_field_matches_real_rpict_in_block_averages() {
+    let Some((bin, raypath)) = oracle() else { return };
+    let (scene, tmp, oct) = curved_backfaces(&bin, &raypath, "pd");
+    let ours = PathBuf::from(env!("CARGO_BIN_EXE_rpict"));
+    let args = |extra: &str| -> Vec<String> {
+        let mut a = vec!["-vf".to_string(), scene.join("view.vf").display().to_string()];
+        a.extend(format!("-vd 0 1 -0.3 -x 128 -y 128 -ps 1 -ab 0 {extra}").split_whitespace().map(str::to_string));
+        a.push(oct.display().to_string());
+        a
+    };
+    let mut report = Vec::new();
+    for (view, sees_blur) in [("-vtv", true), ("-vth -vh 180 -vv 180", false)] {
+        let blurred = args(&format!("{view} -pd 0.5"));
+        let real = render(&bin.join("rpict"), &scene, &raypath, &blurred);
+        let mine = render(&ours, &scene, &raypath, &blurred);
+        assert_eq!((mine.width, mine.height), (real.width, real.height), "{view}");
+        assert_eq!(mine.info.views, real.info.views, "{view}");
+        let median = block_median(&mine, &real);
+        let pinhole = block_median(&render(&ours, &scene, &raypath, &args(view)), &real);
+        report.push(format!("-pd 0.5 {view:22} block median {median:.4} (pinhole {pinhole:.4})"));
+        assert!(median <= 0.03, "{view}: 16x16 block luminances differ by a median {median}");
+        if sees_blur {
+            assert!(pinhole > 0.03, "{view}: the pinhole picture is as close ({pinhole}): the test cannot see -pd");
+        }
+    }
+    eprintln!("{}", report.join("\n"));
     std::fs::remove_dir_all(&tmp).ok();
 }

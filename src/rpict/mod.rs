@@ -92,24 +92,33 @@ fn hash_uniform(x: i32, y: i32, frame: i32, salt: u64) -> f64 {
     (z >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
-/// The value of one pixel: its ray (jittered within the pixel by `-pj`),
-/// traced; black with depth 0 where the view has no ray.
+/// The value of one pixel: its ray (jittered within the pixel by `-pj`,
+/// its origin over the lens by `-pd`), traced; black with depth 0 where
+/// the view has no ray.
 pub struct PixelRays<'a> {
     pub tracer: &'a dyn RayTracer,
     pub frame: &'a Frame,
     pub jitter: f64,
+    /// `-pd`: the aperture diameter (0: a pinhole).
+    pub aperture: f64,
     pub request: Request,
 }
 
 impl PixelRays<'_> {
-    /// The primary ray through pixel (x, y), y from the bottom.
+    /// The primary ray through pixel (x, y), y from the bottom (rpict's
+    /// pixvalue: viewray, then jitteraperture).
     pub fn ray(&self, x: i32, y: i32) -> Option<crate::view::ViewRay> {
         let f = self.frame;
-        let j = |salt| 0.5 + self.jitter * (0.5 - hash_uniform(x, y, f.number, salt));
+        let u = |salt| hash_uniform(x, y, f.number, salt);
+        let j = |salt| 0.5 + self.jitter * (0.5 - u(salt));
         let (jx, jy) = if self.jitter != 0.0 { (j(1), j(2)) } else { (0.5, 0.5) };
         let hpos = (x as f64 + jx) / f.width as f64;
         let vpos = (y as f64 + jy) / f.height as f64;
-        f.view.ray(hpos, vpos).filter(|r| r.rmax >= -FTINY)
+        let ray = f.view.ray(hpos, vpos).filter(|r| r.rmax >= -FTINY)?;
+        if self.aperture <= FTINY {
+            return Some(ray);
+        }
+        f.view.through_aperture(ray, self.aperture, [u(3), u(4), u(5)])
     }
 }
 
@@ -178,9 +187,6 @@ pub fn run(args: Vec<String>, open: impl FnOnce(&RpictSetup) -> Result<Opened>) 
     crate::error::set_warnings(o.warnings);
     let mut view = o.view.clone();
     view.setup().map_err(Error::user)?;
-    if o.aperture > FTINY {
-        return Err(Error::unsupported("depth of field (-pd) is not supported"));
-    }
     if o.recover.is_some() && o.sequence_start > 0 {
         return Err(Error::unsupported("recovering sequences (-S with -r) is not supported"));
     }
@@ -398,6 +404,7 @@ fn render_frame(
         tracer: opened.tracer.as_ref(),
         frame,
         jitter: o.pixel_jitter,
+        aperture: o.aperture,
         request: Request { shade: true, ..Request::default() },
     };
     let done_before = salvaged as f64 / frame.height as f64;

@@ -2,6 +2,8 @@
 //! view lines and view files, validation, the ray through each image
 //! position for every view type, and the resolution fit.
 
+mod aperture;
+
 use crate::io::cformat::format_g;
 use crate::options::args::{atof, values_ok};
 use crate::{Vec3, FTINY};
@@ -405,7 +407,8 @@ pub fn fit_resolution(view_aspect: f64, pa: &mut f64, x: &mut i32, y: &mut i32) 
 mod tests {
     use super::*;
 
-    fn view(line: &str) -> View {
+    /// A set-up view from a view line (also for the aperture tests).
+    pub(super) fn view(line: &str) -> View {
         let mut v = View::default();
         v.scan_line(line);
         v.setup().unwrap();
