@@ -87,10 +87,10 @@ impl Progress {
 
     /// Rows were written: report if `-t` seconds have passed since the last.
     pub fn update(&mut self, pct: f64) {
-        if let Mode::Reports { interval } = self.mode {
-            if time_now() >= self.last + interval as i64 {
-                self.report(pct);
-            }
+        if let Mode::Reports { interval } = self.mode
+            && time_now() >= self.last + interval as i64
+        {
+            self.report(pct);
         }
     }
 
