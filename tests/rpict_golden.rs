@@ -285,3 +285,51 @@ fn recovery_finishes_a_partial_picture() {
 fn view_of(p: &Picture) -> Option<String> {
     p.info.lines.iter().find(|l| l.starts_with("VIEW=")).cloned()
 }
+
+/// Without -t and with stderr a pipe, a run prints nothing on stderr (no
+/// bar, no percentage), as real rpict; with -t it prints Radiance's report
+/// lines only (no bar characters, no carriage returns).
+#[test]
+fn stderr_is_silent_in_pipes_without_t() {
+    for ps in ["1", "4"] {
+        let out = rpict(&["-x", "40", "-y", "40", "-ps", ps, "scene.oct"]);
+        assert!(out.status.success());
+        assert!(out.stderr.is_empty(), "-ps {ps}: {:?}", String::from_utf8_lossy(&out.stderr));
+    }
+    let out = rpict(&["-x", "16", "-y", "16", "-t", "100", "scene.oct"]);
+    assert!(out.status.success());
+    let err = String::from_utf8(out.stderr).unwrap();
+    let lines: Vec<&str> = err.lines().collect();
+    // A report at the start and one at the end, nothing else.
+    assert_eq!(lines.len(), 2, "{err:?}");
+    assert!(lines[0].starts_with("rpict: 0 rays, 0.00% after ") && lines[1].contains(" rays, 100.00% after "), "{err:?}");
+    for l in &lines {
+        assert!(l.ends_with(')') && l.contains(" hours on ") && l.contains(" (PID "), "{l:?}");
+    }
+    assert!(!err.contains('\r'), "{err:?}");
+}
+
+/// -pd is built: 0 is the pinhole picture (the same pixels as without it),
+/// a positive diameter blurs what is not at the focal distance.
+#[test]
+fn depth_of_field_is_rendered() {
+    let (_, view) = views().into_iter().find(|(t, _)| t == "v").unwrap();
+    let run = |extra: &[&str]| {
+        let mut args: Vec<&str> = view.iter().map(String::as_str).collect();
+        args.extend(["-x", "32", "-y", "32", "-ab", "0", "-ps", "1", "-pj", "0", "-dj", "0", "--threads", "1"]);
+        args.extend(extra);
+        args.push("scene.oct");
+        let out = rpict(&args);
+        assert!(out.status.success(), "{extra:?}: {}", String::from_utf8_lossy(&out.stderr));
+        read_picture(&mut &out.stdout[..]).unwrap()
+    };
+    let pinhole = run(&[]);
+    assert_eq!(run(&["-pd", "0"]).pixels, pinhole.pixels);
+    let real = read_picture(&mut &std::fs::read(data("view_v.hdr")).unwrap()[..]).unwrap();
+    assert_pictures_agree(&run(&["-pd", "0"]), &real, 0.97, "-pd 0");
+    let blurred = run(&["-pd", "0.4"]);
+    let changed = (0..pinhole.pixels.len()).filter(|&i| blurred.pixels[i] != pinhole.pixels[i]).count();
+    assert!(changed > pinhole.pixels.len() / 2, "only {changed} pixels changed");
+    // The same picture again: the lens points are a function of the pixel.
+    assert_eq!(run(&["-pd", "0.4"]).pixels, blurred.pixels);
+}
