@@ -471,7 +471,9 @@ impl<'a> Sampler<'a> {
     /// `-ps 1`: every pixel is a grid sample; compute bands of rows at once.
     fn render_every_pixel(&mut self, emit: &mut dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()>) -> crate::Result<()> {
         let (w, h) = (self.width, self.height);
-        let band = 8;
+        // Enough rows per band that the threads finish it together (rows
+        // differ in cost) and the serial writing between bands is short.
+        let band = 64;
         let mut top = h - 1;
         while top >= 0 {
             let n = band.min(top + 1);
