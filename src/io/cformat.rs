@@ -73,6 +73,110 @@ pub fn c_atoi(s: &str) -> i64 {
     if neg { -n } else { n }
 }
 
+/// C `strtod` on the start of `b`: blanks, then the longest prefix that is
+/// a decimal number, a hexadecimal one (`0x1.8p3`), `inf`/`infinity` or
+/// `nan`/`nan(chars)` (any case, with a sign). Gives the value and the
+/// number of bytes used, (0, 0) when there is no number.
+pub fn c_strtod(b: &[u8]) -> (f64, usize) {
+    let at = |p: usize| b.get(p).copied().unwrap_or(0);
+    let mut p = b.iter().take_while(|&&c| crate::io::header::is_c_space(c as char)).count();
+    let negative = at(p) == b'-';
+    if matches!(at(p), b'+' | b'-') {
+        p += 1;
+    }
+    let signed = |v: f64| if negative { -v } else { v };
+    let word = |p: usize, w: &str| b.len() >= p + w.len() && b[p..p + w.len()].eq_ignore_ascii_case(w.as_bytes());
+    if word(p, "inf") {
+        let used = if word(p, "infinity") { p + 8 } else { p + 3 };
+        return (signed(f64::INFINITY), used);
+    }
+    if word(p, "nan") {
+        let mut used = p + 3;
+        if at(used) == b'(' {
+            let inner = b[used + 1..].iter().take_while(|c| c.is_ascii_alphanumeric() || **c == b'_').count();
+            if at(used + 1 + inner) == b')' {
+                used += inner + 2;
+            }
+        }
+        return (signed(f64::NAN), used);
+    }
+    if at(p) == b'0' && matches!(at(p + 1), b'x' | b'X') {
+        if let Some((v, used)) = hex_float(b, p + 2) {
+            return (signed(v), used);
+        }
+        return (signed(0.0), p + 1); // "0x" without digits is the number 0
+    }
+    let digits = |mut q: usize| {
+        while at(q).is_ascii_digit() {
+            q += 1;
+        }
+        q
+    };
+    let start = p;
+    let int_end = digits(p);
+    let mut end = int_end;
+    if at(end) == b'.' {
+        end = digits(end + 1);
+    }
+    if end - start == 0 || (end - start == 1 && at(start) == b'.') {
+        return (0.0, 0);
+    }
+    if matches!(at(end), b'e' | b'E') {
+        let q = end + 1 + usize::from(matches!(at(end + 1), b'+' | b'-'));
+        let qe = digits(q);
+        if qe > q {
+            end = qe;
+        }
+    }
+    let text = std::str::from_utf8(&b[start..end]).unwrap_or("0");
+    (signed(text.parse().unwrap_or(0.0)), end)
+}
+
+/// The hexadecimal digits (with a point and a binary exponent `p±n`) from
+/// `p` on, rounded to the nearest double; `None` without a digit.
+fn hex_float(b: &[u8], mut p: usize) -> Option<(f64, usize)> {
+    let at = |p: usize| b.get(p).copied().unwrap_or(0);
+    // The first 15 significant digits (60 bits) are kept; later ones only
+    // shift the exponent and mark the value inexact, for correct rounding.
+    let (mut mant, mut exp, mut sticky, mut ndig) = (0u64, 0i64, false, 0);
+    let mut point = false;
+    loop {
+        let c = at(p);
+        if c == b'.' && !point {
+            point = true;
+        } else if let Some(d) = (c as char).to_digit(16) {
+            ndig += 1;
+            if mant < 1 << 56 {
+                mant = mant << 4 | d as u64;
+                exp -= if point { 4 } else { 0 };
+            } else {
+                sticky |= d != 0;
+                exp += if point { 0 } else { 4 };
+            }
+        } else {
+            break;
+        }
+        p += 1;
+    }
+    if ndig == 0 {
+        return None;
+    }
+    if matches!(at(p), b'p' | b'P') {
+        let q = p + 1 + usize::from(matches!(at(p + 1), b'+' | b'-'));
+        let n = b[q..].iter().take_while(|c| c.is_ascii_digit()).count();
+        if n > 0 {
+            let e = c_atoi(std::str::from_utf8(&b[p + 1..q + n]).unwrap_or("0"));
+            exp = exp.saturating_add(e);
+            p = q + n;
+        }
+    }
+    // Eight spare low bits hold the sticky bit, below the rounding point.
+    let wide = ((mant as u128) << 8 | u128::from(sticky)) as f64;
+    let scale = (exp - 8).clamp(-2200, 2200) as i32;
+    // Two steps so that neither power of two overflows on its own.
+    Some((wide * 2f64.powi(scale / 2) * 2f64.powi(scale - scale / 2), p))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,5 +204,32 @@ mod tests {
         assert_eq!(format_e(6.92e6, 3), "6.920e+06");
         assert_eq!(format_f(0.125, 2), "0.12");
         assert_eq!(format_f(-0.0, 1), "-0.0");
+    }
+
+    #[test]
+    fn strtod_as_glibc() {
+        let t = |s: &str| c_strtod(s.as_bytes());
+        assert_eq!(t("  -1.5e2x"), (-150.0, 8));
+        assert_eq!(t("1e"), (1.0, 1));
+        assert_eq!(t("1e+x"), (1.0, 1));
+        assert_eq!(t(".5"), (0.5, 2));
+        assert_eq!(t("5."), (5.0, 2));
+        assert_eq!(t("."), (0.0, 0));
+        assert_eq!(t("-"), (0.0, 0));
+        assert_eq!(t("x"), (0.0, 0));
+        assert_eq!(t("INFINITY"), (f64::INFINITY, 8));
+        assert_eq!(t("-infin"), (f64::NEG_INFINITY, 4));
+        let (v, n) = t("-nan(12)z");
+        assert!(v.is_nan() && v.is_sign_negative() && n == 8);
+        assert_eq!(t("nan(").1, 3);
+        assert_eq!(t("0x1p3"), (8.0, 5));
+        assert_eq!(t("0X.8"), (0.5, 4));
+        assert_eq!(t("0x1.8P-1z"), (0.75, 8));
+        assert_eq!(t("0xg"), (0.0, 1));
+        assert_eq!(t("0x1p"), (1.0, 3));
+        assert_eq!(t("0x123456789abcdef123"), (0x123456789abcdef123u128 as f64, 20));
+        assert_eq!(t("0x1p-1074"), (f64::from_bits(1), 9));
+        assert_eq!(t("0x1p1024"), (f64::INFINITY, 8));
+        assert_eq!(t("1e400"), (f64::INFINITY, 5));
     }
 }
