@@ -1,4 +1,4 @@
-//! Our xform, genbox, gensky and gendaylit against what real Radiance
+//! Our xform, genbox, genprism, gensky and gendaylit against what real Radiance
 //! printed for the argument sets of tests/data/generators/cases.txt
 //! (recorded by its regenerate.sh): the same text, numbers equal to one
 //! unit in their last printed digit, the same exit status and messages.
@@ -16,6 +16,7 @@ fn binary(tool: &str) -> Option<&'static str> {
     Some(match tool {
         "xform" => env!("CARGO_BIN_EXE_xform"),
         "genbox" => env!("CARGO_BIN_EXE_genbox"),
+        "genprism" => env!("CARGO_BIN_EXE_genprism"),
         "gensky" => env!("CARGO_BIN_EXE_gensky"),
         "gendaylit" => env!("CARGO_BIN_EXE_gendaylit"),
         "oconv" => env!("CARGO_BIN_EXE_oconv"),

@@ -1,4 +1,4 @@
-//! Scene generators: `xform`, `genbox`, `gensky`, `gendaylit`
+//! Scene generators: `xform`, `genbox`, `genprism`, `gensky`, `gendaylit`
 //! (`scene-language.md` §5). Each takes its command line and writes the
 //! scene text real Radiance prints.
 //!
@@ -12,6 +12,7 @@ use std::io::Write;
 use crate::error::{Error, Result};
 
 pub mod genbox;
+pub mod genprism;
 pub mod gendaylit;
 pub mod gensky;
 pub mod sun;
@@ -74,9 +75,10 @@ pub fn atoi(s: &str) -> i32 {
     if end == sign { 0 } else { crate::options::args::atoi(&t[..end]) }
 }
 
-/// C `atof` (the longest numeric prefix, else 0).
+/// C `atof` (the longest numeric prefix, else 0; `inf`, `nan` and
+/// hexadecimal numbers too, as glibc reads them).
 pub fn atof(s: &str) -> f64 {
-    crate::io::octree::atof(s)
+    crate::io::cformat::c_strtod(s.as_bytes()).0
 }
 
 /// An error whose text is printed to standard error exactly as given
@@ -88,12 +90,16 @@ pub fn raw_error(text: impl Into<String>) -> Error {
 /// The argument after option `argv[*i]`, moving `*i` on to it. Radiance
 /// reads past the end of `argv` here and crashes; we stop with a message.
 pub fn next_arg<'a>(argv: &'a [String], i: &mut usize) -> Result<&'a str> {
+    Ok(next_args(argv, i, 1)?[0].as_str())
+}
+
+/// The `n` arguments after option `argv[*i]`, moving `*i` on to the last
+/// of them; as [`next_arg`], a message where Radiance would crash.
+pub fn next_args<'a>(argv: &'a [String], i: &mut usize, n: usize) -> Result<&'a [String]> {
     let prog = argv.first().map_or("", |a| base_name(a));
     let opt = argv.get(*i).map_or("", String::as_str);
-    *i += 1;
-    argv.get(*i)
-        .map(String::as_str)
-        .ok_or_else(|| raw_error(format!("{prog}: missing argument for '{opt}'\n")))
+    let values = argv.get(*i + 1..*i + 1 + n);
+    values.ok_or_else(|| raw_error(format!("{prog}: missing argument for '{opt}'\n"))).inspect(|_| *i += n)
 }
 
 /// End a generator: write what it printed, then its error text if it

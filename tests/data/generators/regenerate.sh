@@ -1,8 +1,8 @@
 #!/bin/bash
 # Record what real Radiance prints for every line of cases.txt into
 # expected/NNN.{cmd,out,err,rc}. Runs the oracle by its full path (its bin
-# folder first on PATH, so scenes' "!xform"/"!genbox" lines run real ones
-# too) from this folder, as tests/generators.rs runs ours.
+# folder first on PATH, so scenes' "!xform"/"!genbox"/"!genprism" lines run
+# real ones too) from this folder, as tests/generators.rs runs ours.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 oracle=${RADIANCE_ORACLE_BIN:-/root/.cache/radiance-oracle/1.3.1/pyradiance/bin}

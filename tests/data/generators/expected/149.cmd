@@ -1,0 +1,1 @@
+genprism m p - -r .1 < prism_l.txt

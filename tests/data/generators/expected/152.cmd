@@ -1,0 +1,1 @@
+genprism m p prism_two.txt

@@ -1,0 +1,1 @@
+genprism m p prism_1024.txt
