@@ -1,15 +1,19 @@
 //! Radiance's own test scenes (../shared/radiance-tests/renders, read
 //! there, never copied here) rendered by our rtrace against real rtrace's
 //! answers in tests/data/renders (regenerate.sh there). Each case folder
-//! holds real oconv's frozen octree, rays.txt and runs.txt ("golden-file
-//! tolerance options" lines); our rtrace runs in the renders folder with
-//! RAYPATH=. so that the scenes' pictures and function files are found
-//! there and our own library files are used. Skipped, with a notice, when
-//! ../shared is absent.
+//! holds scene.txt (the scene files, oconv's arguments), the hash of real
+//! oconv's frozen octree of them, rays.txt and runs.txt ("golden-file
+//! tolerance options" lines). The octree is built at test time by our
+//! oconv, with our generators first on PATH so that the scenes' `!genprism`
+//! and `!xform` lines run ours, and must be byte-identical to real oconv's;
+//! our rtrace then runs on it in the renders folder with RAYPATH=. so that
+//! the scenes' pictures and function files are found there and our own
+//! library files are used. Skipped, with a notice, when ../shared is
+//! absent.
 //!
 //! trans: trans.rif without ballcompare.rad (which needs mixtext): the
 //! sunset sky (colorpict with fisheye.cal on sunset.hdr) through a trans
-//! pane, spotlights and a brightdata luminaire.
+//! pane cut by genprism's wall, spotlights and a brightdata luminaire.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -23,12 +27,56 @@ fn renders_dir() -> Option<PathBuf> {
     d.join("trans.rif").is_file().then_some(d)
 }
 
-/// Our rtrace's answers for a case's rays with these options.
-fn run_ours(renders: &Path, case: &Path, opts: &str) -> (Vec<f64>, String) {
+/// A file removed when this goes out of scope.
+struct TempFile(PathBuf);
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+/// Our oconv's frozen octree of the files the case's scene.txt lists, made
+/// in the renders folder with our binaries first on PATH.
+fn build_octree(renders: &Path, case: &Path) -> Vec<u8> {
+    let list = std::fs::read_to_string(case.join("scene.txt")).unwrap();
+    let files: Vec<&str> =
+        list.lines().filter(|l| !l.starts_with('#')).flat_map(str::split_ascii_whitespace).collect();
+    assert!(files.len() > 1, "scene.txt lists no files");
+    let ours = Path::new(env!("CARGO_BIN_EXE_oconv")).parent().unwrap();
+    let path = format!("{}:{}", ours.display(), std::env::var("PATH").unwrap_or_default());
+    let out = Command::new(env!("CARGO_BIN_EXE_oconv"))
+        .arg("-f")
+        .args(&files)
+        .current_dir(renders)
+        .env("PATH", path)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && stderr.is_empty(), "our oconv -f {}: {stderr}", files.join(" "));
+    out.stdout
+}
+
+/// The SHA-256 of `bytes` in hexadecimal, by coreutils' sha256sum (the
+/// tool regenerate.sh hashed real oconv's octree with).
+fn sha256(bytes: &[u8]) -> String {
+    let mut child = Command::new("sha256sum")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("sha256sum is needed to check the octree against real oconv's");
+    std::io::Write::write_all(&mut child.stdin.take().unwrap(), bytes).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "sha256sum failed");
+    String::from_utf8_lossy(&out.stdout).split_whitespace().next().unwrap_or_default().to_string()
+}
+
+/// Our rtrace's answers on `octree` for a case's rays with these options.
+fn run_ours(renders: &Path, case: &Path, octree: &Path, opts: &str) -> (Vec<f64>, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_rtrace"))
         .arg("-h")
         .args(opts.split_ascii_whitespace())
-        .arg(case.join("real.oct"))
+        .arg(octree)
         .current_dir(renders)
         .env("RAYPATH", ".")
         .stdin(Stdio::from(std::fs::File::open(case.join("rays.txt")).unwrap()))
@@ -68,6 +116,12 @@ fn trans_rif_matches_real_rtrace() {
         return;
     };
     let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/renders/trans");
+    let octree = build_octree(&renders, &case);
+    let real = std::fs::read_to_string(case.join("real.oct.sha256")).unwrap();
+    let real = real.split_whitespace().next().unwrap();
+    assert_eq!(sha256(&octree), real, "our oconv's octree ({} bytes) differs from real oconv's", octree.len());
+    let file = TempFile(std::env::temp_dir().join(format!("radiance-shared-trans-{}.oct", std::process::id())));
+    std::fs::write(&file.0, &octree).unwrap();
     let runs = std::fs::read_to_string(case.join("runs.txt")).unwrap();
     let mut failures = Vec::new();
     let mut count = 0;
@@ -76,7 +130,7 @@ fn trans_rif_matches_real_rtrace() {
         let (golden, tolerance, opts) = (w.next().unwrap(), w.next().unwrap(), w.next().unwrap_or(""));
         let tolerance: f64 = tolerance.parse().unwrap();
         let expected = values(&std::fs::read_to_string(case.join(golden)).unwrap());
-        let (ours, stderr) = run_ours(&renders, &case, opts);
+        let (ours, stderr) = run_ours(&renders, &case, &file.0, opts);
         let bad = compare(&ours, &expected, tolerance);
         failures.extend(bad.iter().take(10).map(|b| format!("{golden} ({opts}): {b}; stderr: {stderr}")));
         count += 1;

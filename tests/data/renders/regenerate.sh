@@ -1,18 +1,20 @@
 #!/usr/bin/env bash
 # Rebuilds the goldens of tests/shared_renders.rs with real Radiance 6 from
 # Radiance's own test scenes in ../shared/radiance-tests/renders (read
-# there, never copied here). For trans/ (trans.rif without ballcompare.rad,
-# which needs mixtext):
-#   real.oct    real `oconv -f` of the rif's materials and scene files
-#               (frozen, so that rendering needs no genprism)
+# there, never copied here, nor any octree of them). For trans/ (trans.rif
+# without ballcompare.rad, which needs mixtext):
+#   real.oct.sha256  the hash of real `oconv -f` of the files scene.txt
+#               lists, made in a temporary folder (the test builds the
+#               octree with our oconv and checks it has this hash)
 #   rays.txt    real vwrays of the rif's two views (inside.vf 16x16,
 #               fish.vf 12x12), then 120 rays from three points in the room
 #               at a grid over the window opening (the sunset sky is seen
 #               through the trans pane)
 #   runs.txt    lines "golden-file tolerance rtrace-options"; each golden
-#               is real `rtrace -h OPTIONS real.oct < rays.txt`, run in the
-#               renders folder with RAYPATH=.:<oracle lib> (the test runs
-#               ours there with RAYPATH=.)
+#               is real `rtrace -h OPTIONS real.oct < rays.txt` on real
+#               oconv's octree, run in the renders folder with
+#               RAYPATH=.:<oracle lib> (the test runs ours on its own
+#               octree there with RAYPATH=.)
 #
 # Usage: tests/data/renders/regenerate.sh   (RADIANCE_ORACLE_BIN=dir to choose)
 set -euo pipefail
@@ -25,9 +27,12 @@ if [ ! -f "$renders/trans.rif" ]; then
   exit 1
 fi
 out="$here/trans"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
 cd "$renders"
-PATH="$bin:$PATH" "$bin/oconv" -f basic.mat diorama_walls.rad rect_opening.rad front_cap.rad \
-  spotlights.rad rect_fixture.rad trans_pane.rad sunset_sky.rad > "$out/real.oct"
+# shellcheck disable=SC2046
+PATH="$bin:$PATH" "$bin/oconv" -f $(grep -v '^#' "$out/scene.txt") > "$tmp/real.oct"
+(cd "$tmp" && sha256sum real.oct) > "$out/real.oct.sha256"
 {
   "$bin/vwrays" -fa -x 16 -y 16 -vf inside.vf
   "$bin/vwrays" -fa -x 12 -y 12 -vf fish.vf
@@ -46,6 +51,6 @@ PATH="$bin:$PATH" "$bin/oconv" -f basic.mat diorama_walls.rad rect_opening.rad f
 while read -r golden tolerance opts; do
   case "$golden" in ''|'#'*) continue ;; esac
   # shellcheck disable=SC2086
-  "$bin/rtrace" -h $opts "$out/real.oct" < "$out/rays.txt" > "$out/$golden"
+  "$bin/rtrace" -h $opts "$tmp/real.oct" < "$out/rays.txt" > "$out/$golden"
   echo "trans/$golden: $(wc -l < "$out/$golden") rays"
 done < "$out/runs.txt"
