@@ -1,1 +1,1 @@
-genprism m p 3 0 0 1 0 0 1 extra
+genprism m p 3 0 0 1 0 0 1 -i

@@ -1,1 +1,1 @@
-genprism m p 0
+genprism m p 2 0 0 1 0

@@ -1,1 +1,1 @@
-genprism m p 2000000000
+genprism m p 0

@@ -1,1 +1,1 @@
-genprism m p 3 0 0 1 0 0 1 -r 1.5
+genprism m p 3 0 0 1 0 0 1 -l 0 0 1e-6

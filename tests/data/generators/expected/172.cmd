@@ -1,1 +1,1 @@
-genprism m p 3 0 0 1 0 2 0 -r .1
+genprism m p 4 0 0 1 0 1 1 0 0 -r .1 -c
