@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Times real rpict against ours (release build, all cores) at the same
-# settings on radiance-scenes/room and outdoor (their view.vf, real
+# settings on radiance-scenes/room, outdoor and office (their view.vf, real
 # oconv's frozen octree): rpict's defaults (-ps 4 adaptive sampling) and
 # -ps 1 (every pixel), at -ab 0 and, when our renderer accepts it, -ab 1.
 # Each case is run REPS times (default 3) and the best wall time kept.
@@ -42,9 +42,11 @@ best() { # command... ; best wall time in seconds of $reps runs, or "failed"
 
 table="| scene | settings | real rpict (s) | ours (s) | speed-up |
 |---|---|---|---|---|"
-for scene in room outdoor; do
+for scene in room outdoor office; do
   dir="$repo/radiance-scenes/$scene"
-  (cd "$dir" && "$bin/oconv" -f scene.rad) > "$work/$scene.oct"
+  rad=scene.rad
+  [ -f "$dir/$rad" ] || rad="$(cd "$dir" && ls *.rad | head -1)"
+  (cd "$dir" && PATH="$bin:$PATH" "$bin/oconv" -f "$rad") > "$work/$scene.oct"
   for ab in 0 1; do
     res=$res0
     [ "$ab" = 1 ] && res=$res1
