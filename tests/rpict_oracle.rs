@@ -1,7 +1,9 @@
 //! Our rpict against real rpict on every oracle scene (radiance-scenes/*,
 //! each with its view.vf) for each of the six view types, at -ab 0 -ps 1
-//! -pj 0 -dj 0, and once with the default adaptive sampling at -pj 0.
-//! Skips with a notice when real Radiance is not installed.
+//! -pj 0 -dj 0, and once with the default adaptive sampling at -pj 0; at
+//! default settings with -ab 1 (every scene with a view.vf, and the Cornell
+//! box of ../shared), in 16×16-pixel block luminances. Skips with a notice
+//! when real Radiance is not installed.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -63,7 +65,7 @@ fn every_scene_and_view_type_matches_real_rpict() {
     let mut scenes: Vec<_> = std::fs::read_dir(&root).unwrap().filter_map(|e| e.ok()).map(|e| e.path()).collect();
     scenes.sort();
     let mut report = Vec::new();
-    for scene in scenes.iter().filter(|s| s.join("view.vf").exists()) {
+    for scene in scenes.iter().filter(|s| s.join("view.vf").exists() && s.join("scene.rad").exists()) {
         let name = scene.file_name().unwrap().to_string_lossy().to_string();
         let oct = tmp.join(format!("{name}.oct"));
         let out = Command::new(bin.join("oconv")).args(["-f", "scene.rad"]).current_dir(scene).env("RAYPATH", &raypath).output().unwrap();
@@ -194,6 +196,78 @@ fn depth_of_field_matches_real_rpict_in_block_averages() {
         if sees_blur {
             assert!(pinhole > 0.03, "{view}: the pinhole picture is as close ({pinhole}): the test cannot see -pd");
         }
+    }
+    eprintln!("{}", report.join("\n"));
+    std::fs::remove_dir_all(&tmp).ok();
+}
+
+/// The scene file of a radiance-scenes folder: scene.rad, or its one .rad.
+fn scene_file(dir: &Path) -> Option<String> {
+    if dir.join("scene.rad").exists() {
+        return Some("scene.rad".into());
+    }
+    let mut rads: Vec<String> = std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".rad"))
+        .collect();
+    rads.sort();
+    (rads.len() == 1).then(|| rads.remove(0))
+}
+
+/// At rpict's default settings with -ab 1 (adaptive sampling, jitter,
+/// ambient cache), pixels are noise; what must agree is the picture. The
+/// median relative difference of the 16×16 block luminances must be within
+/// 3% on each of our scenes with a view and on the Cornell box (real rpict
+/// against itself with a different random sequence differs by about 1%).
+#[test]
+fn ab1_default_pictures_match_real_rpict_in_block_averages() {
+    let Some((bin, raypath)) = oracle() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let tmp = std::env::temp_dir().join(format!("rpict-ab1-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let ours = PathBuf::from(env!("CARGO_BIN_EXE_rpict"));
+    let mut scenes: Vec<(String, PathBuf, String, PathBuf)> = std::fs::read_dir(root.join("radiance-scenes"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|d| d.join("view.vf").exists())
+        .filter_map(|d| {
+            let rad = scene_file(&d)?;
+            let name = d.file_name()?.to_string_lossy().into_owned();
+            Some((name, d.clone(), rad, d.join("view.vf")))
+        })
+        .collect();
+    scenes.sort();
+    let cornell = root.join("../shared/radiance-tests/cornell_box");
+    if cornell.join("cornell.rad").exists() {
+        scenes.push(("cornell".into(), cornell.clone(), "cornell.rad".into(), cornell.join("cornell.vf")));
+    } else {
+        eprintln!("notice: ../shared/radiance-tests/cornell_box is absent; the Cornell box is not rendered");
+    }
+    assert!(scenes.len() >= 5, "expected our scenes with views");
+    // Real Radiance's generators for the scenes' `!` lines.
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    let mut report = Vec::new();
+    for (name, dir, rad, vf) in &scenes {
+        let oct = tmp.join(format!("{name}.oct"));
+        let out = Command::new(bin.join("oconv")).args(["-f", rad]).current_dir(dir).env("RAYPATH", &raypath).env("PATH", &path).output().unwrap();
+        assert!(out.status.success(), "oconv {name}: {}", String::from_utf8_lossy(&out.stderr));
+        std::fs::write(&oct, out.stdout).unwrap();
+        let extra: Vec<String> = std::fs::read_to_string(dir.join("rtrace.opt"))
+            .map(|t| t.split_whitespace().map(str::to_string).collect())
+            .unwrap_or_default();
+        let mut args: Vec<String> = vec!["-vf".into(), vf.display().to_string()];
+        args.extend("-x 128 -y 128 -ab 1".split_whitespace().map(str::to_string));
+        args.extend(extra);
+        args.push(oct.display().to_string());
+        let real = render(&bin.join("rpict"), dir, &raypath, &args);
+        let mine = render(&ours, dir, &raypath, &args);
+        assert_eq!((mine.width, mine.height), (real.width, real.height), "{name}: size");
+        let median = block_median(&mine, &real);
+        report.push(format!("{name:18} -ab 1 block median {median:.4}"));
+        assert!(median <= 0.03, "{name}: block-luminance median difference {median:.4} above 3%");
     }
     eprintln!("{}", report.join("\n"));
     std::fs::remove_dir_all(&tmp).ok();
