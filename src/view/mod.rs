@@ -3,6 +3,9 @@
 //! position for every view type, and the resolution fit.
 
 mod aperture;
+mod locate;
+
+pub use locate::Location;
 
 use crate::io::cformat::format_g;
 use crate::options::args::{atof, values_ok};
