@@ -109,6 +109,12 @@ impl RayTracer for Miss {
     fn scene(&self) -> &Scene {
         &self.0
     }
+    fn sources(&self) -> &[radiance::light::LightSource] {
+        &[]
+    }
+    fn trace_to_source(&self, origin: Vec3, direction: Vec3, _rmax: f64, _source: usize, _seed: u64) -> TracedRay {
+        TracedRay { primary: RayRecord::missed(origin, direction), trace: Vec::new(), error: None }
+    }
 }
 
 fn run_stream(opts: &str, input: Vec<u8>, threads: &str) -> (Vec<u8>, Result<(), radiance::Error>) {

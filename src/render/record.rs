@@ -113,6 +113,17 @@ pub trait RayTracer: Sync {
     /// The scene whose object indices the records name.
     fn scene(&self) -> &crate::scene::Scene;
 
+    /// The scene's light sources, in Radiance's order (rpict draws the
+    /// small ones into its pictures).
+    fn sources(&self) -> &[crate::light::LightSource];
+
+    /// Trace a shadow ray with no parent from `origin` along the unit
+    /// `direction`, at most `rmax` long (0: unlimited), aimed at source
+    /// `source` (rpict's drawsources: `rayorigin(SHADOW)` with `rsrc` set).
+    /// The record's value is what reaches the origin from that source (0
+    /// when it is missed or blocked); its unmirrored length is `rxt`.
+    fn trace_to_source(&self, origin: Vec3, direction: Vec3, rmax: f64, source: usize, seed: u64) -> TracedRay;
+
     /// Save what the run computed that outlives it (ambient records) once
     /// every ray is answered. Tracers that keep nothing have nothing to do.
     fn finish(&self) -> crate::Result<()> {
@@ -129,6 +140,14 @@ impl<T: RayTracer + ?Sized> RayTracer for &'static T {
 
     fn scene(&self) -> &crate::scene::Scene {
         (**self).scene()
+    }
+
+    fn sources(&self) -> &[crate::light::LightSource] {
+        (**self).sources()
+    }
+
+    fn trace_to_source(&self, origin: Vec3, direction: Vec3, rmax: f64, source: usize, seed: u64) -> TracedRay {
+        (**self).trace_to_source(origin, direction, rmax, source, seed)
     }
 
     fn finish(&self) -> crate::Result<()> {

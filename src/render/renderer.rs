@@ -7,7 +7,7 @@ use std::sync::Mutex;
 use crate::error::Result;
 use crate::io::ambient_file::AmbientFile;
 use crate::render::direct::DirectBuffers;
-use crate::render::ray::Ray;
+use crate::render::ray::{rtype, Ray};
 use crate::render::record::{RayTracer, Request, TracedRay};
 use crate::render::scene::RenderScene;
 use crate::render::trace::Tracer;
@@ -109,9 +109,10 @@ const IRRADIANCE_OFFSET: f64 = 1.1e-4;
 /// ... and pretends to hit a Lambertian surface at this distance.
 const IRRADIANCE_HIT: f64 = 1e-5;
 
-impl RayTracer for Renderer {
-    fn trace(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> TracedRay {
-        let dir = direction.normalize();
+impl Renderer {
+    /// Run `shoot` on a tracer that holds this thread's buffers and report
+    /// the ray it returns (with the trace log and any fatal error).
+    fn traced(&self, request: &Request, seed: u64, shoot: impl FnOnce(&mut Tracer) -> Ray) -> TracedRay {
         let mut tracer = Tracer::new(&self.scene, seed);
         tracer.cast_only = !request.shade;
         if request.trace {
@@ -119,20 +120,7 @@ impl RayTracer for Renderer {
             tracer.follow_sources = request.trace_shadow;
         }
         BUFFERS.with(|b| std::mem::swap(&mut tracer.buffers, &mut b.borrow_mut()));
-        let mut r;
-        if request.irradiance_at_point {
-            r = Ray::primary(origin + dir * IRRADIANCE_OFFSET, -dir, 0.0);
-            r.t = IRRADIANCE_HIT;
-            r.unmirrored_length = IRRADIANCE_HIT;
-            r.point = r.org + r.dir * IRRADIANCE_HIT;
-            r.normal = -r.dir;
-            r.rod = 1.0;
-            tracer.shade_lambertian(&mut r);
-        } else {
-            let rmax = if request.limit_distance { direction.length() } else { 0.0 };
-            r = Ray::primary(origin, dir, rmax);
-            tracer.rayvalue(&mut r);
-        }
+        let r = shoot(&mut tracer);
         let primary = tracer.record_of(&r);
         let trace = tracer.trace_log.take().unwrap_or_default();
         let error = tracer.fatal.take();
@@ -146,6 +134,44 @@ impl RayTracer for Renderer {
             }
         }
         TracedRay { primary, trace, error }
+    }
+}
+
+impl RayTracer for Renderer {
+    fn trace(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> TracedRay {
+        let dir = direction.normalize();
+        self.traced(request, seed, |tracer| {
+            if request.irradiance_at_point {
+                let mut r = Ray::primary(origin + dir * IRRADIANCE_OFFSET, -dir, 0.0);
+                r.t = IRRADIANCE_HIT;
+                r.unmirrored_length = IRRADIANCE_HIT;
+                r.point = r.org + r.dir * IRRADIANCE_HIT;
+                r.normal = -r.dir;
+                r.rod = 1.0;
+                tracer.shade_lambertian(&mut r);
+                r
+            } else {
+                let rmax = if request.limit_distance { direction.length() } else { 0.0 };
+                let mut r = Ray::primary(origin, dir, rmax);
+                tracer.rayvalue(&mut r);
+                r
+            }
+        })
+    }
+
+    fn trace_to_source(&self, origin: Vec3, direction: Vec3, rmax: f64, source: usize, seed: u64) -> TracedRay {
+        let request = Request { shade: true, ..Request::default() };
+        self.traced(&request, seed, |tracer| {
+            let mut r = Ray::primary(origin, direction, rmax);
+            (r.rtype, r.crtype) = (rtype::SHADOW, rtype::SHADOW);
+            r.source = Some(source);
+            tracer.rayvalue(&mut r);
+            r
+        })
+    }
+
+    fn sources(&self) -> &[crate::light::LightSource] {
+        &self.scene.sources
     }
 
     fn scene(&self) -> &Scene {
