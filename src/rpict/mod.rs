@@ -3,10 +3,12 @@
 //! makes each pixel's ray exactly as Radiance does, samples adaptively,
 //! and writes Radiance pictures (or EXR, PNG), depth files and progress.
 
+pub mod image_polygon;
 pub mod options;
 pub mod output;
 pub mod progress;
 pub mod sample;
+pub mod source_draw;
 
 use std::io::{self, Write};
 use std::time::SystemTime;
@@ -22,7 +24,8 @@ use crate::{Error, Result, Vec3, FTINY};
 pub use options::{parse_command_line, Parsed, PictureFormat, RpictOptions, RpictSetup};
 use output::FrameWriter;
 use progress::{Progress, Rows};
-use sample::{Sample, Sampler, MAX_DIVISIONS};
+use sample::{BandOverlay, Sample, Sampler, MAX_DIVISIONS};
+use source_draw::SourceDrawing;
 
 /// Radiance's standard primaries, as `PRIMARIES=` prints them.
 pub const STANDARD_PRIMARIES: &str = "PRIMARIES= 0.6400 0.3300 0.2900 0.6000 0.1500 0.0600 0.3333 0.3333";
@@ -422,13 +425,19 @@ fn render_frame(
         progress.update(100.0 * (done_before + (1.0 - done_before) * done));
         Ok(())
     };
+    // Light sources too small for the sampling are drawn in afterwards.
+    let drawing = SourceDrawing::new(opened.tracer.as_ref(), frame, o, psample, depth_file.is_some());
+    let overlay = drawing.as_ref().map(|d| d as &dyn BandOverlay);
     let rows = Rows::default();
     let label = if frame.number > 0 { format!("frame {} ", frame.number) } else { String::new() };
     let (total, salvaged_rows) = (frame.height as u64, salvaged as u64);
     progress::with_bar(mode, &label, total, salvaged_rows, &rows, || {
         let count = |n| rows.add(n);
         // After a recovery, sampling starts below the salvaged scanlines.
-        Sampler::new(frame.width, frame.height - salvaged, psample, threshold, &rays).counting_rows(&count).render(&mut emit)
+        Sampler::new(frame.width, frame.height - salvaged, psample, threshold, &rays)
+            .counting_rows(&count)
+            .with_overlay(overlay)
+            .render(&mut emit)
     })?;
     if let Some(mut z) = depth {
         z.flush().map_err(|e| Error::io("write error in render", &e))?;

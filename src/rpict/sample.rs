@@ -31,8 +31,15 @@ impl<F: Fn(i32, i32) -> Sample + Sync> PixelSource for F {
     }
 }
 
+/// Something drawn into each band of scanlines once it is sampled and
+/// before it is written or used to interpolate the next band (rpict's
+/// drawsources). `rows[j]` is scanline `y0 + j`.
+pub trait BandOverlay: Sync {
+    fn draw(&self, rows: &mut [Vec<Sample>], y0: i32) -> crate::Result<()>;
+}
+
 /// Radiance's `bigdiff`: does any channel differ by more than `md` relatively?
-fn big_diff(a: &Col, b: &Col, md: f64) -> bool {
+pub(crate) fn big_diff(a: &Col, b: &Col, md: f64) -> bool {
     (0..3).any(|i| {
         let (x, y) = (a[i] as f64, b[i] as f64);
         x - y > md * y || y - x > md * x
@@ -268,6 +275,8 @@ pub struct Sampler<'a> {
     /// Told how many scanlines were sampled, from whichever thread sampled
     /// them (progress; once per scanline or band, never per pixel).
     rows_done: &'a (dyn Fn(u64) + Sync),
+    /// Drawn into every band but the first scanline.
+    overlay: Option<&'a dyn BandOverlay>,
 }
 
 impl<'a> Sampler<'a> {
@@ -276,7 +285,16 @@ impl<'a> Sampler<'a> {
         let hstep = (psample * 140 + 49) / 99;
         let ystep = (psample * 99 + 70) / 140;
         let density = (hstep > 2).then(|| vec![hstep; (width / hstep + 2) as usize]);
-        Sampler { width, height, hstep, ystep, maxdiff, source, calls: 0, density, rows_done: &|_| {} }
+        Sampler { width, height, hstep, ystep, maxdiff, source, calls: 0, density, rows_done: &|_| {}, overlay: None }
+    }
+
+    /// Draw `overlay` into each band as rpict draws its small sources:
+    /// every band of ystep scanlines from its base line up, so the first
+    /// (top) scanline never, and each base line before the next band is
+    /// interpolated from it.
+    pub fn with_overlay(mut self, overlay: Option<&'a dyn BandOverlay>) -> Sampler<'a> {
+        self.overlay = overlay;
+        self
     }
 
     /// Report sampled scanlines to `rows_done` (which must be cheap: it is
@@ -446,8 +464,9 @@ impl<'a> Sampler<'a> {
         for k in 0..chunks.len() {
             let (mut cache, last) = std::mem::replace(&mut next, (Cache::new(0, -1, 0), None));
             let chunk = chunks[k];
+            let overlay = self.overlay;
             let (out, spec) = rayon::join(
-                || {
+                || -> crate::Result<Vec<Vec<Sample>>> {
                     let mut out: Vec<Vec<Sample>> = Vec::new();
                     for &(ypos, ystep) in chunk {
                         rows.swap(0, ystep as usize);
@@ -455,12 +474,16 @@ impl<'a> Sampler<'a> {
                         self.fill_line(&mut cache, &mut base, ypos);
                         rows[0] = base;
                         self.fill_bar(&mut cache, &mut rows[..=ystep as usize], ypos, ystep);
+                        if let Some(o) = overlay {
+                            o.draw(&mut rows[..ystep as usize], ypos)?;
+                        }
                         out.extend((1..=ystep as usize).rev().map(|i| rows[i].clone()));
                     }
-                    out
+                    Ok(out)
                 },
                 || speculate(k + 1, last),
             );
+            let out = out?;
             next = spec;
             let ypos = chunk.last().map_or(0, |b| b.0);
             emit(&out, (h - 1 - ypos) as f64 / h as f64)?;
@@ -475,15 +498,20 @@ impl<'a> Sampler<'a> {
         let mut top = h - 1;
         while top >= 0 {
             let n = band.min(top + 1);
-            let (source, rows_done) = (self.source, self.rows_done);
+            let (source, rows_done, overlay) = (self.source, self.rows_done, self.overlay);
             let rows: Vec<Vec<Sample>> = (0..n)
                 .into_par_iter()
                 .map(|k| {
-                    let row = (0..w).map(|x| source.sample(x, top - k)).collect();
+                    let y = top - k;
+                    let mut row = (0..w).map(|x| source.sample(x, y)).collect();
+                    // Each scanline is a band of its own, below the first.
+                    if let Some(o) = overlay.filter(|_| y < h - 1) {
+                        o.draw(std::slice::from_mut(&mut row), y)?;
+                    }
                     rows_done(1);
-                    row
+                    Ok(row)
                 })
-                .collect();
+                .collect::<crate::Result<_>>()?;
             top -= n;
             emit(&rows, (h - 1 - top) as f64 / h as f64)?;
         }
@@ -534,6 +562,62 @@ mod tests {
             .unwrap();
             assert_eq!(emitted, h as usize, "height {h} -ps {ps}");
             assert_eq!(rows.load(Ordering::Relaxed), h as usize, "height {h} -ps {ps}");
+        }
+    }
+
+    /// Adds 1000 to the red of every pixel it is given, and notes the bands.
+    struct Brighten(std::sync::Mutex<Vec<(i32, usize)>>);
+
+    impl BandOverlay for Brighten {
+        fn draw(&self, rows: &mut [Vec<Sample>], y0: i32) -> crate::Result<()> {
+            self.0.lock().unwrap().push((y0, rows.len()));
+            for p in rows.iter_mut().flatten() {
+                p.0[0] += 1000.0;
+            }
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn overlays_draw_every_scanline_but_the_first_once() {
+        let samples = AtomicUsize::new(0);
+        let flat = |_x: i32, _y: i32| {
+            samples.fetch_add(1, Ordering::Relaxed);
+            ([1.0, 1.0, 1.0], 1.0)
+        };
+        for (h, ps) in [(9, 1), (40, 1), (40, 4), (37, 4), (23, 6)] {
+            let mut counts = Vec::new();
+            for overlay in [None, Some(Brighten(Default::default()))] {
+                samples.store(0, Ordering::Relaxed);
+                let mut out = Vec::new();
+                let t = Threshold { value: 0.05, depth: false };
+                let mut s = Sampler::new(17, h, ps, t, &flat).with_overlay(overlay.as_ref().map(|o| o as &dyn BandOverlay));
+                s.render(&mut |rows, _| {
+                    out.extend_from_slice(rows);
+                    Ok(())
+                })
+                .unwrap();
+                counts.push(samples.load(Ordering::Relaxed));
+                let Some(overlay) = overlay else { continue };
+                let mut drawn = vec![0; h as usize];
+                for (y0, n) in overlay.0.lock().unwrap().iter() {
+                    for y in *y0..*y0 + *n as i32 {
+                        drawn[y as usize] += 1;
+                    }
+                }
+                let mut want = vec![1; h as usize];
+                want[h as usize - 1] = 0;
+                assert_eq!(drawn, want, "height {h} -ps {ps}");
+                for (r, row) in out.iter().enumerate() {
+                    let red = if r == 0 { 1.0 } else { 1001.0 };
+                    assert!(row.iter().all(|p| p.0[0] == red), "height {h} -ps {ps} row {r}: {:?}", row[0]);
+                }
+            }
+            // Each base line is drawn before the band above is filled from
+            // it, so that band's columns see different ends and are sampled.
+            if ps > 1 {
+                assert!(counts[1] > counts[0], "height {h} -ps {ps}: {counts:?} samples");
+            }
         }
     }
 
