@@ -333,3 +333,82 @@ fn depth_of_field_is_rendered() {
     // The same picture again: the lens points are a function of the pixel.
     assert_eq!(run(&["-pd", "0.4"]).pixels, blurred.pixels);
 }
+
+/// tests/data/srcdraw (see regenerate.sh there): real rpict's pictures of
+/// light sources smaller than a pixel, which it draws in after sampling
+/// (drawsources), and the same with -dv-, which draws nothing.
+fn srcdraw(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/srcdraw").join(name)
+}
+
+/// Each case's name, octree, whether it writes a depth file, and options.
+fn srcdraw_cases() -> Vec<(String, String, bool, Vec<String>)> {
+    std::fs::read_to_string(srcdraw("cases.txt"))
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let f: Vec<&str> = l.split('|').collect();
+            let mut opts: Vec<String> = "-ab 0 -pj 0 -dj 0 -dt 0".split(' ').map(str::to_string).collect();
+            opts.extend(f[3].split_whitespace().map(str::to_string));
+            (f[0].to_string(), f[1].to_string(), f[2] == "z", opts)
+        })
+        .collect()
+}
+
+fn read_floats(bytes: &[u8]) -> Vec<f32> {
+    bytes.chunks_exact(4).map(|c| f32::from_ne_bytes([c[0], c[1], c[2], c[3]])).collect()
+}
+
+/// Every pixel within 1% of real rpict's, on the sources drawn and around
+/// them; with -dv- every pixel within 1% of real rpict's -dv- picture and
+/// none of the drawn ones drawn; depth files (drawn sources give their
+/// distance where they are nearer than the surface) within 1e-5.
+#[test]
+fn small_light_sources_are_drawn_as_real_rpict_draws_them() {
+    let dir = std::env::temp_dir().join(format!("rpict-srcdraw-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut report = Vec::new();
+    for (name, oct, with_z, opts) in srcdraw_cases() {
+        let run = |extra: &[&str], z: Option<&Path>| {
+            let mut cmd = Command::new(env!("CARGO_BIN_EXE_rpict"));
+            cmd.args(&opts).args(extra).current_dir(srcdraw(""));
+            if let Some(z) = z {
+                cmd.arg("-z").arg(z);
+            }
+            let out = cmd.arg(&oct).output().unwrap();
+            assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+            read_picture(&mut &out.stdout[..]).unwrap()
+        };
+        let golden = |f: String| read_picture(&mut &std::fs::read(srcdraw(&f)).unwrap()[..]).unwrap();
+        let (real, real_off) = (golden(format!("{name}.hdr")), golden(format!("{name}.dv-.hdr")));
+        let z = dir.join(format!("{name}.z"));
+        let ours = run(&[], with_z.then_some(z.as_path()));
+        let ours_off = run(&["-dv-"], None);
+        assert_eq!((ours.width, ours.height), (real.width, real.height), "{name}: size");
+        let (mut drawn, mut worst) = (0, 0.0f64);
+        for y in 0..real.height {
+            for x in 0..real.width {
+                let d = pixel_diff(ours.value(x, y), real.value(x, y));
+                assert!(d <= 0.01, "{name}: pixel {x},{y} (from the top) is {:?}, real rpict's {:?}", ours.value(x, y), real.value(x, y));
+                let off = pixel_diff(ours_off.value(x, y), real_off.value(x, y));
+                assert!(off <= 0.01, "{name} -dv-: pixel {x},{y} is {:?}, real rpict's {:?}", ours_off.value(x, y), real_off.value(x, y));
+                if pixel_diff(real.value(x, y), real_off.value(x, y)) > 0.01 {
+                    drawn += 1;
+                    worst = worst.max(d);
+                }
+            }
+        }
+        assert!(drawn > 0, "{name}: real rpict drew nothing; the case tests nothing");
+        if with_z {
+            let (mine, theirs) = (read_floats(&std::fs::read(&z).unwrap()), read_floats(&std::fs::read(srcdraw(&format!("{name}.z"))).unwrap()));
+            assert_eq!(mine.len(), theirs.len(), "{name}: depth file size");
+            for (i, (a, b)) in mine.iter().zip(&theirs).enumerate() {
+                assert!((a - b).abs() as f64 <= 1e-5 * b.abs().max(1.0) as f64, "{name}: depth {i}: {a}, real rpict's {b}");
+            }
+        }
+        report.push(format!("{name:10} {drawn:3} pixels drawn, largest difference there {worst:.2e}"));
+    }
+    eprintln!("{}", report.join("\n"));
+    std::fs::remove_dir_all(&dir).ok();
+}

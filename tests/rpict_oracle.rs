@@ -37,6 +37,15 @@ fn render(program: &Path, dir: &Path, raypath: &str, args: &[String]) -> Picture
     read_picture(&mut &out.stdout[..]).unwrap()
 }
 
+/// Real oconv's frozen octree of `rad` (in `dir`), real Radiance first on
+/// PATH for the scene's `!` commands.
+fn real_octree(bin: &Path, raypath: &str, dir: &Path, rad: &str) -> Vec<u8> {
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    let out = Command::new(bin.join("oconv")).args(["-f", rad]).current_dir(dir).env("RAYPATH", raypath).env("PATH", path).output().unwrap();
+    assert!(out.status.success(), "oconv {}: {}", dir.join(rad).display(), String::from_utf8_lossy(&out.stderr));
+    out.stdout
+}
+
 fn pixel_diff(a: [f32; 3], b: [f32; 3]) -> f64 {
     let m = a.iter().chain(&b).fold(0f32, |m, &v| m.max(v)) as f64;
     let d = (0..3).map(|i| (a[i] - b[i]).abs() as f64).fold(0.0, f64::max);
@@ -66,9 +75,7 @@ fn every_scene_and_view_type_matches_real_rpict() {
     for scene in scenes.iter().filter(|s| s.join("view.vf").exists()) {
         let name = scene.file_name().unwrap().to_string_lossy().to_string();
         let oct = tmp.join(format!("{name}.oct"));
-        let out = Command::new(bin.join("oconv")).args(["-f", "scene.rad"]).current_dir(scene).env("RAYPATH", &raypath).output().unwrap();
-        assert!(out.status.success(), "oconv {name}");
-        std::fs::write(&oct, out.stdout).unwrap();
+        std::fs::write(&oct, real_octree(&bin, &raypath, scene, "scene.rad")).unwrap();
         // The scene's own rendering options (mirror_seam: -dr 0).
         let extra: Vec<String> = std::fs::read_to_string(scene.join("rtrace.opt"))
             .map(|t| t.split_whitespace().map(str::to_string).collect())
@@ -106,9 +113,7 @@ fn curved_backfaces(bin: &Path, raypath: &str, tag: &str) -> (PathBuf, PathBuf, 
     let tmp = std::env::temp_dir().join(format!("rpict-oracle-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).unwrap();
     let oct = tmp.join("scene.oct");
-    let out = Command::new(bin.join("oconv")).args(["-f", "scene.rad"]).current_dir(&scene).env("RAYPATH", raypath).output().unwrap();
-    assert!(out.status.success(), "oconv curved_backfaces");
-    std::fs::write(&oct, out.stdout).unwrap();
+    std::fs::write(&oct, real_octree(bin, raypath, &scene, "scene.rad")).unwrap();
     (scene, tmp, oct)
 }
 
@@ -194,6 +199,67 @@ fn depth_of_field_matches_real_rpict_in_block_averages() {
         if sees_blur {
             assert!(pinhole > 0.03, "{view}: the pinhole picture is as close ({pinhole}): the test cannot see -pd");
         }
+    }
+    eprintln!("{}", report.join("\n"));
+    std::fs::remove_dir_all(&tmp).ok();
+}
+
+/// Light sources smaller than -ps pixels, which rpict draws in after
+/// sampling (tests/data/srcdraw: lamps.rad, and sun.rad with gensky's
+/// sun), made into octrees by real oconv here and rendered by both
+/// programs over view types, sizes and -ps: every pixel within 1% at
+/// -ab 0 -pj 0 -dj 0 -dt 0, drawn or not; and the same with -dv-.
+#[test]
+fn small_light_sources_match_real_rpict_over_views_sizes_and_sampling() {
+    let Some((bin, raypath)) = oracle() else { return };
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/srcdraw");
+    let tmp = std::env::temp_dir().join(format!("rpict-oracle-srcdraw-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let ours = PathBuf::from(env!("CARGO_BIN_EXE_rpict"));
+    let lamps: &[&str] = &[
+        "-vtv -vp 0 -10 0 -vd 0 1 0 -vu 0 0 1 -vh 20 -vv 20",
+        "-vtv -vp 0.3 -6 0.2 -vd 0 1 0.05 -vu 0 0 1 -vh 30 -vv 20 -vs 0.1 -vl -0.05",
+        "-vtl -vp 0 -10 0 -vd 0 1 0 -vu 0 0 1 -vh 4 -vv 4",
+        "-vth -vp 0 -3 0 -vd 0 1 0 -vu 0 0 1 -vh 180 -vv 180",
+        "-vta -vp 0 -3 0 -vd 0 1 0 -vu 0 0 1 -vh 180 -vv 180",
+        "-vts -vp 0 -3 0 -vd 0 1 0 -vu 0 0 1 -vh 120 -vv 120",
+        "-vtc -vp 0 -3 0 -vd 0 1 0 -vu 0 0 1 -vh 120 -vv 60",
+    ];
+    let sun: &[&str] = &[
+        "-vth -vp 0 0 1 -vd 0 0 1 -vu 0 1 0 -vh 180 -vv 180",
+        "-vta -vp 0 0 1 -vd 0 1 0 -vu 0 0 1 -vh 360 -vv 360",
+        "-vtv -vp 0 0 1 -vd 0.281217 -0.256448 0.924744 -vu 0 0 1 -vh 45 -vv 45",
+    ];
+    let mut report = Vec::new();
+    for (file, views) in [("lamps", lamps), ("sun", sun)] {
+        let oct = tmp.join(format!("{file}.oct"));
+        std::fs::write(&oct, real_octree(&bin, &raypath, &data, &format!("{file}.rad"))).unwrap();
+        let (mut runs, mut drawn) = (0, 0);
+        for view in views {
+            for size in ["-x 41 -y 37", "-x 96 -y 80"] {
+                for ps in ["1", "2", "5"] {
+                    for dv in ["-dv+", "-dv-"] {
+                        let text = format!("{view} {size} -ps {ps} {dv} -ab 0 -pj 0 -dj 0 -dt 0");
+                        let mut args: Vec<String> = text.split_whitespace().map(str::to_string).collect();
+                        args.push(oct.display().to_string());
+                        let real = render(&bin.join("rpict"), &data, &raypath, &args);
+                        let mine = render(&ours, &data, &raypath, &args);
+                        assert_eq!((mine.width, mine.height), (real.width, real.height), "{file} {text}");
+                        for y in 0..real.height {
+                            for x in 0..real.width {
+                                let (a, b) = (mine.value(x, y), real.value(x, y));
+                                assert!(pixel_diff(a, b) <= 0.01, "{file} {text}: pixel {x},{y} (from the top) {a:?}, real rpict's {b:?}");
+                                // Far brighter than the lit wall, the sky or the panel: a drawn source.
+                                drawn += usize::from(dv == "-dv+" && b.iter().any(|&v| v > 500.0));
+                            }
+                        }
+                        runs += 1;
+                    }
+                }
+            }
+        }
+        report.push(format!("{file}: {runs} pictures, {drawn} source pixels, every pixel within 1%"));
+        assert!(drawn > 0, "{file}: no source seen");
     }
     eprintln!("{}", report.join("\n"));
     std::fs::remove_dir_all(&tmp).ok();
