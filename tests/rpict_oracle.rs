@@ -273,6 +273,10 @@ fn ab1_default_pictures_match_real_rpict_in_block_averages() {
         let median = block_median(&mine, &real);
         report.push(format!("{name:18} -ab 1 block median {median:.4}"));
         assert!(median <= 0.03, "{name}: block-luminance median difference {median:.4} above 3%");
+    }
+    eprintln!("{}", report.join("\n"));
+    std::fs::remove_dir_all(&tmp).ok();
+}
 
 /// Light sources smaller than -ps pixels, which rpict draws in after
 /// sampling (tests/data/srcdraw: lamps.rad, and sun.rad with gensky's
