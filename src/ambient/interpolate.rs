@@ -135,7 +135,11 @@ fn sum_node(
         if d <= 0.0 {
             continue;
         }
-        let delta_r2 = 2.0 - 2.0 * d;
+        // 2 − 2d, at least 0: a normal whose rounded self-dot is 1 + 2⁻⁵²
+        // (e.g. (cos 15°, sin 15°, 0)) would make the hat weight NaN and
+        // the whole sum with it. Radiance's records hold quantized normals
+        // (encodedir), whose dot with the ray's stays below 1.
+        let delta_r2 = (2.0 - 2.0 * d).max(0.0);
         if delta_r2 >= max_angle * max_angle {
             continue;
         }
@@ -266,6 +270,21 @@ mod tests {
             let got = lookup(&c, Vec3::new(p.0, p.1, z), Vec3::Z).unwrap();
             assert!((got - want).abs() < 1e-4 * want, "{p:?}: {got} vs {want}");
         }
+    }
+
+    /// A rotated normal whose dot with itself rounds to 1 + 2⁻⁵²: the record
+    /// still serves a query at its own point and normal (it used to give a
+    /// NaN weight, so every hit on such a wall computed a new record).
+    #[test]
+    fn a_normal_whose_self_dot_exceeds_one_is_still_usable() {
+        let n = Vec3::new(0.9659258262826133, 0.2588190451266117, 0.0);
+        assert!(n.dot(n) > 1.0);
+        let c = cache();
+        let u = Vec3::new(-n.y, n.x, 0.0);
+        let p = Vec3::new(1.0, 1.0, 1.0);
+        c.add_loaded(AmbientRecord { pos: p, normal: n, u, radius: [0.5, 0.5], ..record_a() });
+        let got = lookup(&c, p, n).expect("the record covers its own point");
+        assert!((got - 0.250977).abs() < 1e-12, "{got}");
     }
 
     #[test]
