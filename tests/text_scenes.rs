@@ -10,8 +10,8 @@
 //! at the text. The scenes ask for helvet.fnt, which the oracle does not
 //! ship and we may not copy: both programs find our own font
 //! (tests/data/text/blocky.fnt) under that name on RAYPATH. trans.rif's
-//! sunset sky (a colorpict, not built) is left out. Skipped, with a
-//! notice, without the shared scenes or the oracle.
+//! sunset sky is left out here (shared_renders.rs renders the whole rif).
+//! Skipped, with a notice, without the shared scenes or the oracle.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
