@@ -207,7 +207,7 @@ impl Bvh {
             .shapes
             .iter()
             .map(|s| match s {
-                Shape::Polygon(p) => p.vertices.capacity() * size_of::<Vec3>(),
+                Shape::Polygon(p) => p.vertices.capacity() * size_of::<Vec3>() + p.vertices.len() * size_of::<[f64; 2]>(),
                 _ => 0,
             })
             .sum();

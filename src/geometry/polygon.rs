@@ -22,6 +22,9 @@ pub struct Polygon {
     pub area: f64,
     /// Dominant axis of the normal: the inside test projects along it.
     ax: usize,
+    /// The vertices' two coordinates other than `ax` (the plane the inside
+    /// test works in), made once so that the test indexes no vectors.
+    projected: Vec<[f64; 2]>,
 }
 
 /// `FRELEQ`: relative equality within FTINY.
@@ -35,14 +38,23 @@ fn rel_eq(a: f64, b: f64) -> bool {
 /// assumed to lie in the polygon's plane. The renderer, light sources and
 /// oconv all use this one test.
 pub fn inside_polygon(vertices: &[Vec3], ax: usize, p: Vec3) -> bool {
+    let (u, w) = plane_axes(ax);
+    inside_projected(vertices.iter().map(|v| [v[u], v[w]]), [p[u], p[w]])
+}
+
+/// The two coordinates of the plane the inside test projects onto.
+fn plane_axes(ax: usize) -> (usize, usize) {
     let u = (ax + 1) % 3;
-    let w = (u + 1) % 3;
-    let (x, y) = (p[u], p[w]);
+    (u, (u + 1) % 3)
+}
+
+/// [`inside_polygon`] on vertices already projected to the plane's (u, w).
+fn inside_projected(vertices: impl DoubleEndedIterator<Item = [f64; 2]> + Clone, [x, y]: [f64; 2]) -> bool {
     let mut crossings = 0u32;
-    let Some(&last) = vertices.last() else { return false };
+    let Some(last) = vertices.clone().next_back() else { return false };
     let mut prev = last;
-    for &cur in vertices {
-        let (pu, pw, qu, qw) = (prev[u], prev[w], cur[u], cur[w]);
+    for cur in vertices {
+        let ([pu, pw], [qu, qw]) = (prev, cur);
         prev = cur;
         if rel_eq(pw, y) && rel_eq(qw, y) && ((pu > x) != (qu > x)) {
             return true; // on a horizontal edge
@@ -107,7 +119,9 @@ impl Polygon {
         if normal.z.abs() > normal[ax].abs() {
             ax = 2;
         }
-        Ok(Some(Polygon { vertices, normal, offset, area: 0.5 * len, ax }))
+        let (u, w) = plane_axes(ax);
+        let projected = vertices.iter().map(|v| [v[u], v[w]]).collect();
+        Ok(Some(Polygon { vertices, normal, offset, area: 0.5 * len, ax, projected }))
     }
 
     /// Distance to the plane, then the inside test on the plane point.
@@ -126,7 +140,8 @@ impl Polygon {
     /// Radiance's inside test (`inface`), counting points on an edge as
     /// inside (so seam edges of a hole leave no crack).
     pub fn contains(&self, p: Vec3) -> bool {
-        inside_polygon(&self.vertices, self.ax, p)
+        let (u, w) = plane_axes(self.ax);
+        inside_projected(self.projected.iter().copied(), [p[u], p[w]])
     }
 
     pub fn bounds(&self) -> (Vec3, Vec3) {
