@@ -24,6 +24,9 @@ pub struct SourceSample {
     pub omega: f64,
     /// Distance to the sample position ([`FHUGE`] for distant sources).
     pub distance: f64,
+    /// The source is not subdivided for this point: one cell (`si.np == 1`),
+    /// the condition for `direct()` to try the shadow cache.
+    pub whole: bool,
 }
 
 /// Whether `src` is passed over for a point at `point`: flagged skip, or a
@@ -139,6 +142,7 @@ fn sample_cell(
             dir,
             omega,
             distance: FHUGE,
+            whole,
         });
     }
     if omega <= 1e-4 {
@@ -160,6 +164,7 @@ fn sample_cell(
         dir,
         omega,
         distance: d,
+        whole,
     })
 }
 

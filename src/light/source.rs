@@ -130,14 +130,15 @@ impl HitStats {
         HitStats { ntests: 2, nhits: 1 }
     }
 
-    /// Count one shadow test; both counts are halved when the test count
-    /// would pass Radiance's 0xfffffff0 limit.
+    /// Count one shadow test; both counts are halved (after the count)
+    /// when the test count was past Radiance's 0xfffffff0 limit.
     pub fn record_test(&mut self) {
-        if self.ntests > 0xffff_fff0 {
+        let before = self.ntests;
+        self.ntests += 1;
+        if before > 0xffff_fff0 {
             self.ntests >>= 1;
             self.nhits >>= 1;
         }
-        self.ntests += 1;
     }
 
     /// Count one shadow test that reached the source.
@@ -881,6 +882,13 @@ mod tests {
         h.record_hit();
         assert_eq!((h.tests(), h.hits()), (3, 2));
         assert_eq!(h.hit_ratio(), 2.0 / 3.0);
+        // source.c: `if (ntests++ > 0xfffffff0)` halves the incremented count.
+        let mut h = HitStats { ntests: 0xffff_fff1, nhits: 11 };
+        h.record_test();
+        assert_eq!((h.tests(), h.hits()), (0x7fff_fff9, 5));
+        let mut h = HitStats { ntests: 0xffff_fff0, nhits: 11 };
+        h.record_test();
+        assert_eq!((h.tests(), h.hits()), (0xffff_fff1, 11));
         let a = AimStats::new(1);
         assert!(!a.record(false));
         assert!(a.record(false));

@@ -5,24 +5,32 @@
 use crate::color::{bright, mean};
 use crate::light::{source_samples, Cell, HitStats, SourceFlags, SourceSample};
 use crate::render::ray::{rtype, Ray, Target};
+use crate::render::scene::RenderScene;
+use crate::render::shadow_cache::{blocked_by, reliable_blocker, NO_BLOCKER};
 use crate::render::trace::{DirectCoefficient, Hit, Tracer};
 use crate::{Color, FTINY};
 
 /// Test at least this many shadows (MINSHADCNT).
 const MIN_SHADOW_TESTS: usize = 2;
 
-/// One potential contribution (source.c's CONTRIB).
+/// One potential contribution (source.c's CONTRIB and CNTPTR).
 #[derive(Clone, Copy, Debug)]
 struct Contribution {
     source: usize,
+    /// Its place in the list of samples (`srccnt`), for the shadow cache's
+    /// neighbour test.
+    sample: usize,
     dir: crate::Vec3,
     coef: Color,
     value: Color,
     /// Photopic brightness of `value`; after sorting, the sum of it and all
-    /// smaller ones.
-    brightness: f64,
+    /// smaller ones. Single precision, as Radiance's `CNTPTR.brt`, so the
+    /// order of near ties and the threshold test come out as its do.
+    brightness: f32,
     /// Distance to the source surface along `dir` (FHUGE for distant ones).
     distance: f64,
+    /// Its shadow-cache slot, when its source is undivided and cached.
+    slot: Option<usize>,
 }
 
 /// A thread's buffers reused across rays: direct lighting's, one level per
@@ -32,36 +40,22 @@ struct Contribution {
 pub struct DirectBuffers {
     levels: Vec<(Vec<SourceSample>, Vec<Contribution>)>,
     depth: usize,
+    /// The scene (`RenderScene::id`) the statistics and shadow cache are
+    /// for; 0 before the first.
+    scene: u64,
     /// This thread's shadow-test statistics, one per source.
     stats: Vec<HitStats>,
+    /// This thread's shadow cache: the blockers cast at setup, then those
+    /// its own shadow tests found (a thread is one of rtrace -n's
+    /// processes, each of which has its own copy of the cache).
+    blockers: Vec<u32>,
     /// Scratch for source partitions.
     cells: Vec<Cell>,
     /// The function evaluator's state between rays.
     pub(crate) eval_state: crate::cal::EvalState,
-    /// Per source and direction cell, the surface that last blocked a
-    /// shadow ray (`NO_BLOCKER` if none yet).
-    blockers: Vec<u32>,
     /// round(n^dc) for small n, and the `-dc` it was made for.
     checks: Vec<usize>,
     checks_for: f64,
-}
-
-/// Direction cells per source in the shadow cache: 6 cube faces of 8 × 8.
-const BLOCKER_CELLS: usize = 6 * 64;
-const NO_BLOCKER: u32 = u32::MAX;
-
-/// The cube-map cell of a unit direction.
-fn direction_cell(d: crate::Vec3) -> usize {
-    let a = d.abs();
-    let (face, u, v, m) = if a.x >= a.y && a.x >= a.z {
-        (usize::from(d.x < 0.0), d.y, d.z, a.x)
-    } else if a.y >= a.z {
-        (2 + usize::from(d.y < 0.0), d.z, d.x, a.y)
-    } else {
-        (4 + usize::from(d.z < 0.0), d.x, d.y, a.z)
-    };
-    let cell = |w: f64| (((w / m + 1.0) * 4.0) as usize).min(7);
-    face * 64 + cell(u) * 8 + cell(v)
 }
 
 impl DirectBuffers {
@@ -76,21 +70,33 @@ impl DirectBuffers {
         self.checks.get(n).copied().unwrap_or_else(|| count(n))
     }
 
-    /// Does the cached blocker of `slot` stop this shadow ray strictly before
-    /// its source (the test `local_hit_or_blocked` applies)?
-    fn blocks_again(&mut self, rs: &crate::render::scene::RenderScene, slot: usize, source_obj: usize, sr: &Ray, until: f64) -> bool {
-        let need = rs.sources.len() * BLOCKER_CELLS;
-        if self.blockers.len() != need {
-            self.blockers = vec![NO_BLOCKER; need];
+    /// Start this thread's statistics and shadow cache for `rs` (once per
+    /// thread and scene).
+    fn start(&mut self, rs: &RenderScene) {
+        if self.scene == rs.id {
+            return;
         }
-        let cached = self.blockers[slot];
-        if cached == NO_BLOCKER || cached as usize == source_obj {
-            return false;
-        }
-        let Some(shape) = rs.bvh.shape(cached as usize) else { return false };
-        let limit = if sr.rmax > FTINY { sr.rmax.min(until - FTINY) } else { until - FTINY };
-        shape.intersect(sr.org, sr.dir, limit).is_some()
+        self.scene = rs.id;
+        self.stats = vec![HitStats::new(); rs.sources.len()];
+        self.blockers = rs.shadow_cache().initial().to_vec();
     }
+
+    /// Does the blocker cached in `slot` stop this sample before its source
+    /// (`srcblocked`)?
+    fn cached_block(&self, rs: &RenderScene, slot: usize, s: &SourceSample, org: crate::Vec3) -> bool {
+        let b = self.blockers[slot];
+        b != NO_BLOCKER && blocked_by(rs, &rs.sources[s.source], b, org, s.dir)
+    }
+}
+
+/// Would a blocked shadow test of sample `i` be cached? Only when it is
+/// its source's only contribution, judged as source.c judges it: neither
+/// neighbour in the sample list is of the same source, where a sample at
+/// or past place `ncnts − 1` (the number of contributions, not of samples)
+/// counts as having no right neighbour.
+fn alone(samples: &[SourceSample], i: usize, ncnts: usize) -> bool {
+    let s = samples[i].source;
+    (i == 0 || samples[i - 1].source != s) && (i + 1 >= ncnts || samples[i + 1].source != s)
 }
 
 impl Tracer<'_> {
@@ -126,26 +132,44 @@ impl Tracer<'_> {
             self.buffers.cells = cells;
         }
         contribs.clear();
-        if self.buffers.stats.len() != rs.sources.len() {
-            self.buffers.stats = vec![HitStats::new(); rs.sources.len()];
-        }
-        // 1. Potential contributions, unoccluded.
-        for s in samples.iter() {
-            let coef = material.coefficient(s.dir, s.omega);
-            if crate::color::max_channel(coef) <= 0.0 {
+        self.buffers.start(rs);
+        let cache = rs.shadow_cache();
+        // Every shadow ray of this point starts as the same spawned ray, so
+        // it is made once per type and copied.
+        let reflected = r.spawn(rtype::RSHADOW, None);
+        // 1. Potential contributions, unoccluded. A sample of an undivided
+        // source whose cached blocker is in the way is dropped before its
+        // value is computed, and counts as a test that found no source.
+        for (i, s) in samples.iter().enumerate() {
+            let slot = if s.whole { cache.slot(s.source, r.point, s.dir) } else { None };
+            if slot.is_some_and(|k| self.buffers.cached_block(rs, k, s, r.point)) {
+                self.buffers.stats[s.source].record_test();
                 continue;
             }
-            let Some(mut sr) = r.spawn(rtype::RSHADOW, None) else { return };
+            let coef = material.coefficient(s.dir, s.omega);
+            if crate::color::max_channel(coef) as f32 <= 0.0 {
+                continue;
+            }
+            let Some(mut sr) = reflected.clone() else { return };
             sr.aim(s.dir);
             sr.source = Some(s.source);
             sr.coef = coef;
             self.source_value(&mut sr);
             let value = sr.value * coef;
-            let b = bright(value);
+            let b = bright(value) as f32;
             if b <= 0.0 {
                 continue;
             }
-            contribs.push(Contribution { source: s.source, dir: s.dir, coef, value, brightness: b, distance: sr.t });
+            contribs.push(Contribution {
+                source: s.source,
+                sample: i,
+                dir: s.dir,
+                coef,
+                value,
+                brightness: b,
+                distance: sr.t,
+                slot,
+            });
         }
         if contribs.is_empty() {
             return;
@@ -158,6 +182,7 @@ impl Tracer<'_> {
         let ncnts = contribs.len();
         let nshadcheck = self.buffers.shadow_checks(ncnts, rs.options.direct_certainty);
         let threshold = rs.options.direct_threshold / r.weight;
+        let mut transmitted = None;
         // 3. Shadow tests while the rest could still matter.
         let mut nhits = 0usize;
         let mut hwt = 0.0;
@@ -168,13 +193,17 @@ impl Tracer<'_> {
             } else {
                 contribs[sn].brightness - contribs[sn + nshadcheck].brightness
             };
-            if sn >= MIN_SHADOW_TESTS && rest < threshold * bright(r.value) {
+            if sn >= MIN_SHADOW_TESTS && f64::from(rest) < threshold * bright(r.value) {
                 break;
             }
             let c = contribs[sn];
             self.buffers.stats[c.source].record_test();
-            let rt = if r.through(c.dir) { rtype::TSHADOW } else { rtype::RSHADOW };
-            if let Some(mut sr) = r.spawn(rt, None) {
+            let spawned = if r.through(c.dir) {
+                transmitted.get_or_insert_with(|| r.spawn(rtype::TSHADOW, None)).clone()
+            } else {
+                reflected.clone()
+            };
+            if let Some(mut sr) = spawned {
                 sr.aim(c.dir);
                 sr.source = Some(c.source);
                 sr.coef = c.coef;
@@ -182,19 +211,17 @@ impl Tracer<'_> {
                 // With -oT every source is followed, so its shadow rays are traced.
                 let follow = src.flags.contains(SourceFlags::FOLLOW) || self.follow_sources;
                 // Without refracting surfaces a shadow ray goes straight, so
-                // any certain blocker before the source ends the test.
+                // any certain blocker before the source ends the test...
                 let early = !rs.has_refractors && self.trace_log.is_none();
-                // Radiance's shadow cache: the surface that last blocked this
-                // source in about this direction is tried first.
-                let slot = c.source * BLOCKER_CELLS + direction_cell(c.dir);
-                if early && self.buffers.blocks_again(rs, slot, src.obj, &sr, c.distance) {
-                    hwt += self.buffers.stats[c.source].hit_ratio();
-                    sn += 1;
-                    continue;
-                }
-                let found = self.local_hit_or_blocked(&mut sr, early.then_some((src.obj, c.distance)));
-                if let Hit::Blocked(by) = found {
-                    self.buffers.blockers[slot] = by as u32;
+                // ... unless what blocks it may be cached: then the nearest
+                // surface is the one to know.
+                let slot = match alone(samples, c.sample, ncnts) {
+                    false => None,
+                    true if samples[c.sample].whole => c.slot,
+                    true => cache.slot(c.source, sr.org, sr.dir),
+                };
+                let found = self.local_hit_or_blocked(&mut sr, early.then_some((src.obj, c.distance)), slot.is_none());
+                if let Hit::Blocked(_) = found {
                     hwt += self.buffers.stats[c.source].hit_ratio();
                     sn += 1;
                     continue;
@@ -222,9 +249,16 @@ impl Tracer<'_> {
                         }
                     }
                     if mean(sr.value) <= FTINY {
+                        // Blocked: the first surface hit is cached if it
+                        // is a reliable blocker (`srcblocker`).
+                        if let (Some(slot), Target::Surface(o)) = (slot, sr.target)
+                            && reliable_blocker(rs, src, o)
+                        {
+                            self.buffers.blockers[slot] = o as u32;
+                        }
                         hwt += self.buffers.stats[c.source].hit_ratio();
                         sn += 1;
-                        continue; // blocked
+                        continue;
                     }
                     crate::render::trace::participate(&mut sr);
                     value = sr.value * sr.coef;
@@ -266,5 +300,34 @@ impl Tracer<'_> {
         let m = rs.scene.objects[src.obj].modifier;
         self.rayshade(sr, m);
         crate::render::trace::participate(sr);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn of(sources: &[usize]) -> Vec<SourceSample> {
+        sources
+            .iter()
+            .map(|&source| SourceSample { source, dir: crate::Vec3::Z, omega: 1.0, distance: 1.0, whole: true })
+            .collect()
+    }
+
+    #[test]
+    fn alone_is_source_c_s_neighbour_test() {
+        let s = of(&[0, 1, 1, 2, 3, 3]);
+        // All six are contributions: a source's single sample is alone.
+        assert!(alone(&s, 0, 6));
+        assert!(!alone(&s, 1, 6) && !alone(&s, 2, 6));
+        assert!(alone(&s, 3, 6));
+        assert!(!alone(&s, 4, 6) && !alone(&s, 5, 6));
+        // Four contributions (two samples dropped): from place 3 on, the
+        // right neighbour is not looked at, so the first of source 3's two
+        // samples counts as alone.
+        assert!(alone(&s, 4, 4));
+        assert!(!alone(&s, 5, 4));
+        assert!(!alone(&s, 2, 4));
+        assert!(alone(&s, 1, 2));
     }
 }

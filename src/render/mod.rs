@@ -7,6 +7,7 @@ pub mod ray;
 pub mod record;
 pub mod renderer;
 pub mod scene;
+pub mod shadow_cache;
 pub mod trace;
 
 pub use options::RenderOptions;

@@ -45,7 +45,17 @@ pub struct RenderScene {
     pub ambient_set: crate::ambient::compute::AmbientSet,
     /// Patterns, textures and mixtures with their function files and data.
     pub patterns: crate::pattern::Patterns,
+    /// The octree's cube (origin, size).
+    pub cube: (crate::Vec3, f64),
+    /// This scene among all made by the process (from 1), so that a
+    /// thread's per-scene state is never used for another.
+    pub id: u64,
+    /// The shadow cache as cast at setup, made on first use.
+    shadow_cache: std::sync::OnceLock<crate::render::shadow_cache::ShadowCache>,
 }
+
+/// The last `RenderScene::id` given out.
+static LAST_SCENE_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 
 fn not_built(obj: &Object, what: &str) -> Error {
     Error::unsupported(format!(
@@ -165,6 +175,9 @@ impl RenderScene {
             ambient,
             ambient_set,
             patterns,
+            cube,
+            id: LAST_SCENE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+            shadow_cache: std::sync::OnceLock::new(),
         };
         let bv = rs.options.backface_visible;
         rs.blocks_shadows = (0..rs.scene.len()).map(|o| rs.surface_shader(o).is_some_and(|m| m.blocks_shadows(bv))).collect();
@@ -185,6 +198,12 @@ impl RenderScene {
             }
         }
         None
+    }
+
+    /// The shadow cache cast from the sources (Radiance casts it when it
+    /// marks the sources; we do on the first direct calculation).
+    pub fn shadow_cache(&self) -> &crate::render::shadow_cache::ShadowCache {
+        self.shadow_cache.get_or_init(|| crate::render::shadow_cache::ShadowCache::new(self))
     }
 
     /// The material shading a surface, decoded.

@@ -140,25 +140,28 @@ impl<'a> Tracer<'a> {
     /// Find the nearest surface along the ray (`localhit`), filling in the
     /// hit point, normal and `rod`.
     pub fn local_hit(&self, r: &mut Ray) -> bool {
-        self.local_hit_or_blocked(r, None) == Hit::Surface
+        self.local_hit_or_blocked(r, None, false) == Hit::Surface
     }
 
     /// As `local_hit`; with `shadow_until` = Some((source object, distance
-    /// to it)), the search ends early at a surface that certainly blocks a
-    /// shadow ray before it reaches the source (`Hit::Blocked`, nothing set).
-    pub fn local_hit_or_blocked(&self, r: &mut Ray, shadow_until: Option<(ObjIndex, f64)>) -> Hit {
+    /// to it)) the search is cut just past the source, and with `stop` it
+    /// also ends early at a surface that certainly blocks a shadow ray
+    /// before it reaches the source (`Hit::Blocked`, nothing set).
+    pub fn local_hit_or_blocked(&self, r: &mut Ray, shadow_until: Option<(ObjIndex, f64)>, stop: bool) -> Hit {
         let tmax = if r.rmax > FTINY { r.rmax } else { crate::render::record::FHUGE };
         let rs = self.rs;
         let (org, dir) = (r.org, r.dir);
-        let prefer = |cand, best| prefer_hit(rs, org, dir, cand, best);
         let (hit, blocked) = match shadow_until {
             // Strictly before the source: ties with it are left to `prefer`.
             // Nothing beyond the source can be the closest hit: the source
             // itself is found at `until`, so the search is cut just past it.
-            Some((src, until)) => rs.bvh.closest_hit_or_stop(org, dir, tmax.min(until + 2.0 * FTINY), |_| false, prefer, |obj, t| {
-                rs.blocks_shadows[obj] && obj != src && t < until - FTINY
-            }),
-            None => (rs.bvh.closest_hit(org, dir, tmax, |_| false, prefer), false),
+            Some((src, until)) => {
+                let prefer = |cand, best| prefer_hit(rs, org, dir, cand, best);
+                rs.bvh.closest_hit_or_stop(org, dir, tmax.min(until + 2.0 * FTINY), |_| false, prefer, |obj, t| {
+                    stop && rs.blocks_shadows[obj] && obj != src && t < until - FTINY
+                })
+            }
+            None => (nearest_hit(rs, org, dir, tmax), false),
         };
         if blocked {
             return hit.map_or(Hit::Nothing, |h| Hit::Blocked(h.obj));
@@ -433,6 +436,12 @@ pub fn participate(r: &mut Ray) {
         if e <= FTINY { 1.0 } else if e > 92.0 { 0.0 } else { (-e).exp() }
     };
     r.value *= Color::new(att(ext.x), att(ext.y), att(ext.z));
+}
+
+/// The nearest surface along a ray, closer than `tmax`, with Radiance's
+/// tie-break between coincident surfaces (`localhit`).
+pub(crate) fn nearest_hit(rs: &RenderScene, org: Vec3, dir: Vec3, tmax: f64) -> Option<crate::accel::bvh::Hit> {
+    rs.bvh.closest_hit(org, dir, tmax, |_| false, |cand, best| prefer_hit(rs, org, dir, cand, best))
 }
 
 /// Coincident-hit tie-break (raytrace.c `rayreject`, §2.1): should the
