@@ -130,7 +130,13 @@ impl Polygon {
         if rdot.abs() <= FTINY {
             return None; // parallel to the plane
         }
-        let t = (org.dot(self.normal) - self.offset) / rdot;
+        let num = org.dot(self.normal) - self.offset;
+        // t = num / rdot is at most 0 when the signs differ or num is 0 (the
+        // ray's own surface, a plane behind it): no division needed.
+        if num == 0.0 || (num < 0.0) != (rdot < 0.0) {
+            return None;
+        }
+        let t = num / rdot;
         if t <= FTINY || t >= tmax {
             return None;
         }
