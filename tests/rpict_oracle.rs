@@ -1,6 +1,7 @@
-//! Our rpict against real rpict on every oracle scene (radiance-scenes/*,
-//! each with its view.vf) for each of the six view types, at -ab 0 -ps 1
-//! -pj 0 -dj 0, and once with the default adaptive sampling at -pj 0.
+//! Our rpict against real rpict on every oracle scene (radiance-scenes/*
+//! with a scene.rad and a view.vf; office.rad is a benchmark's) for each
+//! of the six view types, at -ab 0 -ps 1 -pj 0 -dj 0, and once with the
+//! default adaptive sampling at -pj 0.
 //! Skips with a notice when real Radiance is not installed.
 
 use std::path::{Path, PathBuf};
@@ -63,7 +64,7 @@ fn every_scene_and_view_type_matches_real_rpict() {
     let mut scenes: Vec<_> = std::fs::read_dir(&root).unwrap().filter_map(|e| e.ok()).map(|e| e.path()).collect();
     scenes.sort();
     let mut report = Vec::new();
-    for scene in scenes.iter().filter(|s| s.join("view.vf").exists()) {
+    for scene in scenes.iter().filter(|s| s.join("view.vf").exists() && s.join("scene.rad").exists()) {
         let name = scene.file_name().unwrap().to_string_lossy().to_string();
         let oct = tmp.join(format!("{name}.oct"));
         let out = Command::new(bin.join("oconv")).args(["-f", "scene.rad"]).current_dir(scene).env("RAYPATH", &raypath).output().unwrap();
