@@ -74,8 +74,11 @@ impl Layout {
                     return None;
                 }
                 let n = (2 * SHADCACHE) as f64;
-                2 * SHADCACHE as i64 * trunc(n * e1 * (org[ax1] + t * s[ax1] - origin[ax1]))
-                    + trunc(n * e2 * (org[ax2] + t * s[ax2] - origin[ax2]))
+                let row = trunc(n * e1 * (org[ax1] + t * s[ax1] - origin[ax1]));
+                let col = trunc(n * e2 * (org[ax2] + t * s[ax2] - origin[ax2]));
+                // Only the sum is checked, as Radiance checks it. A point
+                // far outside the cube has no cell (C's int would overflow).
+                row.checked_mul(2 * SHADCACHE as i64).and_then(|r| r.checked_add(col))?
             }
             Layout::Flat { u, v, n } => {
                 let sd = [-dir.dot(*u), -dir.dot(*v), -dir.dot(*n)];
@@ -383,6 +386,9 @@ mod tests {
         }
         // Above the cube face toward the source: t <= FTINY.
         assert_eq!(l.cell(Vec3::new(2.0, 2.0, 4.5), dir), None);
+        // Far outside: no cell (and no overflow).
+        assert_eq!(l.cell(Vec3::new(1e308, 2.0, -1e300), dir), None);
+        assert_eq!(l.cell(Vec3::new(-50.0, 2.0, 1.0), dir), None);
     }
 
     #[test]
