@@ -51,7 +51,12 @@ impl Ring {
             return None; // parallel
         }
         let o = org - self.center;
-        let t = -o.dot(self.normal) / dz;
+        let num = -o.dot(self.normal);
+        // t ≤ 0 (so not above FTINY) when the signs differ or num is 0.
+        if num == 0.0 || (num < 0.0) != (dz < 0.0) {
+            return None;
+        }
+        let t = num / dz;
         if t <= FTINY || t >= tmax {
             return None;
         }
