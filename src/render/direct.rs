@@ -297,8 +297,17 @@ impl Tracer<'_> {
             sr.normal = shape.normal_at(sr.point);
             sr.rod = -sr.dir.dot(sr.normal);
         }
-        let m = rs.scene.objects[src.obj].modifier;
-        self.rayshade(sr, m);
+        match rs.plain_emitters[s] {
+            // What rayshade gives for a light or glow seen from the front.
+            Some(color) if sr.rod >= 0.0 => {
+                sr.unmirrored_length = sr.t;
+                sr.value = color * sr.pcol;
+            }
+            _ => {
+                let m = rs.scene.objects[src.obj].modifier;
+                self.rayshade(sr, m);
+            }
+        }
         crate::render::trace::participate(sr);
     }
 }

@@ -5,7 +5,7 @@ use crate::accel::Bvh;
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
 use crate::light::{collect_sources, LightSource};
-use crate::material::{Alternate, Aniso, Brdf, BrtdFunc, Dielectric, Emitter, Glass, Material, Mirror, Model, Normal};
+use crate::material::{Alternate, Aniso, Brdf, BrtdFunc, Dielectric, Emitter, EmitterKind, Glass, Material, Mirror, Model, Normal};
 use crate::render::RenderOptions;
 use crate::scene::modifiers::ModifierTable;
 use crate::scene::{Class, ObjIndex, ObjType, Object, Scene};
@@ -45,6 +45,10 @@ pub struct RenderScene {
     pub ambient_set: crate::ambient::compute::AmbientSet,
     /// Patterns, textures and mixtures with their function files and data.
     pub patterns: crate::pattern::Patterns,
+    /// Per source: the radiance a shadow ray aimed at it brings from its
+    /// front when its material is a light or glow with no modifiers (so
+    /// that shading it is only that colour), else None.
+    pub plain_emitters: Vec<Option<crate::Color>>,
     /// The octree's cube (origin, size).
     pub cube: (crate::Vec3, f64),
     /// This scene among all made by the process (from 1), so that a
@@ -175,12 +179,14 @@ impl RenderScene {
             ambient,
             ambient_set,
             patterns,
+            plain_emitters: Vec::new(),
             cube,
             id: LAST_SCENE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
             shadow_cache: std::sync::OnceLock::new(),
         };
         let bv = rs.options.backface_visible;
         rs.blocks_shadows = (0..rs.scene.len()).map(|o| rs.surface_shader(o).is_some_and(|m| m.blocks_shadows(bv))).collect();
+        rs.plain_emitters = rs.sources.iter().map(|src| rs.plain_emitter(src.obj)).collect();
         rs.has_refractors = (0..rs.scene.len())
             .any(|o| rs.surface_shader(o).is_some_and(|m| matches!(m.model, Model::Dielectric(_))));
         Ok(rs)
@@ -204,6 +210,23 @@ impl RenderScene {
     /// marks the sources; we do on the first direct calculation).
     pub fn shadow_cache(&self) -> &crate::render::shadow_cache::ShadowCache {
         self.shadow_cache.get_or_init(|| crate::render::shadow_cache::ShadowCache::new(self))
+    }
+
+    /// The colour of a surface's emitting material when that is all there
+    /// is to shading a shadow ray aimed at it (Emitter::shade for a light
+    /// or glow named directly, without patterns; spotlights test their
+    /// cone, illums may show their alternate).
+    fn plain_emitter(&self, obj: ObjIndex) -> Option<crate::Color> {
+        let Some(Shader::Material(i)) = self.shaders[self.scene.objects[obj].modifier?] else { return None };
+        let m = &self.materials[i];
+        match &m.model {
+            Model::Emitter(e)
+                if m.omod.is_none() && e.spot.is_none() && matches!(e.kind, EmitterKind::Light | EmitterKind::Glow) =>
+            {
+                Some(e.color)
+            }
+            _ => None,
+        }
     }
 
     /// The material shading a surface, decoded.
