@@ -151,7 +151,9 @@ impl Bvh {
             3,
         );
         ReinsertionOptimizer::default().run(&mut bvh2, 0.05, None);
-        let wide = bvh2_to_cwbvh(&bvh2, 3, true, false);
+        // One primitive per leaf: fewer exact tests than 3 (5% fewer
+        // instructions at -ab 2 on the room, 0.7% on the office).
+        let wide = bvh2_to_cwbvh(&bvh2, 1, true, false);
         let (order, tree) = if wide_depth(&wide) <= MAX_WIDE_DEPTH {
             (wide.primitive_indices.clone(), Tree::Wide(wide))
         } else {
