@@ -47,77 +47,101 @@ pub struct Derived {
     pub corral: u32,
 }
 
-/// A mesh vertex seen from the sampled point: its offset r and 1/|r|².
+/// A mesh vertex seen from the sampled point: its offset r, 1/|r|², 1/|r|,
+/// and r's components (r·ux, r·uy) on the tangent axes.
 #[derive(Clone, Copy)]
 struct Vertex {
-    p: Vec3,
     r: Vec3,
     inv_r2: f64,
+    inv_r: f64,
+    q: [f64; 2],
 }
 
 impl Vertex {
-    fn new(x: Vec3, p: Vec3) -> Vertex {
+    fn new(x: Vec3, p: Vec3, ux: Vec3, uy: Vec3) -> Vertex {
         let r = p - x;
-        Vertex { p, r, inv_r2: 1.0 / r.dot(r) }
+        let inv_r2 = 1.0 / r.dot(r);
+        Vertex { r, inv_r2, inv_r: inv_r2.sqrt(), q: [r.dot(ux), r.dot(uy)] }
     }
 }
 
-/// Per-edge terms of the form-factor derivatives (`FFTRI`).
+/// Per-edge terms of the form-factor derivatives (`FFTRI`). Only their
+/// tangent-plane parts are kept: with (ux, uy, n) right-handed, n×e has
+/// tangent components (−e_y, e_x) and n·(r0×r1) = r0_x r1_y − r0_y r1_x.
 struct Edge {
-    r0: Vec3,
-    e: Vec3,
-    c: Vec3,
     i1: f64,
     i2: f64,
-    /// I2·r0 + J2·e.
-    w: Vec3,
-    /// 1/|r0|², 1/|r1|², 1/|c|², |e|², e·r0.
+    /// 1/|r0|², 1/|r1|², 1/|c|², |e|², e·r0, e·r1, |r0|².
     rdot_r0: f64,
     rdot_r1: f64,
     rdot_c: f64,
     dot_e: f64,
     dot_er: f64,
+    dot_er1: f64,
+    dot_r0: f64,
+    /// Tangent components of r0, e, and w = I2·r0 + J2·e; n·c.
+    r0: [f64; 2],
+    e: [f64; 2],
+    w: [f64; 2],
+    nc: f64,
 }
 
 impl Edge {
     fn new(a: &Vertex, b: &Vertex) -> Edge {
         let (r0, r1) = (a.r, b.r);
-        let e = b.p - a.p;
+        let e = r1 - r0;
         let c = r0.cross(r1);
         let rdot_c = 1.0 / c.dot(c);
         let dot_e = e.dot(e);
         let dot_er = e.dot(r0);
+        let dot_er1 = e.dot(r1);
         let (rdot_r0, rdot_r1) = (a.inv_r2, b.inv_r2);
-        let cosang = (r0.dot(r1) * (rdot_r0 * rdot_r1).sqrt()).clamp(-1.0, 1.0);
+        let cosang = (r0.dot(r1) * (a.inv_r * b.inv_r)).clamp(-1.0, 1.0);
         let i1 = cosang.acos() * rdot_c.sqrt();
-        let i2 = (e.dot(r1) * rdot_r1 - dot_er * rdot_r0 + dot_e * i1) * 0.5 * rdot_c;
+        let i2 = (dot_er1 * rdot_r1 - dot_er * rdot_r0 + dot_e * i1) * 0.5 * rdot_c;
         let j2 = (0.5 * (rdot_r0 - rdot_r1) - dot_er * i2) / dot_e;
-        Edge { r0, e, c, i1, i2, w: r0 * i2 + e * j2, rdot_r0, rdot_r1, rdot_c, dot_e, dot_er }
+        let (q0, q1) = (a.q, b.q);
+        let qe = [q1[0] - q0[0], q1[1] - q0[1]];
+        Edge {
+            i1,
+            i2,
+            rdot_r0,
+            rdot_r1,
+            rdot_c,
+            dot_e,
+            dot_er,
+            dot_er1,
+            dot_r0: r0.dot(r0),
+            r0: q0,
+            e: qe,
+            w: [q0[0] * i2 + qe[0] * j2, q0[1] * i2 + qe[1] * j2],
+            nc: q0[0] * q1[1] - q0[1] * q1[0],
+        }
     }
 
-    /// The edge's term of the form factor's translational gradient.
-    fn gradient(&self, n: Vec3) -> Vec3 {
-        let f1 = 2.0 * n.dot(self.c);
-        (0.5 / PI) * (n.cross(self.e) * self.i1 + self.w * f1)
+    /// The edge's term of the form factor's translational gradient, on the
+    /// tangent axes: (1/2π)·(n×e·I1 + 2(n·c)·w).
+    fn gradient(&self) -> [f64; 2] {
+        let f1 = 2.0 * self.nc;
+        let k = 0.5 / PI;
+        [k * (-self.e[1] * self.i1 + self.w[0] * f1), k * (self.e[0] * self.i1 + self.w[1] * f1)]
     }
 
     /// The edge's term of the form factor's Hessian, projected on the
-    /// tangent axes (ux, uy): (ux·H·ux, ux·H·uy, uy·H·uy). Only that part
-    /// sets the radii, so the 3×3 matrix is never formed.
-    fn tangent_hessian(&self, n: Vec3, ux: Vec3, uy: Vec3) -> TangentHessian {
+    /// tangent axes: (ux·H·ux, ux·H·uy, uy·H·uy). Only that part sets the
+    /// radii, so the 3×3 matrix is never formed.
+    fn tangent_hessian(&self) -> TangentHessian {
         let (d1, d2, d4) = (self.rdot_r0, self.rdot_r1, self.dot_er);
         let d3 = 1.0 / self.dot_e;
-        let r1 = self.r0 + self.e;
-        let i3 = (self.e.dot(r1) * d2 * d2 - d4 * d1 * d1 + 3.0 * self.dot_e * self.i2) * (0.25 * self.rdot_c);
+        let i3 = (self.dot_er1 * d2 * d2 - d4 * d1 * d1 + 3.0 * self.dot_e * self.i2) * (0.25 * self.rdot_c);
         let j3 = 0.25 * d3 * (d1 * d1 - d2 * d2) - d4 * d3 * i3;
-        let k3 = d3 * (self.i2 - i3 * self.r0.dot(self.r0) - 2.0 * d4 * j3);
-        let nc = n.dot(self.c);
+        let k3 = d3 * (self.i2 - i3 * self.dot_r0 - 2.0 * d4 * j3);
+        let nc = self.nc;
         // H = −(1/π)·[sym(n×e, w) + 2(n·c)(i3 sym(r0,r0) + k3 sym(e,e)
         //     + 2 j3 sym(r0,e)) − (n·c) i2 I], with sym(a,b) = abᵀ + baᵀ.
-        let at = |a: Vec3| (a.dot(ux), a.dot(uy));
-        let (p, q) = (at(n.cross(self.e)), at(self.w));
-        let (r, e) = (at(self.r0), at(self.e));
-        let sym = |a: (f64, f64), b: (f64, f64)| [2.0 * a.0 * b.0, a.0 * b.1 + a.1 * b.0, 2.0 * a.1 * b.1];
+        let p = [-self.e[1], self.e[0]];
+        let (q, r, e) = (self.w, self.r0, self.e);
+        let sym = |a: [f64; 2], b: [f64; 2]| [2.0 * a[0] * b[0], a[0] * b[1] + a[1] * b[0], 2.0 * a[1] * b[1]];
         let (s_pq, s_rr, s_ee, s_re) = (sym(p, q), sym(r, r), sym(e, e), sym(r, e));
         let f = 2.0 * nc;
         let diag = nc * self.i2;
@@ -165,7 +189,7 @@ fn farthest(h: &Hemisphere, v: &[f64], n1: usize, n2: usize, n3: usize) -> f64 {
     }
 }
 
-/// Translational gradient (3-vector) and tangent-plane Hessian of the
+/// Translational gradient (in the tangent plane) and tangent-plane Hessian of the
 /// relative irradiance of the hemisphere's triangle mesh (`ambHessian`
 /// before its eigen-analysis). Each triangle (value b) sums its three
 /// directed edges; an edge shared by two triangles is traversed once each
@@ -173,19 +197,21 @@ fn farthest(h: &Hemisphere, v: &[f64], n1: usize, n2: usize, n3: usize) -> f64 {
 /// weighted by (b of the triangle it runs forward in − b of the other).
 pub fn mesh_gradient_hessian(h: &Hemisphere, v: &[f64], want_hessian: bool) -> (Vec3, TangentHessian) {
     let ns = h.ns;
-    let (x, n) = (h.origin, h.normal);
+    let x = h.origin;
     let at = |i: usize, j: usize| i * ns + j;
     // T1(i,j) = (i,j)→(i,j+1)→(i+1,j); T2(i,j) = (i+1,j+1)→(i+1,j)→(i,j+1).
     let t1 = |i: usize, j: usize| farthest(h, v, at(i, j), at(i, j + 1), at(i + 1, j));
     let t2 = |i: usize, j: usize| farthest(h, v, at(i + 1, j + 1), at(i + 1, j), at(i, j + 1));
-    let mut grad = Vec3::ZERO;
+    let mut grad = [0.0f64; 2];
     let mut hess = TangentHessian::default();
-    let verts: Vec<Vertex> = h.samples.iter().map(|s| Vertex::new(x, s.p)).collect();
+    let verts: Vec<Vertex> = h.samples.iter().map(|s| Vertex::new(x, s.p, h.ux, h.uy)).collect();
     let mut add = |a: usize, b: usize, k: f64| {
         let e = Edge::new(&verts[a], &verts[b]);
-        grad += e.gradient(n) * k;
+        let g = e.gradient();
+        grad[0] += g[0] * k;
+        grad[1] += g[1] * k;
         if want_hessian {
-            hess.add_scaled(e.tangent_hessian(n, h.ux, h.uy), k);
+            hess.add_scaled(e.tangent_hessian(), k);
         }
     };
     let last = ns - 1;
@@ -207,7 +233,7 @@ pub fn mesh_gradient_hessian(h: &Hemisphere, v: &[f64], want_hessian: bool) -> (
             }
         }
     }
-    (grad, hess)
+    (h.ux * grad[0] + h.uy * grad[1], hess)
 }
 
 /// Radii and axes from the Hessian projected on the tangent plane
