@@ -150,12 +150,19 @@ impl Tracer<'_> {
             if crate::color::max_channel(coef) as f32 <= 0.0 {
                 continue;
             }
-            let Some(mut sr) = reflected.clone() else { return };
-            sr.aim(s.dir);
-            sr.source = Some(s.source);
-            sr.coef = coef;
-            self.source_value(&mut sr);
-            let value = sr.value * coef;
+            let Some(base) = reflected.as_ref() else { return };
+            let (value, distance) = match self.plain_source_value(base, s.source, s.dir) {
+                Some(found) => found,
+                None => {
+                    let mut sr = base.clone();
+                    sr.aim(s.dir);
+                    sr.source = Some(s.source);
+                    sr.coef = coef;
+                    self.source_value(&mut sr);
+                    (sr.value, sr.t)
+                }
+            };
+            let value = value * coef;
             let b = bright(value) as f32;
             if b <= 0.0 {
                 continue;
@@ -167,7 +174,7 @@ impl Tracer<'_> {
                 coef,
                 value,
                 brightness: b,
-                distance: sr.t,
+                distance,
                 slot,
             });
         }
@@ -276,6 +283,25 @@ impl Tracer<'_> {
             let prob = hwt * self.buffers.stats[c.source].hit_ratio();
             r.value += if prob < 1.0 { c.value * prob } else { c.value };
         }
+    }
+
+    /// [`source_value`](Self::source_value) without making the ray, where
+    /// that is only the colour of a light or glow seen from the front: a
+    /// local source with a plain emitter and no medium on the way. Gives
+    /// (value, distance), or None when the full path is needed.
+    fn plain_source_value(&self, base: &Ray, s: usize, dir: crate::Vec3) -> Option<(crate::Color, f64)> {
+        let rs = self.rs;
+        let color = rs.plain_emitters[s]?;
+        let src = &rs.sources[s];
+        if src.flags.contains(SourceFlags::DISTANT) || crate::color::max_channel(base.extinction) > 0.0 {
+            return None;
+        }
+        let shape = rs.bvh.shape(src.obj)?;
+        let Some(t) = shape.intersect(base.org, dir, crate::render::record::FHUGE) else {
+            return Some((crate::Color::ZERO, crate::render::record::FHUGE));
+        };
+        let rod = -dir.dot(shape.normal_at(base.org + dir * t));
+        (rod >= 0.0).then_some((color, t))
     }
 
     /// The value a shadow ray would bring from its source if nothing were in
