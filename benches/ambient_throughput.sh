@@ -27,7 +27,7 @@ rad=scene.rad
 (cd "$dir" && PATH="$bin:$PATH" "$bin/oconv" -f "$rad" > "$work/s.oct")
 pts="$dir/irradiance.rays"
 n=$(wc -l < "$pts")
-reps="${REF_REPEAT:-4}"
+reps="${REF_REPEAT:-64}"
 # The reference is slow (no cache, 2048 divisions): kept between runs in
 # target/, keyed by the octree, points and passes.
 key=$(cat "$work/s.oct" "$pts" | cksum | cut -d' ' -f1)
@@ -63,11 +63,24 @@ rms = (sum((g - r) ** 2 for g, r in zip(gotm, refm)) / n) ** 0.5
 print(f"{rms / mean:.4f}")
 PY
 }
+# The reference's own noise: half the RMS difference between the means of
+# its odd and even passes, relative to its mean (what it adds to the errors).
+e_ref=$(python3 - "$work/ref.out" "$n" <<'PY'
+import sys
+n = int(sys.argv[2])
+v = [sum(map(float, l.split())) / 3 for l in open(sys.argv[1]) if l.strip()]
+k = len(v) // n
+a = [sum(v[j * n + i] for j in range(0, k, 2)) / len(range(0, k, 2)) for i in range(n)]
+b = [sum(v[j * n + i] for j in range(1, k, 2)) / len(range(1, k, 2)) for i in range(n)]
+mean = sum(v) / len(v)
+print(f"{(sum((x - y) ** 2 for x, y in zip(a, b)) / n) ** 0.5 / 2 / mean:.4f}")
+PY
+)
 t_real=$(timed sh -c "'$bin/rtrace' -n 2 -h -I -ab 2 '$work/s.oct' < '$pts'"); e_real=$(err)
 t_ours=$(timed sh -c "'$ours' -h -I -ab 2 '$work/s.oct' < '$pts'"); e_ours=$(err)
 ratio=$(awk -v a="$t_real" -v b="$t_ours" 'BEGIN{printf "%.2f", a/b}')
-rows+="| $scene | $n | $t_real | $e_real | $t_ours | $e_ours | $ratio |"$'\n'
-echo "| $scene | $n | $t_real | $e_real | $t_ours | $e_ours | $ratio |"
+rows+="| $scene | $n | $e_ref | $t_real | $e_real | $t_ours | $e_ours | $ratio |"$'\n'
+echo "| $scene | $n | $e_ref | $t_real | $e_real | $t_ours | $e_ours | $ratio |"
 done
 cat > "$repo/docs/ambient-benchmark.md" <<DOC
 # -ab 2 throughput and error: ours against real Radiance
@@ -77,11 +90,16 @@ Points: each scene's \`radiance-scenes/SCENE/irradiance.rays\` with \`-I -ab 2\`
 otherwise default settings (\`-aa .1 -ad 1024 -as 512 -ar 256\`), a fresh
 cache each run (no \`-af\`), best of ${REPS:-2} runs. Error: RMS over the points of the mean-channel
 irradiance error, relative to the mean of a converged reference (real
-rtrace \`-ab 2 -aa 0 -ad 2048 -as 0\`, $reps passes averaged).
+rtrace \`-ab 2 -aa 0 -ad 2048 -as 0\`, $reps passes averaged; its own noise,
+from its odd against its even passes, is the "reference noise" column).
 Load average when the run ended: $(cut -d' ' -f1-3 /proc/loadavg).
 
-| scene | points | real -n 2 (s) | real error | ours (s) | our error | speed-up |
-|---|---|---|---|---|---|---|
+| scene | points | reference noise | real -n 2 (s) | real error | ours (s) | our error | speed-up |
+|---|---|---|---|---|---|---|---|
 ${rows}
+Real rtrace -n 2 runs two processes, each with its own cache (they share
+records only through the ambient file, when one exists), so on two cores
+it takes nearly as long as one process. Our threads share one cache: the
+speed-up is that sharing times our per-ray speed over real rtrace's.
 DOC
 echo "wrote docs/ambient-benchmark.md"
