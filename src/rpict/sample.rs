@@ -121,8 +121,19 @@ struct SpecBar {
 
 impl Cache {
     fn new(ylo: i32, yhi: i32, width: i32) -> Cache {
+        Cache { ylo, rows: 0, width, data: Vec::new(), lines: Vec::new(), bars: Vec::new() }.reset(ylo, yhi, width)
+    }
+
+    /// Empty, for rows `ylo` … `yhi`, in the storage this one had (a
+    /// fresh megabyte-sized buffer per chunk costs its page faults).
+    fn reset(mut self, ylo: i32, yhi: i32, width: i32) -> Cache {
         let rows = (yhi - ylo + 1).max(0);
-        Cache { ylo, rows, width, data: vec![None; (rows * width) as usize], lines: Vec::new(), bars: Vec::new() }
+        (self.ylo, self.rows, self.width) = (ylo, rows, width);
+        self.data.clear();
+        self.data.resize((rows * width) as usize, None);
+        self.lines.clear();
+        self.bars.clear();
+        self
     }
 
     fn index(&self, x: i32, y: i32) -> Option<usize> {
@@ -256,6 +267,9 @@ fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, 
     cache.lines = spec_lines.into_iter().map(|(y, l, _, c)| (y, l, c)).collect();
     last
 }
+
+/// Takes finished rows, top row first, and the fraction of the picture done.
+pub type Emit<'e> = dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()> + Send + 'e;
 
 /// Scanlines of a chunk of bands this many at a time.
 const BANDS_PER_CHUNK: usize = 24;
@@ -407,7 +421,10 @@ impl<'a> Sampler<'a> {
     /// in Radiance's order (which takes the few samples the speculation
     /// missed); the replay of one chunk runs beside the speculation for
     /// the next.
-    pub fn render(&mut self, emit: &mut dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()>) -> crate::Result<()> {
+    ///
+    /// Each chunk's rows are emitted while the next chunk is replayed and
+    /// the one after speculated, so `emit` must be `Send`.
+    pub fn render(&mut self, emit: &mut Emit) -> crate::Result<()> {
         let h = self.height;
         if self.hstep == 1 && self.ystep == 1 {
             return self.render_every_pixel(emit);
@@ -440,12 +457,12 @@ impl<'a> Sampler<'a> {
             let ylo = chunks[k].last().map_or(top, |b| b.0);
             (lines, ylo, top)
         };
-        let speculate = |k: usize, top_line: Option<(i32, Vec<Sample>)>| -> (Cache, Option<(i32, Vec<Sample>)>) {
+        let speculate = |k: usize, top_line: Option<(i32, Vec<Sample>)>, spare: Cache| -> (Cache, Option<(i32, Vec<Sample>)>) {
             if k >= chunks.len() {
-                return (Cache::new(0, -1, 0), None);
+                return (spare, None);
             }
             let (lines, ylo, top) = plan(k);
-            let mut cache = Cache::new(ylo, top, params.width);
+            let mut cache = spare.reset(ylo, top, params.width);
             let top_ref = top_line.as_ref().map(|(y, l)| (*y, l.as_slice()));
             let last = prefetch(params, &mut cache, &lines, chunks[k], top_ref);
             (cache, last)
@@ -460,14 +477,26 @@ impl<'a> Sampler<'a> {
         let mut base = std::mem::take(&mut rows[0]);
         self.fill_line(&mut first_cache, &mut base, h - 1);
         rows[0] = base;
-        let mut next = speculate(0, Some((h - 1, rows[0].clone())));
+        let mut next = speculate(0, Some((h - 1, rows[0].clone())), first_cache);
+        let mut spare = Cache::new(0, -1, 0);
+        // The previous chunk's rows, not yet emitted, and the fraction done.
+        let mut pending: Option<(Vec<Vec<Sample>>, f64)> = None;
         for k in 0..chunks.len() {
             let (mut cache, last) = std::mem::replace(&mut next, (Cache::new(0, -1, 0), None));
             let chunk = chunks[k];
             let overlay = self.overlay;
+            let prev = pending.take();
+            let emit = &mut *emit;
             let (out, spec) = rayon::join(
-                || -> crate::Result<Vec<Vec<Sample>>> {
-                    let mut out: Vec<Vec<Sample>> = Vec::new();
+                || -> crate::Result<(Vec<Vec<Sample>>, Cache)> {
+                    // Written rows become the buffers of this chunk's: every
+                    // row but the base line is overwritten before it is read.
+                    let mut free = Vec::new();
+                    if let Some((rows, done)) = prev {
+                        emit(&rows, done)?;
+                        free = rows;
+                    }
+                    let mut out: Vec<Vec<Sample>> = Vec::with_capacity(free.len());
                     for &(ypos, ystep) in chunk {
                         rows.swap(0, ystep as usize);
                         let mut base = std::mem::take(&mut rows[0]);
@@ -477,22 +506,28 @@ impl<'a> Sampler<'a> {
                         if let Some(o) = overlay {
                             o.draw(&mut rows[..ystep as usize], ypos)?;
                         }
-                        out.extend((1..=ystep as usize).rev().map(|i| rows[i].clone()));
+                        for i in (1..=ystep as usize).rev() {
+                            let fresh = free.pop().unwrap_or_else(|| vec![([0.0; 3], 0.0); w]);
+                            out.push(std::mem::replace(&mut rows[i], fresh));
+                        }
                     }
-                    Ok(out)
+                    Ok((out, cache))
                 },
-                || speculate(k + 1, last),
+                || speculate(k + 1, last, std::mem::replace(&mut spare, Cache::new(0, -1, 0))),
             );
-            let out = out?;
-            next = spec;
+            let (out, used) = out?;
+            (next, spare) = (spec, used);
             let ypos = chunk.last().map_or(0, |b| b.0);
-            emit(&out, (h - 1 - ypos) as f64 / h as f64)?;
+            pending = Some((out, (h - 1 - ypos) as f64 / h as f64));
+        }
+        if let Some((rows, done)) = pending {
+            emit(&rows, done)?;
         }
         emit(&rows[..1], 1.0)
     }
 
     /// `-ps 1`: every pixel is a grid sample; compute bands of rows at once.
-    fn render_every_pixel(&mut self, emit: &mut dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()>) -> crate::Result<()> {
+    fn render_every_pixel(&mut self, emit: &mut Emit) -> crate::Result<()> {
         let (w, h) = (self.width, self.height);
         // Enough rows per band that the threads finish it together (rows
         // differ in cost) and the serial writing between bands is short.
