@@ -51,8 +51,19 @@ pub fn rgbe(c: [f64; 3]) -> [u8; 4] {
 }
 
 /// A colour as Radiance stores it in memory (single precision), encoded.
+///
+/// The same bytes as [`rgbe`] of the widened values, computed in single
+/// precision: any m > 1e-32 is a normal float, so its exponent is in its
+/// bits, and the scale 2^(8−e) (2^7 … 2^113) multiplies exactly.
 pub fn rgbe_f32(c: [f32; 3]) -> [u8; 4] {
-    rgbe([c[0] as f64, c[1] as f64, c[2] as f64])
+    let m = c[0].max(c[1]).max(c[2]);
+    if !m.is_finite() || m as f64 <= 1e-32 {
+        return [0; 4];
+    }
+    let e = ((m.to_bits() >> 23) & 0xff) as i32 - 126;
+    let s = f32::from_bits(((127 + 8 - e) as u32) << 23);
+    let byte = |v: f32| if v > 0.0 { (v * s) as u8 } else { 0 };
+    [byte(c[0]), byte(c[1]), byte(c[2]), (e + 128) as u8]
 }
 
 /// Decode one RGBE (or XYZE) pixel: (byte + ½)·2^(E−136), or black.
@@ -426,6 +437,28 @@ pub fn read_picture_file(path: &str) -> Result<Picture> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rgbe_in_single_precision_is_the_double_encoding() {
+        // Exponents from the 1e-32 cut to the largest float, mantissas
+        // near powers of two, channels far below the largest, negatives.
+        let mut x = 0x14u32 << 23;
+        let mut k = 0u64;
+        while let Some(m) = Some(f32::from_bits(x)).filter(|m| m.is_finite()) {
+            for scale in [1.0f32, 0.999_999_9, 0.5, 1e-3, 1e-12, 1e-30, 0.0, -1.0] {
+                k = k.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                let r = ((k >> 40) as f32) / (1u64 << 24) as f32;
+                let c = [m, m * scale, m * r * scale];
+                for c in [c, [c[2], c[0], c[1]], [c[1], c[2], c[0]]] {
+                    assert_eq!(rgbe_f32(c), rgbe(c.map(|v| v as f64)), "{c:?}");
+                }
+            }
+            x += 0x1357;
+        }
+        for c in [[f32::NAN, 1.0, 1.0], [f32::INFINITY, 0.0, 0.0], [1e-32, 0.0, 0.0], [1.0000001e-32, 0.0, 0.0], [f32::MAX; 3]] {
+            assert_eq!(rgbe_f32(c), rgbe(c.map(|v| v as f64)), "{c:?}");
+        }
+    }
 
     #[test]
     fn rgbe_examples_from_the_spec() {

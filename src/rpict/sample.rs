@@ -102,7 +102,9 @@ struct Cache {
     ylo: i32,
     rows: i32,
     width: i32,
-    data: Vec<Option<Sample>>,
+    /// The samples, valid where `taken` has their bit.
+    data: Vec<Sample>,
+    taken: Vec<u64>,
     /// The speculation's base lines: y, the line, each interval's count.
     lines: Vec<(i32, Vec<Sample>, Vec<i32>)>,
     /// The speculation's bands: base y, the two base lines it used, its
@@ -121,16 +123,19 @@ struct SpecBar {
 
 impl Cache {
     fn new(ylo: i32, yhi: i32, width: i32) -> Cache {
-        Cache { ylo, rows: 0, width, data: Vec::new(), lines: Vec::new(), bars: Vec::new() }.reset(ylo, yhi, width)
+        Cache { ylo, rows: 0, width, data: Vec::new(), taken: Vec::new(), lines: Vec::new(), bars: Vec::new() }.reset(ylo, yhi, width)
     }
 
-    /// Empty, for rows `ylo` … `yhi`, in the storage this one had (a
-    /// fresh megabyte-sized buffer per chunk costs its page faults).
+    /// Empty, for rows `ylo` … `yhi`, in the storage this one had: only
+    /// the bits are cleared (a fresh megabyte-sized buffer per chunk costs
+    /// its page faults, clearing it a pass over it).
     fn reset(mut self, ylo: i32, yhi: i32, width: i32) -> Cache {
         let rows = (yhi - ylo + 1).max(0);
         (self.ylo, self.rows, self.width) = (ylo, rows, width);
-        self.data.clear();
-        self.data.resize((rows * width) as usize, None);
+        let n = (rows * width) as usize;
+        self.data.resize(n, ([0.0; 3], 0.0));
+        self.taken.clear();
+        self.taken.resize(n.div_ceil(64), 0);
         self.lines.clear();
         self.bars.clear();
         self
@@ -142,12 +147,13 @@ impl Cache {
     }
 
     fn get(&self, x: i32, y: i32) -> Option<Sample> {
-        self.index(x, y).and_then(|i| self.data[i])
+        self.index(x, y).filter(|&i| self.taken[i / 64] >> (i % 64) & 1 == 1).map(|i| self.data[i])
     }
 
     fn put(&mut self, x: i32, y: i32, s: Sample) {
         if let Some(i) = self.index(x, y) {
-            self.data[i] = Some(s);
+            self.data[i] = s;
+            self.taken[i / 64] |= 1 << (i % 64);
         }
     }
 }
