@@ -189,45 +189,64 @@ struct Params<'a> {
     rows_done: &'a (dyn Fn(u64) + Sync),
 }
 
+/// One base line as the speculation filled it: y, the line, the samples
+/// taken, each interval's count.
+type SpecLine = (i32, Vec<Sample>, Vec<(i32, i32, Sample)>, Vec<i32>);
+
+/// One band's speculation: the samples taken, and its columns.
+type SpecBand = (Vec<(i32, i32, Sample)>, Option<SpecBar>);
+
 /// Take, in parallel, the samples the chunk will most likely need: each
 /// base line's grid and unforced subdivisions (`lines`: y and call
 /// parity), then each band's unforced columns (`bands`: base y, size),
 /// the band above the first using the exact line `top`.
+///
+/// A band's columns are sampled as soon as its two base lines are (by
+/// whichever thread finishes the second), so no thread waits for all the
+/// lines of the chunk; on one thread, all lines then all bands, in order.
 fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, i32)], top: Option<(i32, &[Sample])>) -> Option<(i32, Vec<Sample>)> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::OnceLock;
     let (w, source, maxdiff, hstep) = (p.width, p.source, p.maxdiff, p.hstep);
-    let spec_lines: Vec<(i32, Vec<Sample>, Vec<(i32, i32, Sample)>, Vec<i32>)> = lines
-        .par_iter()
-        .map(|&(y, odd)| {
-            let mut taken = Vec::new();
-            let mut line = vec![([0f32; 3], 0f32); w as usize];
-            let grid = line_grid(w, hstep, odd);
-            for &(x, _, _) in &grid {
-                let s = source.sample(x, y);
-                taken.push((x, y, s));
-                line[x as usize] = s;
-            }
-            let mut fetch = |px: i32, py: i32| {
-                let s = source.sample(px, py);
-                taken.push((px, py, s));
-                s
-            };
-            let mut counts = Vec::with_capacity(grid.len());
-            for &(_, start, len) in &grid[1..] {
-                let seg = &mut line[start as usize..=(start + len) as usize];
-                counts.push(fill_interval(seg, start, y, true, 0, maxdiff, &mut fetch));
-            }
-            (p.rows_done)(1);
-            (y, line, taken, counts)
-        })
-        .collect();
+    let line_of = |(y, odd): (i32, bool)| -> SpecLine {
+        let mut taken = Vec::new();
+        let mut line = vec![([0f32; 3], 0f32); w as usize];
+        let grid = line_grid(w, hstep, odd);
+        for &(x, _, _) in &grid {
+            let s = source.sample(x, y);
+            taken.push((x, y, s));
+            line[x as usize] = s;
+        }
+        let mut fetch = |px: i32, py: i32| {
+            let s = source.sample(px, py);
+            taken.push((px, py, s));
+            s
+        };
+        let mut counts = Vec::with_capacity(grid.len());
+        for &(_, start, len) in &grid[1..] {
+            let seg = &mut line[start as usize..=(start + len) as usize];
+            counts.push(fill_interval(seg, start, y, true, 0, maxdiff, &mut fetch));
+        }
+        (p.rows_done)(1);
+        (y, line, taken, counts)
+    };
+    let spec_lines: Vec<OnceLock<SpecLine>> = lines.iter().map(|_| OnceLock::new()).collect();
+    let spec_bands: Vec<OnceLock<SpecBand>> = bands.iter().map(|_| OnceLock::new()).collect();
+    // The line each band needs at y: `top`, or the speculated one.
+    let source_line = |y: i32| -> Option<usize> {
+        match top {
+            Some((ty, _)) if ty == y => None,
+            _ => lines.iter().position(|l| l.0 == y),
+        }
+    };
     let line_at = |y: i32| -> Option<&[Sample]> {
         match top {
             Some((ty, l)) if ty == y => Some(l),
-            _ => spec_lines.iter().find(|l| l.0 == y).map(|l| l.1.as_slice()),
+            _ => source_line(y).and_then(|j| spec_lines[j].get()).map(|l| l.1.as_slice()),
         }
     };
     // One band's unforced columns, and the samples they took.
-    let bar_of = |y: i32, ysize: i32| -> (Vec<(i32, i32, Sample)>, Option<SpecBar>) {
+    let bar_of = |y: i32, ysize: i32| -> SpecBand {
         let mut taken = Vec::new();
         let (Some(lo), Some(hi)) = (line_at(y), line_at(y + ysize)) else { return (taken, None) };
         if ysize <= 1 {
@@ -249,21 +268,54 @@ fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, 
         let bar = SpecBar { y, lo: lo.to_vec(), hi: hi.to_vec(), columns, counts };
         (taken, Some(bar))
     };
-    let bars: Vec<_> = bands
-        .par_iter()
-        .map(|&(y, ysize)| {
-            let bar = bar_of(y, ysize);
-            // Its base line was counted with the lines.
-            (p.rows_done)(ysize as u64 - 1);
-            bar
-        })
-        .collect();
+    let band = |i: usize| {
+        let (y, ysize) = bands[i];
+        // Each slot is set once, by the one job that fills it.
+        let _ = spec_bands[i].set(bar_of(y, ysize));
+        // Its base line was counted with the lines.
+        (p.rows_done)(ysize as u64 - 1);
+    };
+    let line = |j: usize| {
+        let _ = spec_lines[j].set(line_of(lines[j]));
+    };
+    if rayon::current_num_threads() <= 1 {
+        (0..lines.len()).for_each(line);
+        (0..bands.len()).for_each(band);
+    } else {
+        // Each band's base lines, and what of them is still to be done.
+        let needs: Vec<Vec<usize>> = bands
+            .iter()
+            .map(|&(y, ysize)| {
+                let mut d: Vec<usize> = [y, y + ysize].into_iter().filter_map(source_line).collect();
+                d.dedup();
+                d
+            })
+            .collect();
+        let waiting: Vec<AtomicUsize> = needs.iter().map(|d| AtomicUsize::new(d.len())).collect();
+        let (band, line, needs, waiting) = (&band, &line, &needs, &waiting);
+        rayon::scope(|s| {
+            for i in (0..bands.len()).filter(|&i| needs[i].is_empty()) {
+                s.spawn(move |_| band(i));
+            }
+            for j in 0..lines.len() {
+                s.spawn(move |_| {
+                    line(j);
+                    for i in (0..needs.len()).filter(|&i| needs[i].contains(&j)) {
+                        if waiting[i].fetch_sub(1, Ordering::AcqRel) == 1 {
+                            band(i);
+                        }
+                    }
+                });
+            }
+        });
+    }
+    let spec_lines: Vec<SpecLine> = spec_lines.into_iter().filter_map(OnceLock::into_inner).collect();
     for (_, _, taken, _) in &spec_lines {
         for &(x, y, s) in taken {
             cache.put(x, y, s);
         }
     }
-    for (taken, bar) in bars {
+    for (taken, bar) in spec_bands.into_iter().filter_map(OnceLock::into_inner) {
         for &(x, y, s) in &taken {
             cache.put(x, y, s);
         }
