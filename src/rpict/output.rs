@@ -105,8 +105,11 @@ impl FrameWriter {
             h.pixels.extend(rows.iter().flatten().map(|s| s.0));
             return Ok(());
         }
+        // A few rows (a band of adaptive sampling) are encoded here, where
+        // they were just made; many (-ps 1's bands) in parallel.
         let encoded: Vec<Vec<u8>> = rows
             .par_iter()
+            .with_min_len(8)
             .map(|row| {
                 let pixels: Vec<[u8; 4]> = row.iter().map(|s| rgbe_f32(s.0)).collect();
                 let mut buf = Vec::with_capacity(pixels.len() * 4 + 4);

@@ -57,14 +57,14 @@ pub struct Threshold {
 /// Subdivide one interval of `line` (len = line.len() − 1) starting at
 /// pixel (x, y) along x (`along_x`) or y. `fetch` gives sample values.
 /// Returns the number of samples taken (Radiance's fillsample).
-fn fill_interval(
+fn fill_interval<F: FnMut(i32, i32) -> Sample>(
     line: &mut [Sample],
     x: i32,
     y: i32,
     along_x: bool,
     b: i32,
     maxdiff: Threshold,
-    fetch: &mut dyn FnMut(i32, i32) -> Sample,
+    fetch: &mut F,
 ) -> i32 {
     let len = line.len() as i32 - 1;
     if len <= 1 {
@@ -480,8 +480,8 @@ impl<'a> Sampler<'a> {
     /// missed); the replay of one chunk runs beside the speculation for
     /// the next.
     ///
-    /// Each chunk's rows are emitted while the next chunk is replayed and
-    /// the one after speculated, so `emit` must be `Send`.
+    /// Each band's rows are emitted as it is replayed, beside the
+    /// speculation of the next chunk, so `emit` must be `Send`.
     pub fn render(&mut self, emit: &mut Emit) -> crate::Result<()> {
         let h = self.height;
         if self.hstep == 1 && self.ystep == 1 {
@@ -537,24 +537,18 @@ impl<'a> Sampler<'a> {
         rows[0] = base;
         let mut next = speculate(0, Some((h - 1, rows[0].clone())), first_cache);
         let mut spare = Cache::new(0, -1, 0);
-        // The previous chunk's rows, not yet emitted, and the fraction done.
-        let mut pending: Option<(Vec<Vec<Sample>>, f64)> = None;
+        // Buffers for the rows: each band's are written as soon as it is
+        // done (while they are in the processor's cache), then reused, as
+        // every row but the base line is overwritten before it is read.
+        let mut free: Vec<Vec<Sample>> = Vec::new();
         for k in 0..chunks.len() {
             let (mut cache, last) = std::mem::replace(&mut next, (Cache::new(0, -1, 0), None));
             let chunk = chunks[k];
             let overlay = self.overlay;
-            let prev = pending.take();
-            let emit = &mut *emit;
-            let (out, spec) = rayon::join(
-                || -> crate::Result<(Vec<Vec<Sample>>, Cache)> {
-                    // Written rows become the buffers of this chunk's: every
-                    // row but the base line is overwritten before it is read.
-                    let mut free = Vec::new();
-                    if let Some((rows, done)) = prev {
-                        emit(&rows, done)?;
-                        free = rows;
-                    }
-                    let mut out: Vec<Vec<Sample>> = Vec::with_capacity(free.len());
+            let (emit, free) = (&mut *emit, &mut free);
+            let (used, spec) = rayon::join(
+                || -> crate::Result<Cache> {
+                    let mut band = Vec::new();
                     for &(ypos, ystep) in chunk {
                         rows.swap(0, ystep as usize);
                         let mut base = std::mem::take(&mut rows[0]);
@@ -566,20 +560,16 @@ impl<'a> Sampler<'a> {
                         }
                         for i in (1..=ystep as usize).rev() {
                             let fresh = free.pop().unwrap_or_else(|| vec![([0.0; 3], 0.0); w]);
-                            out.push(std::mem::replace(&mut rows[i], fresh));
+                            band.push(std::mem::replace(&mut rows[i], fresh));
                         }
+                        emit(&band, (h - 1 - ypos) as f64 / h as f64)?;
+                        free.append(&mut band);
                     }
-                    Ok((out, cache))
+                    Ok(cache)
                 },
                 || speculate(k + 1, last, std::mem::replace(&mut spare, Cache::new(0, -1, 0))),
             );
-            let (out, used) = out?;
-            (next, spare) = (spec, used);
-            let ypos = chunk.last().map_or(0, |b| b.0);
-            pending = Some((out, (h - 1 - ypos) as f64 / h as f64));
-        }
-        if let Some((rows, done)) = pending {
-            emit(&rows, done)?;
+            (next, spare) = (spec, used?);
         }
         emit(&rows[..1], 1.0)
     }
