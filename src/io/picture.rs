@@ -100,7 +100,12 @@ pub fn write_scanline(out: &mut Vec<u8>, pixels: &[[u8; 4]]) {
 
 /// The length of the run of equal bytes at `k`, at most [`MAX_RUN`].
 fn run_at(plane: &[u8], k: usize) -> usize {
-    plane[k..].iter().take(MAX_RUN).take_while(|&&b| b == plane[k]).count()
+    let end = plane.len().min(k + MAX_RUN);
+    let mut n = k + 1;
+    while n < end && plane[n] == plane[k] {
+        n += 1;
+    }
+    n - k
 }
 
 /// One byte plane: literal packets (count ≤ 128) between runs

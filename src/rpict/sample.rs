@@ -459,15 +459,18 @@ impl<'a> Sampler<'a> {
             v[n] = rows[n][x];
             // Unforced, with the same ends: the speculation's column.
             let reuse = spec.as_ref().filter(|s| b / 2 == 0 && s.lo[x] == v[0] && s.hi[x] == v[n]);
-            b = match reuse {
+            let column = match reuse {
                 Some(s) => {
-                    v.copy_from_slice(&s.columns[x * (n + 1)..(x + 1) * (n + 1)]);
-                    s.counts[x]
+                    b = s.counts[x];
+                    &s.columns[x * (n + 1)..(x + 1) * (n + 1)]
                 }
-                None => fill_interval(&mut v, x as i32, y, false, b / 2, self.maxdiff, &mut fetch),
+                None => {
+                    b = fill_interval(&mut v, x as i32, y, false, b / 2, self.maxdiff, &mut fetch);
+                    &v[..]
+                }
             };
             for j in 1..n {
-                rows[j][x] = v[j];
+                rows[j][x] = column[j];
             }
         }
     }
