@@ -532,13 +532,25 @@ impl<'a> Sampler<'a> {
         let mut rows: Vec<Vec<Sample>> = vec![vec![([0.0; 3], 0.0); w]; (self.ystep + 1) as usize];
         // The first line, then each chunk.
         let mut first_cache = Cache::new(h - 1, h - 1, self.width);
+        let mut base = std::mem::take(&mut rows[0]);
         // Progress counts each line and band as its speculative sampling
         // (the parallel bulk of the work) finishes, this line first.
-        prefetch(params, &mut first_cache, &[(h - 1, true)], &[], None);
-        let mut base = std::mem::take(&mut rows[0]);
-        self.fill_line(&mut first_cache, &mut base, h - 1);
+        let mut first_line = |cache: &mut Cache, base: &mut [Sample]| {
+            prefetch(params, cache, &[(h - 1, true)], &[], None);
+            self.fill_line(cache, base, h - 1);
+        };
+        let mut next = if rayon::current_num_threads() > 1 {
+            // Only the first band's columns need the first line: the first
+            // chunk's lines are sampled beside it, those columns in the replay.
+            let ((), next) = rayon::join(|| first_line(&mut first_cache, &mut base), || speculate(0, None, Cache::new(0, -1, 0)));
+            next
+        } else {
+            // One thread samples in the order of the whole (which -dt's
+            // per-thread statistics depend on): this line, then the chunk.
+            first_line(&mut first_cache, &mut base);
+            speculate(0, Some((h - 1, base.clone())), first_cache)
+        };
         rows[0] = base;
-        let mut next = speculate(0, Some((h - 1, rows[0].clone())), first_cache);
         let mut spare = Cache::new(0, -1, 0);
         // Buffers for the rows: each band's are written as soon as it is
         // done (while they are in the processor's cache), then reused, as
