@@ -110,6 +110,13 @@ pub trait RayTracer: Sync {
     /// zero). `seed` identifies the ray for repeatable random numbers.
     fn trace(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> TracedRay;
 
+    /// The value and effective length of the same ray, all rpict keeps of
+    /// a pixel (tracers may skip making the rest of the record).
+    fn trace_value(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> (Color, f64) {
+        let rec = self.trace(origin, direction, request, seed).primary;
+        (rec.value, rec.effective_length)
+    }
+
     /// The scene whose object indices the records name.
     fn scene(&self) -> &crate::scene::Scene;
 
@@ -136,6 +143,10 @@ pub trait RayTracer: Sync {
 impl<T: RayTracer + ?Sized> RayTracer for &'static T {
     fn trace(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> TracedRay {
         (**self).trace(origin, direction, request, seed)
+    }
+
+    fn trace_value(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> (Color, f64) {
+        (**self).trace_value(origin, direction, request, seed)
     }
 
     fn scene(&self) -> &crate::scene::Scene {

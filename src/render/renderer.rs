@@ -8,12 +8,12 @@ use crate::error::Result;
 use crate::io::ambient_file::AmbientFile;
 use crate::render::direct::DirectBuffers;
 use crate::render::ray::{rtype, Ray};
-use crate::render::record::{RayTracer, Request, TracedRay};
+use crate::render::record::{RayRecord, RayTracer, Request, TracedRay};
 use crate::render::scene::RenderScene;
 use crate::render::trace::Tracer;
 use crate::render::RenderOptions;
 use crate::scene::Scene;
-use crate::Vec3;
+use crate::{Color, Vec3};
 
 thread_local! {
     /// Each worker thread keeps its direct-lighting buffers between rays.
@@ -113,6 +113,18 @@ impl Renderer {
     /// Run `shoot` on a tracer that holds this thread's buffers and report
     /// the ray it returns (with the trace log and any fatal error).
     fn traced(&self, request: &Request, seed: u64, shoot: impl FnOnce(&mut Tracer) -> Ray) -> TracedRay {
+        let (primary, trace, error) = self.traced_with(request, seed, shoot, |tracer, r| tracer.record_of(r));
+        TracedRay { primary, trace, error }
+    }
+
+    /// As [`Renderer::traced`], reporting what `report` makes of the ray.
+    fn traced_with<T>(
+        &self,
+        request: &Request,
+        seed: u64,
+        shoot: impl FnOnce(&mut Tracer) -> Ray,
+        report: impl FnOnce(&Tracer, &Ray) -> T,
+    ) -> (T, Vec<RayRecord>, Option<crate::Error>) {
         let mut tracer = Tracer::new(&self.scene, seed);
         tracer.cast_only = !request.shade;
         if request.trace {
@@ -121,7 +133,7 @@ impl Renderer {
         }
         BUFFERS.with(|b| std::mem::swap(&mut tracer.buffers, &mut b.borrow_mut()));
         let r = shoot(&mut tracer);
-        let primary = tracer.record_of(&r);
+        let primary = report(&tracer, &r);
         let trace = tracer.trace_log.take().unwrap_or_default();
         let error = tracer.fatal.take();
         if let Some(ev) = tracer.eval.take() {
@@ -133,30 +145,40 @@ impl Renderer {
                 crate::error::warning(e);
             }
         }
-        TracedRay { primary, trace, error }
+        (primary, trace, error)
+    }
+}
+
+/// The primary ray of a request, traced (rtrace's input rays, rpict's
+/// pixels): from `origin` along unit `dir`, `direction` as given.
+fn shoot_primary(tracer: &mut Tracer, origin: Vec3, direction: Vec3, dir: Vec3, request: &Request) -> Ray {
+    if request.irradiance_at_point {
+        let mut r = Ray::primary(origin + dir * IRRADIANCE_OFFSET, -dir, 0.0);
+        r.t = IRRADIANCE_HIT;
+        r.unmirrored_length = IRRADIANCE_HIT;
+        r.point = r.org + r.dir * IRRADIANCE_HIT;
+        r.normal = -r.dir;
+        r.rod = 1.0;
+        tracer.shade_lambertian(&mut r);
+        r
+    } else {
+        let rmax = if request.limit_distance { direction.length() } else { 0.0 };
+        let mut r = Ray::primary(origin, dir, rmax);
+        tracer.rayvalue(&mut r);
+        r
     }
 }
 
 impl RayTracer for Renderer {
     fn trace(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> TracedRay {
         let dir = direction.normalize();
-        self.traced(request, seed, |tracer| {
-            if request.irradiance_at_point {
-                let mut r = Ray::primary(origin + dir * IRRADIANCE_OFFSET, -dir, 0.0);
-                r.t = IRRADIANCE_HIT;
-                r.unmirrored_length = IRRADIANCE_HIT;
-                r.point = r.org + r.dir * IRRADIANCE_HIT;
-                r.normal = -r.dir;
-                r.rod = 1.0;
-                tracer.shade_lambertian(&mut r);
-                r
-            } else {
-                let rmax = if request.limit_distance { direction.length() } else { 0.0 };
-                let mut r = Ray::primary(origin, dir, rmax);
-                tracer.rayvalue(&mut r);
-                r
-            }
-        })
+        self.traced(request, seed, |tracer| shoot_primary(tracer, origin, direction, dir, request))
+    }
+
+    fn trace_value(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> (Color, f64) {
+        let dir = direction.normalize();
+        let shoot = |tracer: &mut Tracer| shoot_primary(tracer, origin, direction, dir, request);
+        self.traced_with(request, seed, shoot, |_, r| (r.value, r.effective_length())).0
     }
 
     fn trace_to_source(&self, origin: Vec3, direction: Vec3, rmax: f64, source: usize, seed: u64) -> TracedRay {

@@ -132,9 +132,8 @@ impl sample::PixelSource for PixelRays<'_> {
         let dir: Vec3 = if limited { r.dir * r.rmax } else { r.dir };
         let request = Request { limit_distance: limited, ..self.request };
         let seed = (self.frame.number as u64) << 42 | (y as u64) * self.frame.width as u64 + x as u64;
-        let rec = self.tracer.trace(r.org, dir, &request, seed).primary;
-        let c = rec.value;
-        ([c.x as f32, c.y as f32, c.z as f32], rec.effective_length as f32)
+        let (c, length) = self.tracer.trace_value(r.org, dir, &request, seed);
+        ([c.x as f32, c.y as f32, c.z as f32], length as f32)
     }
 }
 
