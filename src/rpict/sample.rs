@@ -91,10 +91,16 @@ fn fill_interval<F: FnMut(i32, i32) -> Sample>(
         line[half as usize] = (c, z);
         0
     };
-    let n1 = fill_interval(&mut line[..=half as usize], x, y, along_x, (b - 1) / 2, maxdiff, fetch);
-    let (nx, ny) = if along_x { (x + half, y) } else { (x, y + half) };
-    let n2 = fill_interval(&mut line[half as usize..], nx, ny, along_x, b / 2, maxdiff, fetch);
-    ncut + n1 + n2
+    // Halves of one pixel have nothing to fill (no call for them).
+    let mut n = ncut;
+    if half > 1 {
+        n += fill_interval(&mut line[..=half as usize], x, y, along_x, (b - 1) / 2, maxdiff, fetch);
+    }
+    if len - half > 1 {
+        let (nx, ny) = if along_x { (x + half, y) } else { (x, y + half) };
+        n += fill_interval(&mut line[half as usize..], nx, ny, along_x, b / 2, maxdiff, fetch);
+    }
+    n
 }
 
 /// Samples already taken for a run of rows (`ylo` … `ylo + rows − 1`).
