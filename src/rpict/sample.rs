@@ -57,14 +57,14 @@ pub struct Threshold {
 /// Subdivide one interval of `line` (len = line.len() − 1) starting at
 /// pixel (x, y) along x (`along_x`) or y. `fetch` gives sample values.
 /// Returns the number of samples taken (Radiance's fillsample).
-fn fill_interval(
+fn fill_interval<F: FnMut(i32, i32) -> Sample>(
     line: &mut [Sample],
     x: i32,
     y: i32,
     along_x: bool,
     b: i32,
     maxdiff: Threshold,
-    fetch: &mut dyn FnMut(i32, i32) -> Sample,
+    fetch: &mut F,
 ) -> i32 {
     let len = line.len() as i32 - 1;
     if len <= 1 {
@@ -91,10 +91,16 @@ fn fill_interval(
         line[half as usize] = (c, z);
         0
     };
-    let n1 = fill_interval(&mut line[..=half as usize], x, y, along_x, (b - 1) / 2, maxdiff, fetch);
-    let (nx, ny) = if along_x { (x + half, y) } else { (x, y + half) };
-    let n2 = fill_interval(&mut line[half as usize..], nx, ny, along_x, b / 2, maxdiff, fetch);
-    ncut + n1 + n2
+    // Halves of one pixel have nothing to fill (no call for them).
+    let mut n = ncut;
+    if half > 1 {
+        n += fill_interval(&mut line[..=half as usize], x, y, along_x, (b - 1) / 2, maxdiff, fetch);
+    }
+    if len - half > 1 {
+        let (nx, ny) = if along_x { (x + half, y) } else { (x, y + half) };
+        n += fill_interval(&mut line[half as usize..], nx, ny, along_x, b / 2, maxdiff, fetch);
+    }
+    n
 }
 
 /// Samples already taken for a run of rows (`ylo` … `ylo + rows − 1`).
@@ -102,7 +108,9 @@ struct Cache {
     ylo: i32,
     rows: i32,
     width: i32,
-    data: Vec<Option<Sample>>,
+    /// The samples, valid where `taken` has their bit.
+    data: Vec<Sample>,
+    taken: Vec<u64>,
     /// The speculation's base lines: y, the line, each interval's count.
     lines: Vec<(i32, Vec<Sample>, Vec<i32>)>,
     /// The speculation's bands: base y, the two base lines it used, its
@@ -121,8 +129,22 @@ struct SpecBar {
 
 impl Cache {
     fn new(ylo: i32, yhi: i32, width: i32) -> Cache {
+        Cache { ylo, rows: 0, width, data: Vec::new(), taken: Vec::new(), lines: Vec::new(), bars: Vec::new() }.reset(ylo, yhi, width)
+    }
+
+    /// Empty, for rows `ylo` … `yhi`, in the storage this one had: only
+    /// the bits are cleared (a fresh megabyte-sized buffer per chunk costs
+    /// its page faults, clearing it a pass over it).
+    fn reset(mut self, ylo: i32, yhi: i32, width: i32) -> Cache {
         let rows = (yhi - ylo + 1).max(0);
-        Cache { ylo, rows, width, data: vec![None; (rows * width) as usize], lines: Vec::new(), bars: Vec::new() }
+        (self.ylo, self.rows, self.width) = (ylo, rows, width);
+        let n = (rows * width) as usize;
+        self.data.resize(n, ([0.0; 3], 0.0));
+        self.taken.clear();
+        self.taken.resize(n.div_ceil(64), 0);
+        self.lines.clear();
+        self.bars.clear();
+        self
     }
 
     fn index(&self, x: i32, y: i32) -> Option<usize> {
@@ -131,12 +153,13 @@ impl Cache {
     }
 
     fn get(&self, x: i32, y: i32) -> Option<Sample> {
-        self.index(x, y).and_then(|i| self.data[i])
+        self.index(x, y).filter(|&i| self.taken[i / 64] >> (i % 64) & 1 == 1).map(|i| self.data[i])
     }
 
     fn put(&mut self, x: i32, y: i32, s: Sample) {
         if let Some(i) = self.index(x, y) {
-            self.data[i] = Some(s);
+            self.data[i] = s;
+            self.taken[i / 64] |= 1 << (i % 64);
         }
     }
 }
@@ -172,45 +195,64 @@ struct Params<'a> {
     rows_done: &'a (dyn Fn(u64) + Sync),
 }
 
+/// One base line as the speculation filled it: y, the line, the samples
+/// taken, each interval's count.
+type SpecLine = (i32, Vec<Sample>, Vec<(i32, i32, Sample)>, Vec<i32>);
+
+/// One band's speculation: the samples taken, and its columns.
+type SpecBand = (Vec<(i32, i32, Sample)>, Option<SpecBar>);
+
 /// Take, in parallel, the samples the chunk will most likely need: each
 /// base line's grid and unforced subdivisions (`lines`: y and call
 /// parity), then each band's unforced columns (`bands`: base y, size),
 /// the band above the first using the exact line `top`.
+///
+/// A band's columns are sampled as soon as its two base lines are (by
+/// whichever thread finishes the second), so no thread waits for all the
+/// lines of the chunk; on one thread, all lines then all bands, in order.
 fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, i32)], top: Option<(i32, &[Sample])>) -> Option<(i32, Vec<Sample>)> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::OnceLock;
     let (w, source, maxdiff, hstep) = (p.width, p.source, p.maxdiff, p.hstep);
-    let spec_lines: Vec<(i32, Vec<Sample>, Vec<(i32, i32, Sample)>, Vec<i32>)> = lines
-        .par_iter()
-        .map(|&(y, odd)| {
-            let mut taken = Vec::new();
-            let mut line = vec![([0f32; 3], 0f32); w as usize];
-            let grid = line_grid(w, hstep, odd);
-            for &(x, _, _) in &grid {
-                let s = source.sample(x, y);
-                taken.push((x, y, s));
-                line[x as usize] = s;
-            }
-            let mut fetch = |px: i32, py: i32| {
-                let s = source.sample(px, py);
-                taken.push((px, py, s));
-                s
-            };
-            let mut counts = Vec::with_capacity(grid.len());
-            for &(_, start, len) in &grid[1..] {
-                let seg = &mut line[start as usize..=(start + len) as usize];
-                counts.push(fill_interval(seg, start, y, true, 0, maxdiff, &mut fetch));
-            }
-            (p.rows_done)(1);
-            (y, line, taken, counts)
-        })
-        .collect();
+    let line_of = |(y, odd): (i32, bool)| -> SpecLine {
+        let mut taken = Vec::new();
+        let mut line = vec![([0f32; 3], 0f32); w as usize];
+        let grid = line_grid(w, hstep, odd);
+        for &(x, _, _) in &grid {
+            let s = source.sample(x, y);
+            taken.push((x, y, s));
+            line[x as usize] = s;
+        }
+        let mut fetch = |px: i32, py: i32| {
+            let s = source.sample(px, py);
+            taken.push((px, py, s));
+            s
+        };
+        let mut counts = Vec::with_capacity(grid.len());
+        for &(_, start, len) in &grid[1..] {
+            let seg = &mut line[start as usize..=(start + len) as usize];
+            counts.push(fill_interval(seg, start, y, true, 0, maxdiff, &mut fetch));
+        }
+        (p.rows_done)(1);
+        (y, line, taken, counts)
+    };
+    let spec_lines: Vec<OnceLock<SpecLine>> = lines.iter().map(|_| OnceLock::new()).collect();
+    let spec_bands: Vec<OnceLock<SpecBand>> = bands.iter().map(|_| OnceLock::new()).collect();
+    // The line each band needs at y: `top`, or the speculated one.
+    let source_line = |y: i32| -> Option<usize> {
+        match top {
+            Some((ty, _)) if ty == y => None,
+            _ => lines.iter().position(|l| l.0 == y),
+        }
+    };
     let line_at = |y: i32| -> Option<&[Sample]> {
         match top {
             Some((ty, l)) if ty == y => Some(l),
-            _ => spec_lines.iter().find(|l| l.0 == y).map(|l| l.1.as_slice()),
+            _ => source_line(y).and_then(|j| spec_lines[j].get()).map(|l| l.1.as_slice()),
         }
     };
     // One band's unforced columns, and the samples they took.
-    let bar_of = |y: i32, ysize: i32| -> (Vec<(i32, i32, Sample)>, Option<SpecBar>) {
+    let bar_of = |y: i32, ysize: i32| -> SpecBand {
         let mut taken = Vec::new();
         let (Some(lo), Some(hi)) = (line_at(y), line_at(y + ysize)) else { return (taken, None) };
         if ysize <= 1 {
@@ -232,21 +274,54 @@ fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, 
         let bar = SpecBar { y, lo: lo.to_vec(), hi: hi.to_vec(), columns, counts };
         (taken, Some(bar))
     };
-    let bars: Vec<_> = bands
-        .par_iter()
-        .map(|&(y, ysize)| {
-            let bar = bar_of(y, ysize);
-            // Its base line was counted with the lines.
-            (p.rows_done)(ysize as u64 - 1);
-            bar
-        })
-        .collect();
+    let band = |i: usize| {
+        let (y, ysize) = bands[i];
+        // Each slot is set once, by the one job that fills it.
+        let _ = spec_bands[i].set(bar_of(y, ysize));
+        // Its base line was counted with the lines.
+        (p.rows_done)(ysize as u64 - 1);
+    };
+    let line = |j: usize| {
+        let _ = spec_lines[j].set(line_of(lines[j]));
+    };
+    if rayon::current_num_threads() <= 1 {
+        (0..lines.len()).for_each(line);
+        (0..bands.len()).for_each(band);
+    } else {
+        // Each band's base lines, and what of them is still to be done.
+        let needs: Vec<Vec<usize>> = bands
+            .iter()
+            .map(|&(y, ysize)| {
+                let mut d: Vec<usize> = [y, y + ysize].into_iter().filter_map(source_line).collect();
+                d.dedup();
+                d
+            })
+            .collect();
+        let waiting: Vec<AtomicUsize> = needs.iter().map(|d| AtomicUsize::new(d.len())).collect();
+        let (band, line, needs, waiting) = (&band, &line, &needs, &waiting);
+        rayon::scope(|s| {
+            for i in (0..bands.len()).filter(|&i| needs[i].is_empty()) {
+                s.spawn(move |_| band(i));
+            }
+            for j in 0..lines.len() {
+                s.spawn(move |_| {
+                    line(j);
+                    for i in (0..needs.len()).filter(|&i| needs[i].contains(&j)) {
+                        if waiting[i].fetch_sub(1, Ordering::AcqRel) == 1 {
+                            band(i);
+                        }
+                    }
+                });
+            }
+        });
+    }
+    let spec_lines: Vec<SpecLine> = spec_lines.into_iter().filter_map(OnceLock::into_inner).collect();
     for (_, _, taken, _) in &spec_lines {
         for &(x, y, s) in taken {
             cache.put(x, y, s);
         }
     }
-    for (taken, bar) in bars {
+    for (taken, bar) in spec_bands.into_iter().filter_map(OnceLock::into_inner) {
         for &(x, y, s) in &taken {
             cache.put(x, y, s);
         }
@@ -256,6 +331,9 @@ fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, 
     cache.lines = spec_lines.into_iter().map(|(y, l, _, c)| (y, l, c)).collect();
     last
 }
+
+/// Takes finished rows, top row first, and the fraction of the picture done.
+pub type Emit<'e> = dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()> + Send + 'e;
 
 /// Scanlines of a chunk of bands this many at a time.
 const BANDS_PER_CHUNK: usize = 24;
@@ -387,15 +465,18 @@ impl<'a> Sampler<'a> {
             v[n] = rows[n][x];
             // Unforced, with the same ends: the speculation's column.
             let reuse = spec.as_ref().filter(|s| b / 2 == 0 && s.lo[x] == v[0] && s.hi[x] == v[n]);
-            b = match reuse {
+            let column = match reuse {
                 Some(s) => {
-                    v.copy_from_slice(&s.columns[x * (n + 1)..(x + 1) * (n + 1)]);
-                    s.counts[x]
+                    b = s.counts[x];
+                    &s.columns[x * (n + 1)..(x + 1) * (n + 1)]
                 }
-                None => fill_interval(&mut v, x as i32, y, false, b / 2, self.maxdiff, &mut fetch),
+                None => {
+                    b = fill_interval(&mut v, x as i32, y, false, b / 2, self.maxdiff, &mut fetch);
+                    &v[..]
+                }
             };
             for j in 1..n {
-                rows[j][x] = v[j];
+                rows[j][x] = column[j];
             }
         }
     }
@@ -407,7 +488,10 @@ impl<'a> Sampler<'a> {
     /// in Radiance's order (which takes the few samples the speculation
     /// missed); the replay of one chunk runs beside the speculation for
     /// the next.
-    pub fn render(&mut self, emit: &mut dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()>) -> crate::Result<()> {
+    ///
+    /// Each band's rows are emitted as it is replayed, beside the
+    /// speculation of the next chunk, so `emit` must be `Send`.
+    pub fn render(&mut self, emit: &mut Emit) -> crate::Result<()> {
         let h = self.height;
         if self.hstep == 1 && self.ystep == 1 {
             return self.render_every_pixel(emit);
@@ -440,12 +524,12 @@ impl<'a> Sampler<'a> {
             let ylo = chunks[k].last().map_or(top, |b| b.0);
             (lines, ylo, top)
         };
-        let speculate = |k: usize, top_line: Option<(i32, Vec<Sample>)>| -> (Cache, Option<(i32, Vec<Sample>)>) {
+        let speculate = |k: usize, top_line: Option<(i32, Vec<Sample>)>, spare: Cache| -> (Cache, Option<(i32, Vec<Sample>)>) {
             if k >= chunks.len() {
-                return (Cache::new(0, -1, 0), None);
+                return (spare, None);
             }
             let (lines, ylo, top) = plan(k);
-            let mut cache = Cache::new(ylo, top, params.width);
+            let mut cache = spare.reset(ylo, top, params.width);
             let top_ref = top_line.as_ref().map(|(y, l)| (*y, l.as_slice()));
             let last = prefetch(params, &mut cache, &lines, chunks[k], top_ref);
             (cache, last)
@@ -454,20 +538,38 @@ impl<'a> Sampler<'a> {
         let mut rows: Vec<Vec<Sample>> = vec![vec![([0.0; 3], 0.0); w]; (self.ystep + 1) as usize];
         // The first line, then each chunk.
         let mut first_cache = Cache::new(h - 1, h - 1, self.width);
+        let mut base = std::mem::take(&mut rows[0]);
         // Progress counts each line and band as its speculative sampling
         // (the parallel bulk of the work) finishes, this line first.
-        prefetch(params, &mut first_cache, &[(h - 1, true)], &[], None);
-        let mut base = std::mem::take(&mut rows[0]);
-        self.fill_line(&mut first_cache, &mut base, h - 1);
+        let mut first_line = |cache: &mut Cache, base: &mut [Sample]| {
+            prefetch(params, cache, &[(h - 1, true)], &[], None);
+            self.fill_line(cache, base, h - 1);
+        };
+        let mut next = if rayon::current_num_threads() > 1 {
+            // Only the first band's columns need the first line: the first
+            // chunk's lines are sampled beside it, those columns in the replay.
+            let ((), next) = rayon::join(|| first_line(&mut first_cache, &mut base), || speculate(0, None, Cache::new(0, -1, 0)));
+            next
+        } else {
+            // One thread samples in the order of the whole (which -dt's
+            // per-thread statistics depend on): this line, then the chunk.
+            first_line(&mut first_cache, &mut base);
+            speculate(0, Some((h - 1, base.clone())), first_cache)
+        };
         rows[0] = base;
-        let mut next = speculate(0, Some((h - 1, rows[0].clone())));
+        let mut spare = Cache::new(0, -1, 0);
+        // Buffers for the rows: each band's are written as soon as it is
+        // done (while they are in the processor's cache), then reused, as
+        // every row but the base line is overwritten before it is read.
+        let mut free: Vec<Vec<Sample>> = Vec::new();
         for k in 0..chunks.len() {
             let (mut cache, last) = std::mem::replace(&mut next, (Cache::new(0, -1, 0), None));
             let chunk = chunks[k];
             let overlay = self.overlay;
-            let (out, spec) = rayon::join(
-                || -> crate::Result<Vec<Vec<Sample>>> {
-                    let mut out: Vec<Vec<Sample>> = Vec::new();
+            let (emit, free) = (&mut *emit, &mut free);
+            let (used, spec) = rayon::join(
+                || -> crate::Result<Cache> {
+                    let mut band = Vec::new();
                     for &(ypos, ystep) in chunk {
                         rows.swap(0, ystep as usize);
                         let mut base = std::mem::take(&mut rows[0]);
@@ -477,22 +579,24 @@ impl<'a> Sampler<'a> {
                         if let Some(o) = overlay {
                             o.draw(&mut rows[..ystep as usize], ypos)?;
                         }
-                        out.extend((1..=ystep as usize).rev().map(|i| rows[i].clone()));
+                        for i in (1..=ystep as usize).rev() {
+                            let fresh = free.pop().unwrap_or_else(|| vec![([0.0; 3], 0.0); w]);
+                            band.push(std::mem::replace(&mut rows[i], fresh));
+                        }
+                        emit(&band, (h - 1 - ypos) as f64 / h as f64)?;
+                        free.append(&mut band);
                     }
-                    Ok(out)
+                    Ok(cache)
                 },
-                || speculate(k + 1, last),
+                || speculate(k + 1, last, std::mem::replace(&mut spare, Cache::new(0, -1, 0))),
             );
-            let out = out?;
-            next = spec;
-            let ypos = chunk.last().map_or(0, |b| b.0);
-            emit(&out, (h - 1 - ypos) as f64 / h as f64)?;
+            (next, spare) = (spec, used?);
         }
         emit(&rows[..1], 1.0)
     }
 
     /// `-ps 1`: every pixel is a grid sample; compute bands of rows at once.
-    fn render_every_pixel(&mut self, emit: &mut dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()>) -> crate::Result<()> {
+    fn render_every_pixel(&mut self, emit: &mut Emit) -> crate::Result<()> {
         let (w, h) = (self.width, self.height);
         // Enough rows per band that the threads finish it together (rows
         // differ in cost) and the serial writing between bands is short.
