@@ -291,9 +291,11 @@ impl Tracer<'_> {
     /// (value, distance), or None when the full path is needed.
     fn plain_source_value(&self, base: &Ray, s: usize, dir: crate::Vec3) -> Option<(crate::Color, f64)> {
         let rs = self.rs;
-        let color = rs.plain_emitters[s]?;
         let src = &rs.sources[s];
-        if src.flags.contains(SourceFlags::DISTANT) || crate::color::max_channel(base.extinction) > 0.0 {
+        if rs.plain_emitters[s].is_none()
+            || src.flags.contains(SourceFlags::DISTANT)
+            || crate::color::max_channel(base.extinction) > 0.0
+        {
             return None;
         }
         let shape = rs.bvh.shape(src.obj)?;
@@ -301,7 +303,7 @@ impl Tracer<'_> {
             return Some((crate::Color::ZERO, crate::render::record::FHUGE));
         };
         let rod = -dir.dot(shape.normal_at(base.org + dir * t));
-        (rod >= 0.0).then_some((color, t))
+        rs.plain_emission(s, rod).map(|color| (color, t))
     }
 
     /// The value a shadow ray would bring from its source if nothing were in
@@ -323,9 +325,9 @@ impl Tracer<'_> {
             sr.normal = shape.normal_at(sr.point);
             sr.rod = -sr.dir.dot(sr.normal);
         }
-        match rs.plain_emitters[s] {
+        match rs.plain_emission(s, sr.rod) {
             // What rayshade gives for a light or glow seen from the front.
-            Some(color) if sr.rod >= 0.0 => {
+            Some(color) => {
                 sr.unmirrored_length = sr.t;
                 sr.value = color * sr.pcol;
             }

@@ -212,6 +212,13 @@ impl RenderScene {
         self.shadow_cache.get_or_init(|| crate::render::shadow_cache::ShadowCache::new(self))
     }
 
+    /// What shading gives a shadow ray that meets source `s` with `rod`
+    /// (its side), when that is only the plain colour of `plain_emitters`:
+    /// from the front; from the back the full shading decides.
+    pub fn plain_emission(&self, s: usize, rod: f64) -> Option<crate::Color> {
+        self.plain_emitters[s].filter(|_| rod >= 0.0)
+    }
+
     /// The colour of a surface's emitting material when that is all there
     /// is to shading a shadow ray aimed at it (Emitter::shade for a light
     /// or glow named directly, without patterns; spotlights test their
