@@ -89,12 +89,42 @@ pub fn write_scanline(out: &mut Vec<u8>, pixels: &[[u8; 4]]) {
         }
         return;
     }
+    let mut planes = vec![0u8; 4 * w];
+    for (x, p) in pixels.iter().enumerate() {
+        for (i, &b) in p.iter().enumerate() {
+            planes[i * w + x] = b;
+        }
+    }
+    write_planes(out, &planes);
+}
+
+/// Append a scanline of `f32` colours as RGBE ([`rgbe_f32`]), encoded as
+/// [`write_scanline`] encodes it, without the intermediate pixels.
+pub fn write_scanline_f32<'c>(out: &mut Vec<u8>, colours: impl ExactSizeIterator<Item = &'c [f32; 3]>) {
+    let w = colours.len();
+    if !(MIN_ENCODED..=MAX_ENCODED).contains(&w) {
+        for c in colours {
+            out.extend_from_slice(&rgbe_f32(*c));
+        }
+        return;
+    }
+    let mut planes = vec![0u8; 4 * w];
+    let (r, rest) = planes.split_at_mut(w);
+    let (g, rest) = rest.split_at_mut(w);
+    let (b, e) = rest.split_at_mut(w);
+    for (x, c) in colours.enumerate() {
+        [r[x], g[x], b[x], e[x]] = rgbe_f32(*c);
+    }
+    write_planes(out, &planes);
+}
+
+/// The new-style scanline of `planes` (the four byte planes, one after
+/// another, of a scanline of 17…32767 pixels).
+fn write_planes(out: &mut Vec<u8>, planes: &[u8]) {
+    let w = planes.len() / 4;
     out.extend_from_slice(&[2, 2, (w >> 8) as u8, (w & 255) as u8]);
-    let mut plane = Vec::with_capacity(w);
-    for i in 0..4 {
-        plane.clear();
-        plane.extend(pixels.iter().map(|p| p[i]));
-        encode_plane(out, &plane);
+    for plane in planes.chunks_exact(w) {
+        encode_plane(out, plane);
     }
 }
 
@@ -108,26 +138,40 @@ fn run_at(plane: &[u8], k: usize) -> usize {
     n - k
 }
 
+/// The first position at or after `from` where [`MIN_RUN`] equal bytes
+/// start, or the plane's length. From a packet boundary this is where
+/// Radiance's writer, stepping over the shorter runs, finds its next run.
+fn next_run(plane: &[u8], from: usize) -> usize {
+    let mut p = from;
+    // Sixteen positions at a time: bit k of `eq` is plane[p + k] = plane[p + k + 1].
+    while let Some(a) = plane.get(p..).and_then(|s| s.first_chunk::<19>()) {
+        let mut eq = 0u32;
+        for k in 0..18 {
+            eq |= u32::from(a[k] == a[k + 1]) << k;
+        }
+        let starts = eq & eq >> 1 & eq >> 2 & 0xffff;
+        if starts != 0 {
+            return p + starts.trailing_zeros() as usize;
+        }
+        p += 16;
+    }
+    while let Some(a) = plane.get(p..).and_then(|s| s.first_chunk::<4>()) {
+        if a[0] == a[1] && a[1] == a[2] && a[2] == a[3] {
+            return p;
+        }
+        p += 1;
+    }
+    plane.len()
+}
+
 /// One byte plane: literal packets (count ≤ 128) between runs
 /// (128 + count, count ≥ 4), and 2- or 3-byte uniform gaps as short runs.
 fn encode_plane(out: &mut Vec<u8>, plane: &[u8]) {
     let w = plane.len();
     let mut j = 0;
     while j < w {
-        // The next run of at least MIN_RUN bytes, found run by run.
-        let mut start = j;
-        let mut len = 0;
-        while start < w {
-            len = run_at(plane, start);
-            if len >= MIN_RUN {
-                break;
-            }
-            start += len;
-        }
-        if start >= w {
-            len = 0;
-            start = w;
-        }
+        let start = next_run(plane, j);
+        let len = if start < w { run_at(plane, start) } else { 0 };
         let gap = start - j;
         if (2..MIN_RUN).contains(&gap) && plane[j..start].iter().all(|&b| b == plane[j]) {
             out.push(128 + gap as u8);
@@ -442,6 +486,55 @@ pub fn read_picture_file(path: &str) -> Result<Picture> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Radiance's writer's search for the next run, run by run.
+    fn next_run_stepping(plane: &[u8], from: usize) -> usize {
+        let mut start = from;
+        while start < plane.len() {
+            let len = run_at(plane, start);
+            if len >= MIN_RUN {
+                return start;
+            }
+            start += len;
+        }
+        plane.len()
+    }
+
+    #[test]
+    fn the_run_search_finds_what_stepping_over_runs_finds() {
+        let mut k = 7u64;
+        for n in 0..3000 {
+            let w = 1 + n % 300;
+            // Few symbols, runs of every length, long uniform stretches.
+            let alphabet = 1 + (n % 5) as u64;
+            let mut plane = Vec::with_capacity(w);
+            while plane.len() < w {
+                k = k.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                let run = 1 + (k >> 33) as usize % if n % 7 == 0 { 200 } else { 6 };
+                let b = ((k >> 50) % alphabet) as u8;
+                plane.extend(std::iter::repeat_n(b, run.min(w - plane.len())));
+            }
+            // From every packet boundary the encoder can reach: each start.
+            let mut j = 0;
+            while j < w {
+                let want = next_run_stepping(&plane, j);
+                assert_eq!(next_run(&plane, j), want, "plane {plane:?} from {j}");
+                j = if want < w { want + run_at(&plane, want) } else { w };
+            }
+        }
+    }
+
+    #[test]
+    fn scanlines_from_f32_colours_are_the_pixels_scanlines() {
+        for w in [1, 16, 17, 100, 1024] {
+            let colours: Vec<[f32; 3]> = (0..w).map(|x| [(x / 7) as f32 * 0.1, 0.5, if x % 50 < 20 { 2.0 } else { (x as f32).sin() }]).collect();
+            let pixels: Vec<[u8; 4]> = colours.iter().map(|c| rgbe_f32(*c)).collect();
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            write_scanline(&mut a, &pixels);
+            write_scanline_f32(&mut b, colours.iter());
+            assert_eq!(a, b, "width {w}");
+        }
+    }
 
     #[test]
     fn rgbe_in_single_precision_is_the_double_encoding() {
