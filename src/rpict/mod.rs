@@ -24,7 +24,7 @@ use crate::{Error, Result, Vec3, FTINY};
 pub use options::{parse_command_line, Parsed, PictureFormat, RpictOptions, RpictSetup};
 use output::FrameWriter;
 use progress::{Progress, Rows};
-use sample::{BandOverlay, Sample, Sampler, MAX_DIVISIONS};
+use sample::{BandOverlay, Sample, Sampler, Scanline, MAX_DIVISIONS};
 use source_draw::SourceDrawing;
 
 /// Radiance's standard primaries, as `PRIMARIES=` prints them.
@@ -413,13 +413,14 @@ fn render_frame(
     progress.begin(100.0 * done_before);
     let mode = progress.mode;
     let threshold = sample::Threshold { value: o.threshold, depth: depth_file.is_some() };
-    let mut emit = |rows: &[Vec<Sample>], done: f64| -> Result<()> {
+    let encoder: Option<&sample::Encoder> = writer.writes_rgbe().then_some(&output::encode_row);
+    let mut emit = |rows: &[Scanline], done: f64| -> Result<()> {
         if let Some(z) = depth.as_mut() {
-            let bytes: Vec<u8> = rows.iter().flatten().flat_map(|s| s.1.to_ne_bytes()).collect();
+            let bytes: Vec<u8> = rows.iter().flat_map(|r| r.px).flat_map(|s| s.1.to_ne_bytes()).collect();
             z.write_all(&bytes).map_err(|e| Error::io("write error in render", &e))?;
         }
         writer.rows(rows)?;
-        progress.rays += rows.iter().map(|r| r.len() as u64).sum::<u64>();
+        progress.rays += rows.iter().map(|r| r.px.len() as u64).sum::<u64>();
         writer.flush()?;
         progress.update(100.0 * (done_before + (1.0 - done_before) * done));
         Ok(())
@@ -436,6 +437,7 @@ fn render_frame(
         Sampler::new(frame.width, frame.height - salvaged, psample, threshold, &rays)
             .counting_rows(&count)
             .with_overlay(overlay)
+            .with_encoder(encoder)
             .render(&mut emit)
     })?;
     if let Some(mut z) = depth {

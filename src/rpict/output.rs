@@ -6,9 +6,9 @@
 use std::fs::File;
 use std::io::{self, Write};
 
-use crate::io::picture::{rgbe_f32, write_scanline, Resolution};
+use crate::io::picture::{write_scanline, write_scanline_f32, Resolution};
 use crate::rpict::options::PictureFormat;
-use crate::rpict::sample::Sample;
+use crate::rpict::sample::{Sample, Scanline};
 use crate::rpict::Frame;
 use crate::{Error, Result};
 
@@ -98,27 +98,30 @@ impl FrameWriter {
         writeln!(self.out, "{}", res.line()).map_err(|e| write_error(&e))
     }
 
-    /// Rows, top of the picture first (encoded in parallel).
-    pub fn rows(&mut self, rows: &[Vec<Sample>]) -> Result<()> {
-        use rayon::prelude::*;
+    /// Whether rows are written as RGBE scanlines as they come (else they
+    /// are held for an EXR or PNG at the end).
+    pub fn writes_rgbe(&self) -> bool {
+        self.held.is_none()
+    }
+
+    /// Rows, top of the picture first, with their encoding where the
+    /// sampler made it ([`encode_row`]).
+    pub fn rows(&mut self, rows: &[Scanline]) -> Result<()> {
         if let Some(h) = self.held.as_mut() {
-            h.pixels.extend(rows.iter().flatten().map(|s| s.0));
+            h.pixels.extend(rows.iter().flat_map(|r| r.px).map(|s| s.0));
             return Ok(());
         }
-        // A few rows (a band of adaptive sampling) are encoded here, where
-        // they were just made; many (-ps 1's bands) in parallel.
-        let encoded: Vec<Vec<u8>> = rows
-            .par_iter()
-            .with_min_len(8)
-            .map(|row| {
-                let pixels: Vec<[u8; 4]> = row.iter().map(|s| rgbe_f32(s.0)).collect();
-                let mut buf = Vec::with_capacity(pixels.len() * 4 + 4);
-                write_scanline(&mut buf, &pixels);
-                buf
-            })
-            .collect();
-        for buf in encoded {
-            self.out.write_all(&buf).map_err(|e| write_error(&e))?;
+        let mut buf = Vec::new();
+        for row in rows {
+            let bytes = match row.encoded {
+                Some(b) => b,
+                None => {
+                    buf.clear();
+                    encode_row(row.px, &mut buf);
+                    &buf
+                }
+            };
+            self.out.write_all(bytes).map_err(|e| write_error(&e))?;
         }
         Ok(())
     }
@@ -153,6 +156,12 @@ impl FrameWriter {
         }
         self.flush()
     }
+}
+
+/// Append a scanline of samples as RGBE, run-length encoded as rpict
+/// writes it (the sampler's [`crate::rpict::sample::Encoder`]).
+pub fn encode_row(row: &[Sample], out: &mut Vec<u8>) {
+    write_scanline_f32(out, row.iter().map(|s| &s.0));
 }
 
 /// OpenEXR, 32-bit float RGB; the Radiance header's command line and the

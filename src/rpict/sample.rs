@@ -11,6 +11,8 @@
 
 use rayon::prelude::*;
 
+mod pipeline;
+
 /// A pixel value in single precision, as Radiance's COLOR.
 pub type Col = [f32; 3];
 
@@ -103,63 +105,53 @@ fn fill_interval<F: FnMut(i32, i32) -> Sample>(
     n
 }
 
-/// Samples already taken for a run of rows (`ylo` … `ylo + rows − 1`).
-struct Cache {
-    ylo: i32,
-    rows: i32,
-    width: i32,
-    /// The samples, valid where `taken` has their bit.
-    data: Vec<Sample>,
-    taken: Vec<u64>,
-    /// The speculation's base lines: y, the line, each interval's count.
-    lines: Vec<(i32, Vec<Sample>, Vec<i32>)>,
-    /// The speculation's bands: base y, the two base lines it used, its
-    /// columns (column-major, size + 1 per column) and their counts.
-    bars: Vec<SpecBar>,
+/// One scanline: its pixels, and which of them hold a sample rather than
+/// an interpolation (a bit per pixel).
+struct Row {
+    px: Vec<Sample>,
+    sampled: Vec<u64>,
+    /// The pixels encoded for the output, valid when `fresh`.
+    encoded: Vec<u8>,
+    fresh: bool,
 }
 
-/// One band as the speculation filled it.
-struct SpecBar {
-    y: i32,
-    lo: Vec<Sample>,
-    hi: Vec<Sample>,
-    columns: Vec<Sample>,
-    counts: Vec<i32>,
+fn bit(bits: &[u64], x: usize) -> bool {
+    bits[x / 64] >> (x % 64) & 1 == 1
 }
 
-impl Cache {
-    fn new(ylo: i32, yhi: i32, width: i32) -> Cache {
-        Cache { ylo, rows: 0, width, data: Vec::new(), taken: Vec::new(), lines: Vec::new(), bars: Vec::new() }.reset(ylo, yhi, width)
+fn set_bit(bits: &mut [u64], x: usize, on: bool) {
+    if on {
+        bits[x / 64] |= 1 << (x % 64);
+    } else {
+        bits[x / 64] &= !(1 << (x % 64));
+    }
+}
+
+/// Rows handed back once written, for the speculation to fill again (a
+/// fresh buffer per row costs its page faults).
+struct RowPool {
+    width: usize,
+    free: std::sync::Mutex<Vec<Row>>,
+}
+
+impl RowPool {
+    /// A row of the pool's width with no pixel marked sampled (its pixels
+    /// are stale: every one is written before it is read).
+    fn take(&self) -> Row {
+        let reused = self.free.lock().ok().and_then(|mut f| f.pop());
+        match reused {
+            Some(mut r) => {
+                r.sampled.fill(0);
+                r.fresh = false;
+                r
+            }
+            None => Row { px: vec![([0.0; 3], 0.0); self.width], sampled: vec![0; self.width.div_ceil(64)], encoded: Vec::new(), fresh: false },
+        }
     }
 
-    /// Empty, for rows `ylo` … `yhi`, in the storage this one had: only
-    /// the bits are cleared (a fresh megabyte-sized buffer per chunk costs
-    /// its page faults, clearing it a pass over it).
-    fn reset(mut self, ylo: i32, yhi: i32, width: i32) -> Cache {
-        let rows = (yhi - ylo + 1).max(0);
-        (self.ylo, self.rows, self.width) = (ylo, rows, width);
-        let n = (rows * width) as usize;
-        self.data.resize(n, ([0.0; 3], 0.0));
-        self.taken.clear();
-        self.taken.resize(n.div_ceil(64), 0);
-        self.lines.clear();
-        self.bars.clear();
-        self
-    }
-
-    fn index(&self, x: i32, y: i32) -> Option<usize> {
-        let r = y - self.ylo;
-        (r >= 0 && r < self.rows && x >= 0 && x < self.width).then(|| (r * self.width + x) as usize)
-    }
-
-    fn get(&self, x: i32, y: i32) -> Option<Sample> {
-        self.index(x, y).filter(|&i| self.taken[i / 64] >> (i % 64) & 1 == 1).map(|i| self.data[i])
-    }
-
-    fn put(&mut self, x: i32, y: i32, s: Sample) {
-        if let Some(i) = self.index(x, y) {
-            self.data[i] = s;
-            self.taken[i / 64] |= 1 << (i % 64);
+    fn give(&self, rows: impl IntoIterator<Item = Row>) {
+        if let Ok(mut f) = self.free.lock() {
+            f.extend(rows);
         }
     }
 }
@@ -193,150 +185,207 @@ struct Params<'a> {
     /// Told of each base line and each band's other rows as their
     /// speculation is done.
     rows_done: &'a (dyn Fn(u64) + Sync),
+    /// Encodes each speculated row while it is in the processor's cache.
+    encoder: Option<&'a Encoder>,
 }
 
-/// One base line as the speculation filled it: y, the line, the samples
-/// taken, each interval's count.
-type SpecLine = (i32, Vec<Sample>, Vec<(i32, i32, Sample)>, Vec<i32>);
+/// Encode `row` for the output, if there is an encoder.
+fn encode(p: &Params, row: &mut Row) {
+    if let Some(e) = p.encoder {
+        row.encoded.clear();
+        e(&row.px, &mut row.encoded);
+        row.fresh = true;
+    }
+}
 
-/// One band's speculation: the samples taken, and its columns.
-type SpecBand = (Vec<(i32, i32, Sample)>, Option<SpecBar>);
+/// A base line as the speculation filled it, every interval with the
+/// forcing `b_in` it was given (the replay keeps those it gives the same:
+/// an interval's ends are grid samples, so its fill depends on nothing else).
+struct LineSpec {
+    y: i32,
+    row: Row,
+    b_in: Vec<i32>,
+    counts: Vec<i32>,
+}
 
-/// Take, in parallel, the samples the chunk will most likely need: each
-/// base line's grid and unforced subdivisions (`lines`: y and call
-/// parity), then each band's unforced columns (`bands`: base y, size),
-/// the band above the first using the exact line `top`.
-///
-/// A band's columns are sampled as soon as its two base lines are (by
-/// whichever thread finishes the second), so no thread waits for all the
-/// lines of the chunk; on one thread, all lines then all bands, in order.
-fn prefetch(p: Params, cache: &mut Cache, lines: &[(i32, bool)], bands: &[(i32, i32)], top: Option<(i32, &[Sample])>) -> Option<(i32, Vec<Sample>)> {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    use std::sync::OnceLock;
-    let (w, source, maxdiff, hstep) = (p.width, p.source, p.maxdiff, p.hstep);
-    let line_of = |(y, odd): (i32, bool)| -> SpecLine {
-        let mut taken = Vec::new();
-        let mut line = vec![([0f32; 3], 0f32); w as usize];
-        let grid = line_grid(w, hstep, odd);
-        for &(x, _, _) in &grid {
-            let s = source.sample(x, y);
-            taken.push((x, y, s));
-            line[x as usize] = s;
-        }
-        let mut fetch = |px: i32, py: i32| {
-            let s = source.sample(px, py);
-            taken.push((px, py, s));
-            s
+/// A band's rows between its base lines as the speculation filled them
+/// (`rows[j − 1]` is scanline y + j), column by column with the forcing
+/// chain of Radiance's fillscanbar over the speculated base lines.
+struct BandSpec {
+    rows: Vec<Row>,
+    b_in: Vec<i32>,
+    counts: Vec<i32>,
+}
+
+/// More than the longest interval: a base line's are at most `hstep`
+/// (23 pixels at -ps 16, the most [`Sampler::new`] allows), a band's
+/// columns `ystep` (11).
+const MAX_SPAN: usize = 64;
+
+/// Subdivide an interval again, with forcing `b`, from its ends: of
+/// scanline `y` from pixel `x` (`along_x`) or of column `x` from row `y`
+/// up. `previous(i)` is the value at interior position `i` when the last
+/// fill sampled it (kept; the rest are sampled anew). Returns the count,
+/// the interval's values and a bit per position sampled this time.
+fn refill(
+    ends: (Sample, Sample),
+    len: i32,
+    (x, y, along_x): (i32, i32, bool),
+    b: i32,
+    maxdiff: Threshold,
+    source: &dyn PixelSource,
+    previous: impl Fn(usize) -> Option<Sample>,
+) -> (i32, [Sample; MAX_SPAN], u64) {
+    let n = len as usize;
+    debug_assert!(n < MAX_SPAN, "sample interval of {n} pixels");
+    let mut v = [([0f32; 3], 0f32); MAX_SPAN];
+    (v[0], v[n]) = ends;
+    let mut fetched = 0u64;
+    let mut fetch = |px: i32, py: i32| {
+        let i = if along_x { px - x } else { py - y } as usize;
+        fetched |= 1 << i;
+        previous(i).unwrap_or_else(|| source.sample(px, py))
+    };
+    let count = fill_interval(&mut v[..=n], x, y, along_x, b, maxdiff, &mut fetch);
+    (count, v, fetched)
+}
+
+/// Fill base line `y` (call parity `odd`) with forcing `forced` in every
+/// interval.
+fn spec_line(p: &Params, pool: &RowPool, y: i32, odd: bool, forced: i32) -> LineSpec {
+    let (w, source) = (p.width, p.source);
+    let mut row = pool.take();
+    let grid = line_grid(w, p.hstep, odd);
+    for &(x, _, _) in &grid {
+        row.px[x as usize] = source.sample(x, y);
+        set_bit(&mut row.sampled, x as usize, true);
+    }
+    let mut counts = Vec::with_capacity(grid.len());
+    let Row { px, sampled, .. } = &mut row;
+    for &(_, start, len) in &grid[1..] {
+        let mut fetch = |qx: i32, qy: i32| {
+            set_bit(sampled, qx as usize, true);
+            source.sample(qx, qy)
         };
-        let mut counts = Vec::with_capacity(grid.len());
-        for &(_, start, len) in &grid[1..] {
-            let seg = &mut line[start as usize..=(start + len) as usize];
-            counts.push(fill_interval(seg, start, y, true, 0, maxdiff, &mut fetch));
-        }
-        (p.rows_done)(1);
-        (y, line, taken, counts)
-    };
-    let spec_lines: Vec<OnceLock<SpecLine>> = lines.iter().map(|_| OnceLock::new()).collect();
-    let spec_bands: Vec<OnceLock<SpecBand>> = bands.iter().map(|_| OnceLock::new()).collect();
-    // The line each band needs at y: `top`, or the speculated one.
-    let source_line = |y: i32| -> Option<usize> {
-        match top {
-            Some((ty, _)) if ty == y => None,
-            _ => lines.iter().position(|l| l.0 == y),
-        }
-    };
-    let line_at = |y: i32| -> Option<&[Sample]> {
-        match top {
-            Some((ty, l)) if ty == y => Some(l),
-            _ => source_line(y).and_then(|j| spec_lines[j].get()).map(|l| l.1.as_slice()),
-        }
-    };
-    // One band's unforced columns, and the samples they took.
-    let bar_of = |y: i32, ysize: i32| -> SpecBand {
-        let mut taken = Vec::new();
-        let (Some(lo), Some(hi)) = (line_at(y), line_at(y + ysize)) else { return (taken, None) };
-        if ysize <= 1 {
-            return (taken, None);
-        }
-        let n = ysize as usize;
-        let mut columns = vec![([0f32; 3], 0f32); (n + 1) * w as usize];
-        let mut counts = Vec::with_capacity(w as usize);
-        let mut fetch = |px: i32, py: i32| {
-            let s = source.sample(px, py);
-            taken.push((px, py, s));
-            s
+        let seg = &mut px[start as usize..=(start + len) as usize];
+        counts.push(fill_interval(seg, start, y, true, forced, p.maxdiff, &mut fetch));
+    }
+    encode(p, &mut row);
+    (p.rows_done)(1);
+    LineSpec { y, row, b_in: vec![forced; counts.len()], counts }
+}
+
+/// Fill the rows between base lines `lo` (scanline y) and `hi` (y + n)
+/// column by column as fillscanbar does.
+fn spec_band(p: &Params, pool: &RowPool, y: i32, n: usize, lo: &[Sample], hi: &[Sample]) -> BandSpec {
+    let mut rows: Vec<Row> = (1..n).map(|_| pool.take()).collect();
+    let mut b_in = Vec::with_capacity(p.width as usize);
+    let mut counts = Vec::with_capacity(p.width as usize);
+    let mut v = vec![([0f32; 3], 0f32); n + 1];
+    let mut b = n as i32;
+    for x in 0..p.width as usize {
+        (v[0], v[n]) = (lo[x], hi[x]);
+        let forced = b / 2;
+        let mut fetch = |qx: i32, qy: i32| {
+            set_bit(&mut rows[(qy - y - 1) as usize].sampled, x, true);
+            p.source.sample(qx, qy)
         };
-        for (x, v) in columns.chunks_mut(n + 1).enumerate() {
-            v[0] = lo[x];
-            v[n] = hi[x];
-            counts.push(fill_interval(v, x as i32, y, false, 0, maxdiff, &mut fetch));
+        b = fill_interval(&mut v, x as i32, y, false, forced, p.maxdiff, &mut fetch);
+        for (r, s) in rows.iter_mut().zip(&v[1..n]) {
+            r.px[x] = *s;
         }
-        let bar = SpecBar { y, lo: lo.to_vec(), hi: hi.to_vec(), columns, counts };
-        (taken, Some(bar))
-    };
-    let band = |i: usize| {
-        let (y, ysize) = bands[i];
-        // Each slot is set once, by the one job that fills it.
-        let _ = spec_bands[i].set(bar_of(y, ysize));
-        // Its base line was counted with the lines.
-        (p.rows_done)(ysize as u64 - 1);
-    };
-    let line = |j: usize| {
-        let _ = spec_lines[j].set(line_of(lines[j]));
-    };
-    if rayon::current_num_threads() <= 1 {
-        (0..lines.len()).for_each(line);
-        (0..bands.len()).for_each(band);
-    } else {
-        // Each band's base lines, and what of them is still to be done.
-        let needs: Vec<Vec<usize>> = bands
-            .iter()
-            .map(|&(y, ysize)| {
-                let mut d: Vec<usize> = [y, y + ysize].into_iter().filter_map(source_line).collect();
-                d.dedup();
-                d
-            })
-            .collect();
-        let waiting: Vec<AtomicUsize> = needs.iter().map(|d| AtomicUsize::new(d.len())).collect();
-        let (band, line, needs, waiting) = (&band, &line, &needs, &waiting);
-        rayon::scope(|s| {
-            for i in (0..bands.len()).filter(|&i| needs[i].is_empty()) {
-                s.spawn(move |_| band(i));
+        b_in.push(forced);
+        counts.push(b);
+    }
+    for r in &mut rows {
+        encode(p, r);
+    }
+    (p.rows_done)(n as u64 - 1);
+    BandSpec { rows, b_in, counts }
+}
+
+/// Radiance's fillscanline decisions for a base line the speculation has
+/// filled (call parity `odd`): each interval's forcing from the densities
+/// `sd` the line above left (`sampdens`, updated here for the line below);
+/// an interval filled with another forcing is filled again, keeping its
+/// samples, and the pixels that changed are marked in `changed`.
+fn settle_line(p: &Params, spec: &mut LineSpec, odd: bool, density: Option<&mut Vec<i32>>, mut changed: Option<&mut [u64]>) {
+    let speculating = changed.is_none();
+    let grid = line_grid(p.width, p.hstep, odd);
+    let intervals = &grid[1..];
+    let LineSpec { y, row, b_in, counts } = spec;
+    let y = *y;
+    debug_assert_eq!(intervals.len(), b_in.len(), "line {y} filled with the other parity");
+    let mut fill = |k: usize, start: i32, len: i32, b: i32| -> i32 {
+        if b_in[k] == b {
+            return counts[k];
+        }
+        let s = start as usize;
+        let ends = (row.px[s], row.px[s + len as usize]);
+        let previous = |i: usize| bit(&row.sampled, s + i).then(|| row.px[s + i]);
+        let (count, v, fetched) = refill(ends, len, (start, y, true), b, p.maxdiff, p.source, previous);
+        for (i, &value) in v.iter().enumerate().take(len as usize).skip(1) {
+            if row.px[s + i] != value {
+                row.fresh = false;
+                if let Some(c) = changed.as_deref_mut() {
+                    set_bit(c, s + i, true);
+                }
             }
-            for j in 0..lines.len() {
-                s.spawn(move |_| {
-                    line(j);
-                    for i in (0..needs.len()).filter(|&i| needs[i].contains(&j)) {
-                        if waiting[i].fetch_sub(1, Ordering::AcqRel) == 1 {
-                            band(i);
-                        }
-                    }
-                });
+            row.px[s + i] = value;
+            set_bit(&mut row.sampled, s + i, fetched >> i & 1 == 1);
+        }
+        (b_in[k], counts[k]) = (b, count);
+        count
+    };
+    match density {
+        Some(sd) => {
+            let mut bl = p.hstep;
+            for (k, &(_, start, len)) in intervals.iter().enumerate() {
+                // The half-step start can make one interval more than
+                // sampdens holds (23 pixels at -ps 4: 5 intervals, 5
+                // entries); rpict then reads the byte after its array,
+                // which we take as 0, no forcing from that side.
+                let b = sd[k].max(sd.get(k + 1).copied().unwrap_or(0));
+                let n = fill(k, start, len, b / 2);
+                sd[k] = if odd { bl } else { n };
+                bl = n;
             }
-        });
-    }
-    let spec_lines: Vec<SpecLine> = spec_lines.into_iter().filter_map(OnceLock::into_inner).collect();
-    for (_, _, taken, _) in &spec_lines {
-        for &(x, y, s) in taken {
-            cache.put(x, y, s);
+            if odd {
+                sd[intervals.len()] = bl;
+            }
+        }
+        None => {
+            let mut b = p.hstep;
+            for (k, &(_, start, len)) in intervals.iter().enumerate() {
+                b = fill(k, start, len, b / 2);
+            }
         }
     }
-    for (taken, bar) in spec_bands.into_iter().filter_map(OnceLock::into_inner) {
-        for &(x, y, s) in &taken {
-            cache.put(x, y, s);
-        }
-        cache.bars.extend(bar);
+    // The speculation encodes what it changed; the replay leaves it to the writer.
+    if speculating && !spec.row.fresh {
+        encode(p, &mut spec.row);
     }
-    let last = spec_lines.iter().min_by_key(|l| l.0).map(|l| (l.0, l.1.clone()));
-    cache.lines = spec_lines.into_iter().map(|(y, l, _, c)| (y, l, c)).collect();
-    last
+}
+
+/// A finished base line and, per pixel, whether it differs from the line
+/// the speculation gave the bands beside it.
+struct BaseLine {
+    row: Row,
+    changed: Vec<u64>,
+}
+
+/// A finished scanline: its pixels and, when the sampler has an encoder
+/// and they are still what it encoded, their encoding.
+pub struct Scanline<'r> {
+    pub px: &'r [Sample],
+    pub encoded: Option<&'r [u8]>,
 }
 
 /// Takes finished rows, top row first, and the fraction of the picture done.
-pub type Emit<'e> = dyn FnMut(&[Vec<Sample>], f64) -> crate::Result<()> + Send + 'e;
+pub type Emit<'e> = dyn FnMut(&[Scanline], f64) -> crate::Result<()> + Send + 'e;
 
-/// Scanlines of a chunk of bands this many at a time.
-const BANDS_PER_CHUNK: usize = 24;
+/// Appends the output's encoding of a scanline's pixels to the buffer.
+pub type Encoder = dyn Fn(&[Sample], &mut Vec<u8>) + Sync;
 
 /// One picture's sampler state.
 pub struct Sampler<'a> {
@@ -355,15 +404,18 @@ pub struct Sampler<'a> {
     rows_done: &'a (dyn Fn(u64) + Sync),
     /// Drawn into every band but the first scanline.
     overlay: Option<&'a dyn BandOverlay>,
+    /// Encodes rows for the output where they are made.
+    encoder: Option<&'a Encoder>,
 }
 
 impl<'a> Sampler<'a> {
-    /// `psample` already limited to 1…16.
+    /// `psample` is limited to 1…16 ([`MAX_DIVISIONS`]), as rpict limits it.
     pub fn new(width: i32, height: i32, psample: i32, maxdiff: Threshold, source: &'a dyn PixelSource) -> Sampler<'a> {
+        let psample = psample.clamp(1, MAX_DIVISIONS);
         let hstep = (psample * 140 + 49) / 99;
         let ystep = (psample * 99 + 70) / 140;
         let density = (hstep > 2).then(|| vec![hstep; (width / hstep + 2) as usize]);
-        Sampler { width, height, hstep, ystep, maxdiff, source, calls: 0, density, rows_done: &|_| {}, overlay: None }
+        Sampler { width, height, hstep, ystep, maxdiff, source, calls: 0, density, rows_done: &|_| {}, overlay: None, encoder: None }
     }
 
     /// Draw `overlay` into each band as rpict draws its small sources:
@@ -375,6 +427,14 @@ impl<'a> Sampler<'a> {
         self
     }
 
+    /// Encode each row for the output with `encoder` in the thread that
+    /// made it (while it is in the processor's cache); [`Scanline::encoded`]
+    /// has it where the row was not changed afterwards.
+    pub fn with_encoder(mut self, encoder: Option<&'a Encoder>) -> Sampler<'a> {
+        self.encoder = encoder;
+        self
+    }
+
     /// Report sampled scanlines to `rows_done` (which must be cheap: it is
     /// called from the rendering threads); they add up to the height.
     pub fn counting_rows(mut self, rows_done: &'a (dyn Fn(u64) + Sync)) -> Sampler<'a> {
@@ -382,217 +442,56 @@ impl<'a> Sampler<'a> {
         self
     }
 
-    /// Fill scanline `y` exactly as Radiance's fillscanline decides,
-    /// taking samples from `cache` where it has them.
-    fn fill_line(&mut self, cache: &mut Cache, line: &mut [Sample], y: i32) {
+    /// Fill base line `y` exactly as Radiance's fillscanline decides, from
+    /// its speculation (settled with the same densities, so normally kept).
+    fn fill_line(&mut self, mut spec: LineSpec) -> BaseLine {
         self.calls += 1;
         let odd = self.calls & 1 == 1;
-        let source = self.source;
-        let spec = cache.lines.iter().position(|l| l.0 == y).map(|k| cache.lines.swap_remove(k));
-        let mut fetch = |px: i32, py: i32| {
-            cache.get(px, py).unwrap_or_else(|| {
-                let s = source.sample(px, py);
-                cache.put(px, py, s);
-                s
-            })
-        };
-        let grid = line_grid(self.width, self.hstep, odd);
-        for &(x, _, _) in &grid {
-            line[x as usize] = fetch(x, y);
-        }
-        let intervals = &grid[1..];
-        match self.density.as_mut() {
-            Some(sd) => {
-                // Each interval's forcing comes from the previous line.
-                let mut bl = self.hstep;
-                for (k, &(_, start, len)) in intervals.iter().enumerate() {
-                    // The half-step start can make one interval more than
-                    // sampdens holds (23 pixels at -ps 4: 5 intervals, 5
-                    // entries); rpict then reads the byte after its array,
-                    // which we take as 0, no forcing from that side.
-                    let b = sd[k].max(sd.get(k + 1).copied().unwrap_or(0));
-                    let range = start as usize..=(start + len) as usize;
-                    let seg = &mut line[range.clone()];
-                    // Unforced, with the same ends: the speculation's answer.
-                    let same = b / 2 == 0
-                        && spec.as_ref().is_some_and(|(_, l, c)| {
-                            k < c.len() && l[*range.start()] == seg[0] && l[*range.end()] == seg[len as usize]
-                        });
-                    let n = match (&spec, same) {
-                        (Some((_, l, c)), true) => {
-                            seg.copy_from_slice(&l[range]);
-                            c[k]
-                        }
-                        _ => fill_interval(seg, start, y, true, b / 2, self.maxdiff, &mut fetch),
-                    };
-                    sd[k] = if odd { bl } else { n };
-                    bl = n;
-                }
-                if odd {
-                    sd[intervals.len()] = bl;
-                }
-            }
-            None => {
-                let mut b = self.hstep;
-                for &(_, start, len) in intervals {
-                    let seg = &mut line[start as usize..=(start + len) as usize];
-                    b = fill_interval(seg, start, y, true, b / 2, self.maxdiff, &mut fetch);
-                }
-            }
-        }
+        let mut changed = vec![0u64; spec.row.sampled.len()];
+        let p = Params { width: self.width, hstep: self.hstep, maxdiff: self.maxdiff, source: self.source, rows_done: self.rows_done, encoder: self.encoder };
+        settle_line(&p, &mut spec, odd, self.density.as_mut(), Some(&mut changed));
+        BaseLine { row: spec.row, changed }
     }
 
-    /// Fill the rows between base lines `rows[0]` (at y) and `rows[ysize]`
-    /// column by column (Radiance's fillscanbar).
-    fn fill_bar(&self, cache: &mut Cache, rows: &mut [Vec<Sample>], y: i32, ysize: i32) {
-        if ysize <= 1 {
-            return;
-        }
-        let n = ysize as usize;
-        let source = self.source;
-        let spec = cache.bars.iter().position(|b| b.y == y).map(|k| cache.bars.swap_remove(k));
-        let mut fetch = |px: i32, py: i32| {
-            cache.get(px, py).unwrap_or_else(|| {
-                let s = source.sample(px, py);
-                cache.put(px, py, s);
-                s
-            })
-        };
-        let mut b = ysize;
-        let mut v = vec![([0f32; 3], 0f32); n + 1];
+    /// Fill the rows of a band between base lines `lo` (scanline y, just
+    /// filled) and `hi` (y + n, finished) column by column as Radiance's
+    /// fillscanbar does, from its speculation: a column with the same ends
+    /// and forcing is kept, the others filled again.
+    fn fill_bar(&self, spec: &mut BandSpec, lo: &BaseLine, hi: &BaseLine, y: i32, n: usize) {
+        let mut b = n as i32;
         for x in 0..self.width as usize {
-            v[0] = rows[0][x];
-            v[n] = rows[n][x];
-            // Unforced, with the same ends: the speculation's column.
-            let reuse = spec.as_ref().filter(|s| b / 2 == 0 && s.lo[x] == v[0] && s.hi[x] == v[n]);
-            let column = match reuse {
-                Some(s) => {
-                    b = s.counts[x];
-                    &s.columns[x * (n + 1)..(x + 1) * (n + 1)]
-                }
-                None => {
-                    b = fill_interval(&mut v, x as i32, y, false, b / 2, self.maxdiff, &mut fetch);
-                    &v[..]
-                }
-            };
-            for j in 1..n {
-                rows[j][x] = column[j];
+            let forced = b / 2;
+            if forced == spec.b_in[x] && !bit(&lo.changed, x) && !bit(&hi.changed, x) {
+                b = spec.counts[x];
+                continue;
             }
+            let rows = &spec.rows;
+            let previous = |j: usize| bit(&rows[j - 1].sampled, x).then(|| rows[j - 1].px[x]);
+            let ends = (lo.row.px[x], hi.row.px[x]);
+            let (count, v, fetched) = refill(ends, n as i32, (x as i32, y, false), forced, self.maxdiff, self.source, previous);
+            for (j, r) in spec.rows.iter_mut().enumerate() {
+                if r.px[x] != v[j + 1] {
+                    r.px[x] = v[j + 1];
+                    r.fresh = false;
+                }
+                set_bit(&mut r.sampled, x, fetched >> (j + 1) & 1 == 1);
+            }
+            b = count;
         }
     }
 
     /// Render the picture band by band from the top; `emit` gets each
     /// finished run of rows, top row first, and the fraction done.
     ///
-    /// Chunks of bands are sampled speculatively in parallel, then replayed
-    /// in Radiance's order (which takes the few samples the speculation
-    /// missed); the replay of one chunk runs beside the speculation for
-    /// the next.
-    ///
-    /// Each band's rows are emitted as it is replayed, beside the
-    /// speculation of the next chunk, so `emit` must be `Send`.
+    /// The base lines and bands are sampled speculatively in parallel and
+    /// replayed in Radiance's order ([`pipeline`]); each band is emitted
+    /// as soon as it is replayed, from whichever thread replays it (so
+    /// `emit` must be `Send`).
     pub fn render(&mut self, emit: &mut Emit) -> crate::Result<()> {
-        let h = self.height;
         if self.hstep == 1 && self.ystep == 1 {
             return self.render_every_pixel(emit);
         }
-        // The bands, as rpict walks them: (base line y, band height).
-        let mut bands = Vec::new();
-        let mut ystep = self.ystep;
-        let mut ypos = h - 1 - ystep;
-        while ypos > -ystep {
-            if ypos < 0 {
-                ystep += ypos;
-                ypos = 0;
-            }
-            bands.push((ypos, ystep));
-            ypos -= ystep;
-        }
-        let chunks: Vec<&[(i32, i32)]> = bands.chunks(BANDS_PER_CHUNK).collect();
-        let params = Params { width: self.width, hstep: self.hstep, maxdiff: self.maxdiff, source: self.source, rows_done: self.rows_done };
-        // Speculation for chunk k: its lines with their call parity.
-        let plan = |k: usize| -> (Vec<(i32, bool)>, i32, i32) {
-            let mut call = 0u32;
-            let mut lines = Vec::new();
-            let top = if k == 0 { h - 1 } else { chunks[k - 1].last().map_or(h - 1, |b| b.0) };
-            // The first line was call 1; each band's base line one more.
-            call += 1 + chunks[..k].iter().map(|c| c.len() as u32).sum::<u32>();
-            for &(y, _) in chunks[k] {
-                call += 1;
-                lines.push((y, call & 1 == 1));
-            }
-            let ylo = chunks[k].last().map_or(top, |b| b.0);
-            (lines, ylo, top)
-        };
-        let speculate = |k: usize, top_line: Option<(i32, Vec<Sample>)>, spare: Cache| -> (Cache, Option<(i32, Vec<Sample>)>) {
-            if k >= chunks.len() {
-                return (spare, None);
-            }
-            let (lines, ylo, top) = plan(k);
-            let mut cache = spare.reset(ylo, top, params.width);
-            let top_ref = top_line.as_ref().map(|(y, l)| (*y, l.as_slice()));
-            let last = prefetch(params, &mut cache, &lines, chunks[k], top_ref);
-            (cache, last)
-        };
-        let w = self.width as usize;
-        let mut rows: Vec<Vec<Sample>> = vec![vec![([0.0; 3], 0.0); w]; (self.ystep + 1) as usize];
-        // The first line, then each chunk.
-        let mut first_cache = Cache::new(h - 1, h - 1, self.width);
-        let mut base = std::mem::take(&mut rows[0]);
-        // Progress counts each line and band as its speculative sampling
-        // (the parallel bulk of the work) finishes, this line first.
-        let mut first_line = |cache: &mut Cache, base: &mut [Sample]| {
-            prefetch(params, cache, &[(h - 1, true)], &[], None);
-            self.fill_line(cache, base, h - 1);
-        };
-        let mut next = if rayon::current_num_threads() > 1 {
-            // Only the first band's columns need the first line: the first
-            // chunk's lines are sampled beside it, those columns in the replay.
-            let ((), next) = rayon::join(|| first_line(&mut first_cache, &mut base), || speculate(0, None, Cache::new(0, -1, 0)));
-            next
-        } else {
-            // One thread samples in the order of the whole (which -dt's
-            // per-thread statistics depend on): this line, then the chunk.
-            first_line(&mut first_cache, &mut base);
-            speculate(0, Some((h - 1, base.clone())), first_cache)
-        };
-        rows[0] = base;
-        let mut spare = Cache::new(0, -1, 0);
-        // Buffers for the rows: each band's are written as soon as it is
-        // done (while they are in the processor's cache), then reused, as
-        // every row but the base line is overwritten before it is read.
-        let mut free: Vec<Vec<Sample>> = Vec::new();
-        for k in 0..chunks.len() {
-            let (mut cache, last) = std::mem::replace(&mut next, (Cache::new(0, -1, 0), None));
-            let chunk = chunks[k];
-            let overlay = self.overlay;
-            let (emit, free) = (&mut *emit, &mut free);
-            let (used, spec) = rayon::join(
-                || -> crate::Result<Cache> {
-                    let mut band = Vec::new();
-                    for &(ypos, ystep) in chunk {
-                        rows.swap(0, ystep as usize);
-                        let mut base = std::mem::take(&mut rows[0]);
-                        self.fill_line(&mut cache, &mut base, ypos);
-                        rows[0] = base;
-                        self.fill_bar(&mut cache, &mut rows[..=ystep as usize], ypos, ystep);
-                        if let Some(o) = overlay {
-                            o.draw(&mut rows[..ystep as usize], ypos)?;
-                        }
-                        for i in (1..=ystep as usize).rev() {
-                            let fresh = free.pop().unwrap_or_else(|| vec![([0.0; 3], 0.0); w]);
-                            band.push(std::mem::replace(&mut rows[i], fresh));
-                        }
-                        emit(&band, (h - 1 - ypos) as f64 / h as f64)?;
-                        free.append(&mut band);
-                    }
-                    Ok(cache)
-                },
-                || speculate(k + 1, last, std::mem::replace(&mut spare, Cache::new(0, -1, 0))),
-            );
-            (next, spare) = (spec, used?);
-        }
-        emit(&rows[..1], 1.0)
+        pipeline::render(self, emit)
     }
 
     /// `-ps 1`: every pixel is a grid sample; compute bands of rows at once.
@@ -604,8 +503,8 @@ impl<'a> Sampler<'a> {
         let mut top = h - 1;
         while top >= 0 {
             let n = band.min(top + 1);
-            let (source, rows_done, overlay) = (self.source, self.rows_done, self.overlay);
-            let rows: Vec<Vec<Sample>> = (0..n)
+            let (source, rows_done, overlay, encoder) = (self.source, self.rows_done, self.overlay, self.encoder);
+            let rows: Vec<(Vec<Sample>, Option<Vec<u8>>)> = (0..n)
                 .into_par_iter()
                 .map(|k| {
                     let y = top - k;
@@ -614,12 +513,18 @@ impl<'a> Sampler<'a> {
                     if let Some(o) = overlay.filter(|_| y < h - 1) {
                         o.draw(std::slice::from_mut(&mut row), y)?;
                     }
+                    let encoded = encoder.map(|e| {
+                        let mut out = Vec::new();
+                        e(&row, &mut out);
+                        out
+                    });
                     rows_done(1);
-                    Ok(row)
+                    Ok((row, encoded))
                 })
                 .collect::<crate::Result<_>>()?;
             top -= n;
-            emit(&rows, (h - 1 - top) as f64 / h as f64)?;
+            let lines: Vec<Scanline> = rows.iter().map(|(px, e)| Scanline { px, encoded: e.as_deref() }).collect();
+            emit(&lines, (h - 1 - top) as f64 / h as f64)?;
         }
         Ok(())
     }
@@ -634,7 +539,7 @@ mod tests {
         let mut out = Vec::new();
         let mut s = Sampler::new(w, h, ps, Threshold { value: 0.05, depth: false }, &f);
         s.render(&mut |rows, _| {
-            out.extend_from_slice(rows);
+            out.extend(rows.iter().map(|r| r.px.to_vec()));
             Ok(())
         })
         .unwrap();
@@ -699,7 +604,7 @@ mod tests {
                 let t = Threshold { value: 0.05, depth: false };
                 let mut s = Sampler::new(17, h, ps, t, &flat).with_overlay(overlay.as_ref().map(|o| o as &dyn BandOverlay));
                 s.render(&mut |rows, _| {
-                    out.extend_from_slice(rows);
+                    out.extend(rows.iter().map(|r| r.px.to_vec()));
                     Ok(())
                 })
                 .unwrap();
@@ -723,6 +628,146 @@ mod tests {
             // it, so that band's columns see different ends and are sampled.
             if ps > 1 {
                 assert!(counts[1] > counts[0], "height {h} -ps {ps}: {counts:?} samples");
+            }
+        }
+    }
+
+    /// Radiance's walk (rpict.c's render loop, fillscanline and
+    /// fillscanbar) with nothing speculated: what the sampler must give.
+    fn serial(w: i32, h: i32, ps: i32, maxdiff: Threshold, f: &dyn Fn(i32, i32) -> Sample, overlay: Option<&dyn BandOverlay>) -> Vec<Vec<Sample>> {
+        let hstep = (ps * 140 + 49) / 99;
+        let mut ystep = (ps * 99 + 70) / 140;
+        let mut density = (hstep > 2).then(|| vec![hstep; (w / hstep + 2) as usize]);
+        let mut calls = 0u32;
+        let mut fetch = |x: i32, y: i32| f(x, y);
+        let mut fill_line = |line: &mut [Sample], y: i32| {
+            calls += 1;
+            let odd = calls & 1 == 1;
+            let grid = line_grid(w, hstep, odd);
+            for &(x, _, _) in &grid {
+                line[x as usize] = f(x, y);
+            }
+            let intervals = &grid[1..];
+            let mut bl = hstep;
+            for (k, &(_, start, len)) in intervals.iter().enumerate() {
+                let seg = &mut line[start as usize..=(start + len) as usize];
+                match density.as_mut() {
+                    Some(sd) => {
+                        let b = sd[k].max(sd.get(k + 1).copied().unwrap_or(0));
+                        let n = fill_interval(seg, start, y, true, b / 2, maxdiff, &mut fetch);
+                        sd[k] = if odd { bl } else { n };
+                        bl = n;
+                    }
+                    None => bl = fill_interval(seg, start, y, true, bl / 2, maxdiff, &mut fetch),
+                }
+            }
+            if let (true, Some(sd)) = (odd, density.as_mut()) {
+                sd[intervals.len()] = bl;
+            }
+        };
+        let mut rows = vec![vec![([0f32; 3], 0f32); w as usize]; ystep as usize + 1];
+        let mut out = Vec::new();
+        fill_line(&mut rows[0], h - 1);
+        let mut ypos = h - 1 - ystep;
+        while ypos > -ystep {
+            if ypos < 0 {
+                ystep += ypos;
+                ypos = 0;
+            }
+            let n = ystep as usize;
+            rows.swap(0, n);
+            fill_line(&mut rows[0], ypos);
+            let mut b = ystep;
+            let mut v = vec![([0f32; 3], 0f32); n + 1];
+            for x in 0..w as usize {
+                (v[0], v[n]) = (rows[0][x], rows[n][x]);
+                b = fill_interval(&mut v, x as i32, ypos, false, b / 2, maxdiff, &mut |x, y| f(x, y));
+                for j in 1..n {
+                    rows[j][x] = v[j];
+                }
+            }
+            if let Some(o) = overlay {
+                o.draw(&mut rows[..n], ypos).unwrap();
+            }
+            out.extend(rows[1..=n].iter().rev().cloned());
+            ypos -= ystep;
+        }
+        out.push(rows[0].clone());
+        out
+    }
+
+    /// A picture with flat areas, ramps, sharp edges and noise.
+    fn scene(x: i32, y: i32) -> Sample {
+        let hash = |a: i32, b: i32| ((a.wrapping_mul(73_856_093) ^ b.wrapping_mul(19_349_663)) as u32 % 1000) as f32;
+        let c = match (x / 9 + y / 7) % 4 {
+            0 => [1.0, 1.0, 1.0],
+            1 => [1.0 + 0.01 * x as f32, 2.0, 0.5 + 0.02 * y as f32],
+            2 => [hash(x, y) + 1.0, 3.0, 3.0],
+            _ => [if (x - 2 * y) % 13 < 6 { 5.0 } else { 0.2 }, 1.0, 1.0],
+        };
+        (c, 1.0 + (x / 11) as f32)
+    }
+
+    #[test]
+    fn speculation_gives_radiances_pictures_exactly() {
+        let t = Threshold { value: 0.05, depth: true };
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            for (w, h) in [(1, 1), (2, 3), (7, 5), (23, 17), (64, 40), (101, 77), (300, 150)] {
+                for ps in [2, 3, 4, 6, 16] {
+                    let want = serial(w, h, ps, t, &scene, None);
+                    let mut got = Vec::new();
+                    pool.install(|| {
+                        let mut s = Sampler::new(w, h, ps, t, &scene);
+                        s.render(&mut |rows, _| {
+                            got.extend(rows.iter().map(|r| r.px.to_vec()));
+                            Ok(())
+                        })
+                        .unwrap()
+                    });
+                    assert_eq!(got.len(), want.len(), "{w}x{h} -ps {ps}, {threads} threads");
+                    for (r, (a, b)) in got.iter().zip(&want).enumerate() {
+                        assert!(a == b, "{w}x{h} -ps {ps}, {threads} threads: row {r} differs");
+                    }
+                }
+            }
+        }
+    }
+
+    /// Brightens a diagonal stripe: its base-line changes must reach the
+    /// band below, interpolated from them.
+    struct Stripe;
+
+    impl BandOverlay for Stripe {
+        fn draw(&self, rows: &mut [Vec<Sample>], y0: i32) -> crate::Result<()> {
+            for (j, row) in rows.iter_mut().enumerate() {
+                for (x, p) in row.iter_mut().enumerate() {
+                    if (x as i32 - (y0 + j as i32)).rem_euclid(17) < 3 {
+                        p.0[1] += 40.0;
+                    }
+                }
+            }
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn overlays_change_what_the_band_below_interpolates() {
+        let t = Threshold { value: 0.05, depth: false };
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            for (w, h, ps) in [(64, 40, 4), (101, 77, 6), (50, 31, 2)] {
+                let want = serial(w, h, ps, t, &scene, Some(&Stripe));
+                let mut got = Vec::new();
+                pool.install(|| {
+                    let mut s = Sampler::new(w, h, ps, t, &scene).with_overlay(Some(&Stripe));
+                    s.render(&mut |rows, _| {
+                        got.extend(rows.iter().map(|r| r.px.to_vec()));
+                        Ok(())
+                    })
+                    .unwrap()
+                });
+                assert!(got == want, "{w}x{h} -ps {ps}, {threads} threads");
             }
         }
     }
