@@ -41,11 +41,10 @@ pub trait BandOverlay: Sync {
 }
 
 /// Radiance's `bigdiff`: does any channel differ by more than `md` relatively?
+/// The difference is of the single-precision values (C's float − float),
+/// compared in double with `md` times the other value.
 pub(crate) fn big_diff(a: &Col, b: &Col, md: f64) -> bool {
-    (0..3).any(|i| {
-        let (x, y) = (a[i] as f64, b[i] as f64);
-        x - y > md * y || y - x > md * x
-    })
+    (0..3).any(|i| ((a[i] - b[i]) as f64 > md * b[i] as f64) | ((b[i] - a[i]) as f64 > md * a[i] as f64))
 }
 
 /// `-pt`, and whether depth differences count too (only when a depth file
@@ -73,8 +72,9 @@ fn fill_interval<F: FnMut(i32, i32) -> Sample>(
         return 0;
     }
     let half = len >> 1;
-    let (z0, zl) = (line[0].1 as f64, line[len as usize].1 as f64);
-    let depth_differs = maxdiff.depth && 2.0 * (z0 - zl).abs() > maxdiff.value * (z0 + zl);
+    let (z0, zl) = (line[0].1, line[len as usize].1);
+    // As the C: the depths' difference and sum in single precision.
+    let depth_differs = maxdiff.depth && 2.0 * ((z0 - zl) as f64).abs() > maxdiff.value * (z0 + zl) as f64;
     let ncut = if b > 0 || depth_differs || big_diff(&line[0].0, &line[len as usize].0, maxdiff.value) {
         let (px, py) = if along_x { (x + half, y) } else { (x, y + half) };
         line[half as usize] = fetch(px, py);
@@ -89,7 +89,8 @@ fn fill_interval<F: FnMut(i32, i32) -> Sample>(
             let b = (c0[i] as f64 * (1.0 - ratio)) as f32;
             c[i] = a + b;
         }
-        let z = (zl * ratio) as f32 + (z0 * (1.0 - ratio)) as f32;
+        // `z = zl·ratio` (stored as a float), then `z += z0·(1 − ratio)` in double.
+        let z = ((zl as f64 * ratio) as f32 as f64 + z0 as f64 * (1.0 - ratio)) as f32;
         line[half as usize] = (c, z);
         0
     };
