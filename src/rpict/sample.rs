@@ -72,10 +72,35 @@ fn fill_interval<F: FnMut(i32, i32) -> Sample>(
         return 0;
     }
     let half = len >> 1;
+    let mut n = fill_midpoint(line, x, y, along_x, b, maxdiff, fetch);
+    let (nx, ny) = if along_x { (x + half, y) } else { (x, y + half) };
+    n += fill_part(&mut line[..=half as usize], x, y, along_x, (b - 1) / 2, maxdiff, fetch);
+    n += fill_part(&mut line[half as usize..], nx, ny, along_x, b / 2, maxdiff, fetch);
+    n
+}
+
+/// [`fill_interval`] of a half: nothing for one pixel, just the middle for
+/// two (no recursion for either).
+#[inline(always)]
+fn fill_part<F: FnMut(i32, i32) -> Sample>(part: &mut [Sample], x: i32, y: i32, along_x: bool, b: i32, maxdiff: Threshold, fetch: &mut F) -> i32 {
+    match part.len() {
+        0..=2 => 0,
+        3 => fill_midpoint(part, x, y, along_x, b, maxdiff, fetch),
+        _ => fill_interval(part, x, y, along_x, b, maxdiff, fetch),
+    }
+}
+
+/// The middle pixel of an interval of `line` (at least two long): sampled
+/// when forced (`b` > 0) or when the ends differ by more than the
+/// threshold, else interpolated. Returns the samples taken (0 or 1).
+#[inline(always)]
+fn fill_midpoint<F: FnMut(i32, i32) -> Sample>(line: &mut [Sample], x: i32, y: i32, along_x: bool, b: i32, maxdiff: Threshold, fetch: &mut F) -> i32 {
+    let len = line.len() as i32 - 1;
+    let half = len >> 1;
     let (z0, zl) = (line[0].1, line[len as usize].1);
     // As the C: the depths' difference and sum in single precision.
     let depth_differs = maxdiff.depth && 2.0 * ((z0 - zl) as f64).abs() > maxdiff.value * (z0 + zl) as f64;
-    let ncut = if b > 0 || depth_differs || big_diff(&line[0].0, &line[len as usize].0, maxdiff.value) {
+    if b > 0 || depth_differs || big_diff(&line[0].0, &line[len as usize].0, maxdiff.value) {
         let (px, py) = if along_x { (x + half, y) } else { (x, y + half) };
         line[half as usize] = fetch(px, py);
         1
@@ -93,17 +118,7 @@ fn fill_interval<F: FnMut(i32, i32) -> Sample>(
         let z = ((zl as f64 * ratio) as f32 as f64 + z0 as f64 * (1.0 - ratio)) as f32;
         line[half as usize] = (c, z);
         0
-    };
-    // Halves of one pixel have nothing to fill (no call for them).
-    let mut n = ncut;
-    if half > 1 {
-        n += fill_interval(&mut line[..=half as usize], x, y, along_x, (b - 1) / 2, maxdiff, fetch);
     }
-    if len - half > 1 {
-        let (nx, ny) = if along_x { (x + half, y) } else { (x, y + half) };
-        n += fill_interval(&mut line[half as usize..], nx, ny, along_x, b / 2, maxdiff, fetch);
-    }
-    n
 }
 
 /// One scanline: its pixels, and which of them hold a sample rather than
