@@ -286,7 +286,6 @@ fn spec_line(p: &Params, pool: &RowPool, y: i32, odd: bool, forced: i32) -> Line
         let seg = &mut px[start as usize..=(start + len) as usize];
         counts.push(fill_interval(seg, start, y, true, forced, p.maxdiff, &mut fetch));
     }
-    encode(p, &mut row);
     (p.rows_done)(1);
     LineSpec { y, row, b_in: vec![forced; counts.len()], counts }
 }
@@ -377,7 +376,8 @@ fn settle_line(p: &Params, spec: &mut LineSpec, odd: bool, density: Option<&mut 
             }
         }
     }
-    // The speculation encodes what it changed; the replay leaves it to the writer.
+    // The speculation encodes the settled line (what the replay normally
+    // keeps); what the replay changes is left to the writer.
     if speculating && !spec.row.fresh {
         encode(p, &mut spec.row);
     }
