@@ -17,7 +17,7 @@ use crate::{Color, Vec3};
 
 thread_local! {
     /// Each worker thread keeps its direct-lighting buffers between rays.
-    static BUFFERS: RefCell<DirectBuffers> = RefCell::new(DirectBuffers::default());
+    static BUFFERS: RefCell<Option<Box<DirectBuffers>>> = const { RefCell::new(None) };
 }
 
 pub struct Renderer {
@@ -125,13 +125,14 @@ impl Renderer {
         shoot: impl FnOnce(&mut Tracer) -> Ray,
         report: impl FnOnce(&Tracer, &Ray) -> T,
     ) -> (T, Vec<RayRecord>, Option<crate::Error>) {
-        let mut tracer = Tracer::new(&self.scene, seed);
+        // The thread's buffers (fresh ones when a ray is traced inside another).
+        let buffers = BUFFERS.with(|b| b.borrow_mut().take()).unwrap_or_default();
+        let mut tracer = Tracer::with_buffers(&self.scene, seed, buffers);
         tracer.cast_only = !request.shade;
         if request.trace {
             tracer.trace_log = Some(Vec::new());
             tracer.follow_sources = request.trace_shadow;
         }
-        BUFFERS.with(|b| std::mem::swap(&mut tracer.buffers, &mut b.borrow_mut()));
         let r = shoot(&mut tracer);
         let primary = report(&tracer, &r);
         let trace = tracer.trace_log.take().unwrap_or_default();
@@ -139,7 +140,8 @@ impl Renderer {
         if let Some(ev) = tracer.eval.take() {
             tracer.buffers.eval_state = ev.suspend();
         }
-        BUFFERS.with(|b| std::mem::swap(&mut tracer.buffers, &mut b.borrow_mut()));
+        let buffers = tracer.into_buffers();
+        BUFFERS.with(|b| *b.borrow_mut() = Some(buffers));
         if self.ambient_file.is_some() && self.scene.ambient.new_count() >= AMBIENT_SYNC_RECORDS {
             if let Err(e) = self.sync_ambient(false) {
                 crate::error::warning(e);

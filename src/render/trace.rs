@@ -51,7 +51,9 @@ pub struct Tracer<'a> {
     pub trace_log: Option<Vec<RayRecord>>,
     /// `-oT`: follow shadow rays into their sources, as Radiance's SFOLLOW.
     pub follow_sources: bool,
-    pub(crate) buffers: crate::render::direct::DirectBuffers,
+    /// Boxed, so that a thread's buffers move in and out of each ray's
+    /// tracer as a pointer.
+    pub(crate) buffers: Box<crate::render::direct::DirectBuffers>,
     /// Ambient recursion depth (`rdepth` in multambient).
     pub(crate) ambient_depth: u32,
     /// Evaluates pattern, texture and mixture functions; made on first use.
@@ -62,6 +64,11 @@ pub struct Tracer<'a> {
 
 impl<'a> Tracer<'a> {
     pub fn new(rs: &'a RenderScene, seed: u64) -> Tracer<'a> {
+        Tracer::with_buffers(rs, seed, Box::default())
+    }
+
+    /// A tracer that works in `buffers` (a thread's, kept between rays).
+    pub(crate) fn with_buffers(rs: &'a RenderScene, seed: u64, buffers: Box<crate::render::direct::DirectBuffers>) -> Tracer<'a> {
         Tracer {
             rs,
             rng: Rng::new(seed),
@@ -69,11 +76,16 @@ impl<'a> Tracer<'a> {
             cast_only: false,
             trace_log: None,
             follow_sources: false,
-            buffers: Default::default(),
+            buffers,
             ambient_depth: 0,
             eval: None,
             fatal: None,
         }
+    }
+
+    /// The buffers, for the next ray's tracer.
+    pub(crate) fn into_buffers(self) -> Box<crate::render::direct::DirectBuffers> {
+        self.buffers
     }
 
     pub fn reseed(&mut self, seed: u64) {
