@@ -3,7 +3,8 @@
 # settings on radiance-scenes/room, outdoor and office (their view.vf, real
 # oconv's frozen octree): rpict's defaults (-ps 4 adaptive sampling) and
 # -ps 1 (every pixel), at -ab 0 and, when our renderer accepts it, -ab 1.
-# Each case is run REPS times (default 3) and the best wall time kept.
+# Each case is run REPS times (default 3), real and ours alternating, and
+# the best wall time of each kept.
 # Writes the table to docs/rpict-benchmark.md (and prints it).
 #
 #   benches/rpict.sh [REPS] [RESOLUTION] [AB1_RESOLUTION]
@@ -27,17 +28,19 @@ trap 'rm -rf "$work"' EXIT
 (cd "$repo" && cargo build --release --quiet --bin rpict)
 ours="${CARGO_TARGET_DIR:-$repo/target}/release/rpict"
 
-best() { # command... ; best wall time in seconds of $reps runs, or "failed"
-  local b="" t0 t1 t
-  for _ in $(seq "$reps"); do
-    t0=$(date +%s.%N)
-    if ! "$@" > "$work/out.hdr" 2>"$work/err"; then echo failed; return; fi
-    t1=$(date +%s.%N)
-    "$bin/getinfo" -d < "$work/out.hdr" | grep -q "^-Y" || { echo failed; return; }
-    t=$(echo "$t1 - $t0" | bc -l)
-    if [ -z "$b" ] || [ "$(echo "$t < $b" | bc -l)" = 1 ]; then b=$t; fi
-  done
-  printf '%.3f' "$b"
+run_once() { # command... ; wall time in seconds of one run, or "failed"
+  local t0 t1
+  t0=$(date +%s.%N)
+  if ! "$@" > "$work/out.hdr" 2>"$work/err"; then echo failed; return; fi
+  t1=$(date +%s.%N)
+  "$bin/getinfo" -d < "$work/out.hdr" | grep -q "^-Y" || { echo failed; return; }
+  echo "$t1 - $t0" | bc -l
+}
+
+faster() { # a b ; the smaller, "failed" if either failed
+  if [ "$1" = failed ] || [ "$2" = failed ]; then echo failed
+  elif [ -z "$1" ] || [ "$(echo "$2 < $1" | bc -l)" = 1 ]; then echo "$2"
+  else echo "$1"; fi
 }
 
 table="| scene | settings | real rpict (s) | ours (s) | speed-up |
@@ -56,8 +59,15 @@ for scene in room outdoor office; do
         echo "ours refuses -ab $ab (not on this branch yet): skipped" >&2
         continue
       fi
-      real_t=$(cd "$dir" && best "$bin/rpict" $opts "$work/$scene.oct")
-      ours_t=$(cd "$dir" && best "$ours" $opts "$work/$scene.oct")
+      # Real and ours alternate, so a change in the machine's load between
+      # runs reaches both.
+      real_t="" ours_t=""
+      for _ in $(seq "$reps"); do
+        real_t=$(faster "$real_t" "$(cd "$dir" && run_once "$bin/rpict" $opts "$work/$scene.oct")")
+        ours_t=$(faster "$ours_t" "$(cd "$dir" && run_once "$ours" $opts "$work/$scene.oct")")
+      done
+      [ "$real_t" = failed ] || real_t=$(printf '%.3f' "$real_t")
+      [ "$ours_t" = failed ] || ours_t=$(printf '%.3f' "$ours_t")
       ratio="-"
       if [ "$real_t" != failed ] && [ "$ours_t" != failed ]; then
         ratio=$(printf '%.2fx' "$(echo "$real_t / $ours_t" | bc -l)")
@@ -71,8 +81,8 @@ echo "$table"
 {
   echo "# rpict benchmark"
   echo
-  echo "Made by \`benches/rpict.sh $reps $res0 $res1\` on $(nproc) cores ($(date -u +%Y-%m-%d)); best of $reps runs,"
-  echo "wall time, real rpict (one process) against ours (release, all cores)."
+  echo "Made by \`benches/rpict.sh $reps $res0 $res1\` on $(nproc) cores ($(date -u +%Y-%m-%d)); best of $reps runs"
+  echo "(real and ours alternating), wall time, real rpict (one process) against ours (release, all cores)."
   echo
   echo "$table"
 } > "$repo/docs/rpict-benchmark.md"
