@@ -412,3 +412,36 @@ fn small_light_sources_are_drawn_as_real_rpict_draws_them() {
     eprintln!("{}", report.join("\n"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A pattern that names an undefined variable stops rpict as it stops real
+/// rpict ("rpict: foo: undefined variable", exit 1): one error naming the
+/// file, line and object, a non-zero exit, and the scanlines above the
+/// band that met it written, at -ps 4 and at -ps 1.
+#[test]
+fn a_fatal_error_in_a_pattern_stops_the_picture() {
+    let dir = std::env::temp_dir().join(format!("rpict-fatal-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = "void light lamp\n0\n0\n3 100 100 100\n\nlamp sphere bulb\n0\n0\n4 0 0 5 0.5\n\n\
+                 void brightfunc bad\n2 foo .\n0\n0\n\nbad plastic p\n0\n0\n5 .5 .5 .5 0 0\n\n\
+                 p sphere ball\n0\n0\n4 0 0 0 1\n";
+    std::fs::write(dir.join("bad.rad"), scene).unwrap();
+    let oct = Command::new(env!("CARGO_BIN_EXE_oconv")).arg("bad.rad").current_dir(&dir).output().unwrap();
+    assert!(oct.status.success(), "{}", String::from_utf8_lossy(&oct.stderr));
+    std::fs::write(dir.join("bad.oct"), &oct.stdout).unwrap();
+    for ps in ["4", "1"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_rpict"))
+            .args(["-ps", ps, "-vp", "0", "-5", "0", "-vd", "0", "1", "0", "-vu", "0", "0", "1", "-x", "64", "-y", "64", "bad.oct"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "-ps {ps}: {err}");
+        assert_eq!(err.lines().count(), 1, "-ps {ps}: {err}");
+        assert!(err.contains("bad.rad:11") && err.contains("foo: undefined variable") && err.contains("brightfunc \"bad\""), "-ps {ps}: {err}");
+        // The ball is in the middle: the scanlines above it are written,
+        // not the whole picture.
+        let n = out.stdout.len();
+        assert!(n > 100 && n < 64 * 64 * 4 / 2, "-ps {ps}: {n} bytes written");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -111,10 +111,14 @@ pub trait RayTracer: Sync {
     fn trace(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> TracedRay;
 
     /// The value and effective length of the same ray, all rpict keeps of
-    /// a pixel (tracers may skip making the rest of the record).
-    fn trace_value(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> (Color, f64) {
-        let rec = self.trace(origin, direction, request, seed).primary;
-        (rec.value, rec.effective_length)
+    /// a pixel (tracers may skip making the rest of the record), or the
+    /// fatal error met tracing it.
+    fn trace_value(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> crate::Result<(Color, f64)> {
+        let t = self.trace(origin, direction, request, seed);
+        match t.error {
+            Some(e) => Err(e),
+            None => Ok((t.primary.value, t.primary.effective_length)),
+        }
     }
 
     /// The scene whose object indices the records name.
@@ -145,7 +149,7 @@ impl<T: RayTracer + ?Sized> RayTracer for &'static T {
         (**self).trace(origin, direction, request, seed)
     }
 
-    fn trace_value(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> (Color, f64) {
+    fn trace_value(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> crate::Result<(Color, f64)> {
         (**self).trace_value(origin, direction, request, seed)
     }
 

@@ -177,10 +177,13 @@ impl RayTracer for Renderer {
         self.traced(request, seed, |tracer| shoot_primary(tracer, origin, direction, dir, request))
     }
 
-    fn trace_value(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> (Color, f64) {
+    fn trace_value(&self, origin: Vec3, direction: Vec3, request: &Request, seed: u64) -> Result<(Color, f64)> {
         let dir = direction.normalize();
         let shoot = |tracer: &mut Tracer| shoot_primary(tracer, origin, direction, dir, request);
-        self.traced_with(request, seed, shoot, |_, r| (r.value, r.effective_length())).0
+        match self.traced_with(request, seed, shoot, |_, r| (r.value, r.effective_length())) {
+            (_, _, Some(e)) => Err(e),
+            (value, _, None) => Ok(value),
+        }
     }
 
     fn trace_to_source(&self, origin: Vec3, direction: Vec3, rmax: f64, source: usize, seed: u64) -> TracedRay {

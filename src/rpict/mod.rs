@@ -105,9 +105,23 @@ pub struct PixelRays<'a> {
     /// `-pd`: the aperture diameter (0: a pinhole).
     pub aperture: f64,
     pub request: Request,
+    /// The fatal error a pixel's ray met (an undefined name in a pattern,
+    /// say), of the highest scanline y that met one: the picture stops
+    /// before the band with that scanline, as rpict stops there.
+    pub fatal: std::sync::Mutex<Option<(i32, Error)>>,
 }
 
 impl PixelRays<'_> {
+    /// The fatal error met at scanline `lowest` or above, if any (taken:
+    /// reported once).
+    pub fn fatal_at_or_above(&self, lowest: i32) -> Option<Error> {
+        let mut fatal = self.fatal.lock().unwrap_or_else(|e| e.into_inner());
+        if fatal.as_ref().is_some_and(|(y, _)| *y >= lowest) {
+            return fatal.take().map(|(_, e)| e);
+        }
+        None
+    }
+
     /// The primary ray through pixel (x, y), y from the bottom (rpict's
     /// pixvalue: viewray, then jitteraperture).
     pub fn ray(&self, x: i32, y: i32) -> Option<crate::view::ViewRay> {
@@ -132,8 +146,16 @@ impl sample::PixelSource for PixelRays<'_> {
         let dir: Vec3 = if limited { r.dir * r.rmax } else { r.dir };
         let request = Request { limit_distance: limited, ..self.request };
         let seed = (self.frame.number as u64) << 42 | (y as u64) * self.frame.width as u64 + x as u64;
-        let (c, length) = self.tracer.trace_value(r.org, dir, &request, seed);
-        ([c.x as f32, c.y as f32, c.z as f32], length as f32)
+        match self.tracer.trace_value(r.org, dir, &request, seed) {
+            Ok((c, length)) => ([c.x as f32, c.y as f32, c.z as f32], length as f32),
+            Err(e) => {
+                let mut fatal = self.fatal.lock().unwrap_or_else(|e| e.into_inner());
+                if fatal.as_ref().is_none_or(|(fy, _)| y > *fy) {
+                    *fatal = Some((y, e));
+                }
+                ([0.0; 3], 0.0)
+            }
+        }
     }
 }
 
@@ -408,13 +430,22 @@ fn render_frame(
         jitter: o.pixel_jitter,
         aperture: o.aperture,
         request: Request { shade: true, ..Request::default() },
+        fatal: std::sync::Mutex::new(None),
     };
     let done_before = salvaged as f64 / frame.height as f64;
     progress.begin(100.0 * done_before);
     let mode = progress.mode;
     let threshold = sample::Threshold { value: o.threshold, depth: depth_file.is_some() };
     let encoder: Option<&sample::Encoder> = writer.writes_rgbe().then_some(&output::encode_row);
+    // Scanlines written so far, from the top of what is sampled.
+    let sampled_height = frame.height - salvaged;
+    let mut written = 0;
     let mut emit = |rows: &[Scanline], done: f64| -> Result<()> {
+        // A band with a pixel whose ray failed is not written; the run stops.
+        if let Some(e) = rays.fatal_at_or_above(sampled_height - written - rows.len() as i32) {
+            return Err(e);
+        }
+        written += rows.len() as i32;
         if let Some(z) = depth.as_mut() {
             let bytes: Vec<u8> = rows.iter().flat_map(|r| r.px).flat_map(|s| s.1.to_ne_bytes()).collect();
             z.write_all(&bytes).map_err(|e| Error::io("write error in render", &e))?;
@@ -440,6 +471,9 @@ fn render_frame(
             .with_encoder(encoder)
             .render(&mut emit)
     })?;
+    if let Some(e) = rays.fatal_at_or_above(i32::MIN) {
+        return Err(e);
+    }
     if let Some(mut z) = depth {
         z.flush().map_err(|e| Error::io("write error in render", &e))?;
     }
