@@ -15,5 +15,6 @@ fn open(setup: &RpictSetup) -> Result<Opened> {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     radiance::error::set_progname(args.first().map(String::as_str).unwrap_or("rpict"));
-    radiance::error::exit_with(radiance::rpict::run(args, open));
+    // Real rpict reports its progress after a fatal error (its quit).
+    radiance::error::exit_with_then(radiance::rpict::run(args, open), radiance::rpict::progress::report_after_error);
 }

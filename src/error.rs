@@ -119,9 +119,19 @@ pub fn report(err: &Error) -> i32 {
 
 /// Run a tool's body and exit with its code; a closed pipe ends quietly.
 pub fn exit_with(result: Result<()>) -> ! {
+    exit_with_then(result, || {})
+}
+
+/// As [`exit_with`], calling `after` once an error is printed (rpict's
+/// progress report after a fatal error).
+pub fn exit_with_then(result: Result<()>, after: impl FnOnce()) -> ! {
     match result {
         Ok(()) => std::process::exit(0),
         Err(e) if e.message.contains("Broken pipe") => std::process::exit(0),
-        Err(e) => std::process::exit(report(&e)),
+        Err(e) => {
+            let code = report(&e);
+            after();
+            std::process::exit(code)
+        }
     }
 }

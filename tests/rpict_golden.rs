@@ -152,9 +152,18 @@ fn view_files_and_errors() {
     assert!(out.status.success());
     let p = read_picture(&mut &out.stdout[..]).unwrap();
     assert!(p.info.lines.iter().any(|l| l.starts_with("VIEW= -vth -vp 0 -3 1.5")));
+    // A failure gives the message, then (as real rpict's quit) a progress
+    // report line.
     let err = |args: &[&str]| {
         let out = rpict(args);
-        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+        let text = String::from_utf8_lossy(&out.stderr).into_owned();
+        if out.status.success() {
+            return (out.status.code(), text);
+        }
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 2, "{args:?}: {text}");
+        assert!(is_report(lines[1], "0.00"), "{args:?}: {text}");
+        (out.status.code(), format!("{}\n", lines[0]))
     };
     assert_eq!(err(&["-vtq", "scene.oct"]), (Some(1), "rpict: fatal - unknown view type\n".into()));
     assert_eq!(err(&["-vh", "190", "scene.oct"]), (Some(1), "rpict: fatal - illegal horizontal view size\n".into()));
@@ -218,6 +227,28 @@ fn exr_and_png_beside_hdr() {
         assert_eq!(p.0, want, "pixel {i}");
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Is `line` rpict's report line (`rpict: N rays, P% after Uu Ss Rr hours
+/// on HOST (PID n)`) with P = `pct`?
+fn is_report(line: &str, pct: &str) -> bool {
+    line.strip_prefix("rpict: ")
+        .and_then(|l| l.split_once(" rays, "))
+        .is_some_and(|(n, rest)| n.parse::<u64>().is_ok() && rest.starts_with(&format!("{pct}% after ")) && rest.ends_with(')'))
+}
+
+/// The report counts rays cast, shadow rays and all, as rpict's `nrays`
+/// does, not pixels: at -ps 1 at least one shadow ray per pixel that sees
+/// a lit surface.
+#[test]
+fn reports_count_rays_not_pixels() {
+    let out = rpict(&["-x", "16", "-y", "16", "-ps", "1", "-t", "1", "scene.oct"]);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let last = err.lines().last().unwrap_or_default();
+    assert!(is_report(last, "100.00"), "{err}");
+    let rays: u64 = last["rpict: ".len()..].split_once(' ').and_then(|(n, _)| n.parse().ok()).unwrap();
+    assert!(rays > 2 * 16 * 16, "{rays} rays for 256 pixels: {err}");
 }
 
 #[test]
@@ -436,8 +467,11 @@ fn a_fatal_error_in_a_pattern_stops_the_picture() {
             .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "-ps {ps}: {err}");
-        assert_eq!(err.lines().count(), 1, "-ps {ps}: {err}");
-        assert!(err.contains("bad.rad:11") && err.contains("foo: undefined variable") && err.contains("brightfunc \"bad\""), "-ps {ps}: {err}");
+        // The error, then rpict's report line.
+        let lines: Vec<&str> = err.lines().collect();
+        assert_eq!(lines.len(), 2, "-ps {ps}: {err}");
+        assert!(lines[0].contains("bad.rad:11") && lines[0].contains("foo: undefined variable") && lines[0].contains("brightfunc \"bad\""), "-ps {ps}: {err}");
+        assert!(lines[1].starts_with("rpict: ") && lines[1].contains(" rays, ") && !lines[1].contains(" 100.00% "), "-ps {ps}: {err}");
         // The ball is in the middle: the scanlines above it are written,
         // not the whole picture.
         let n = out.stdout.len();

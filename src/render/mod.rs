@@ -4,6 +4,7 @@ pub mod direct;
 pub mod options;
 pub mod random;
 pub mod ray;
+pub mod ray_count;
 pub mod record;
 pub mod renderer;
 pub mod scene;

@@ -140,6 +140,7 @@ impl Renderer {
         if let Some(ev) = tracer.eval.take() {
             tracer.buffers.eval_state = ev.suspend();
         }
+        crate::render::ray_count::add(tracer.rays.get());
         let buffers = tracer.into_buffers();
         BUFFERS.with(|b| *b.borrow_mut() = Some(buffers));
         if self.ambient_file.is_some() && self.scene.ambient.new_count() >= AMBIENT_SYNC_RECORDS {

@@ -248,6 +248,7 @@ impl ShadowCache {
     fn cast(&mut self, rs: &RenderScene, sn: usize, org: Vec3, dir: Vec3) {
         let src = &rs.sources[sn];
         let mut org = org;
+        let mut cast = 1;
         while let Some(h) = crate::render::trace::nearest_hit(rs, org, dir, FHUGE) {
             let point = org + dir * h.t;
             if reliable_blocker(rs, src, h.obj) {
@@ -255,10 +256,12 @@ impl ShadowCache {
                 if let Some(s) = self.slot(sn, point - dir, -dir) {
                     self.initial[s] = h.obj as u32;
                 }
-                return;
+                break;
             }
             org = point + dir * (10.0 * FTINY);
+            cast += 1;
         }
+        crate::render::ray_count::add(cast);
     }
 }
 

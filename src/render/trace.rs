@@ -60,6 +60,8 @@ pub struct Tracer<'a> {
     pub(crate) eval: Option<crate::cal::Evaluator<'a>>,
     /// The first fatal error met tracing this ray.
     pub fatal: Option<crate::Error>,
+    /// Rays this tracer cast into the scene ([`crate::render::ray_count`]).
+    pub(crate) rays: std::cell::Cell<u64>,
 }
 
 impl<'a> Tracer<'a> {
@@ -80,6 +82,7 @@ impl<'a> Tracer<'a> {
             ambient_depth: 0,
             eval: None,
             fatal: None,
+            rays: std::cell::Cell::new(0),
         }
     }
 
@@ -160,6 +163,7 @@ impl<'a> Tracer<'a> {
     /// also ends early at a surface that certainly blocks a shadow ray
     /// before it reaches the source (`Hit::Blocked`, nothing set).
     pub fn local_hit_or_blocked(&self, r: &mut Ray, shadow_until: Option<(ObjIndex, f64)>, stop: bool) -> Hit {
+        self.rays.set(self.rays.get() + 1);
         let tmax = if r.rmax > FTINY { r.rmax } else { crate::render::record::FHUGE };
         let rs = self.rs;
         let (org, dir) = (r.org, r.dir);

@@ -451,7 +451,6 @@ fn render_frame(
             z.write_all(&bytes).map_err(|e| Error::io("write error in render", &e))?;
         }
         writer.rows(rows)?;
-        progress.rays += rows.iter().map(|r| r.px.len() as u64).sum::<u64>();
         writer.flush()?;
         progress.update(100.0 * (done_before + (1.0 - done_before) * done));
         Ok(())

@@ -49,37 +49,55 @@ fn time_now() -> i64 {
 /// time is the program's, the ray count goes on across frames.
 pub struct Progress {
     pub mode: Mode,
-    start: i64,
     last: i64,
-    /// Pixels written so far (our count for the report's "rays").
-    pub rays: u64,
+}
+
+/// The percentage done that the last report had, or would have had.
+static PCT_DONE: AtomicU64 = AtomicU64::new(0);
+
+/// The program's start, as rpict's `tstart` (set by the first [`Progress`]).
+static START: std::sync::OnceLock<i64> = std::sync::OnceLock::new();
+
+/// Print a report line: `N rays, P% after Uu Ss Rr hours on HOST (PID n)`,
+/// N the rays cast so far, R whole seconds since the start.
+fn print_report(pct: f64, now: i64) {
+    let start = *START.get_or_init(|| now);
+    let (u, s) = cpu_times();
+    eprintln!(
+        "{}: {} rays, {:4.2}% after {:.3}u {:.3}s {:.3}r hours on {} (PID {})",
+        crate::error::progname(),
+        crate::render::ray_count::total(),
+        pct,
+        u / 3600.0,
+        s / 3600.0,
+        (now - start) as f64 / 3600.0,
+        hostname(),
+        std::process::id()
+    );
+}
+
+/// rpict's report after a fatal error (its `quit`): the rays so far and
+/// the percentage of the frame done, whether or not `-t` was given.
+pub fn report_after_error() {
+    print_report(f64::from_bits(PCT_DONE.load(Ordering::Relaxed)), time_now());
 }
 
 impl Progress {
     pub fn new(report_interval: i32) -> Progress {
         let now = time_now();
-        Progress { mode: Mode::choose(report_interval, stderr_is_terminal()), start: now, last: now, rays: 0 }
+        START.get_or_init(|| now);
+        Progress { mode: Mode::choose(report_interval, stderr_is_terminal()), last: now }
     }
 
-    /// Print a report line: `N rays, P% after Uu Ss Rr hours on HOST (PID n)`.
+    /// Print a report line.
     fn report(&mut self, pct: f64) {
         self.last = time_now();
-        let (u, s) = cpu_times();
-        eprintln!(
-            "{}: {} rays, {:4.2}% after {:.3}u {:.3}s {:.3}r hours on {} (PID {})",
-            crate::error::progname(),
-            self.rays,
-            pct,
-            u / 3600.0,
-            s / 3600.0,
-            (self.last - self.start) as f64 / 3600.0,
-            hostname(),
-            std::process::id()
-        );
+        print_report(pct, self.last);
     }
 
     /// A frame starts with `pct` already done (after a recovery).
     pub fn begin(&mut self, pct: f64) {
+        PCT_DONE.store(pct.to_bits(), Ordering::Relaxed);
         if let Mode::Reports { .. } = self.mode {
             self.report(pct);
         }
@@ -87,6 +105,7 @@ impl Progress {
 
     /// Rows were written: report if `-t` seconds have passed since the last.
     pub fn update(&mut self, pct: f64) {
+        PCT_DONE.store(pct.to_bits(), Ordering::Relaxed);
         if let Mode::Reports { interval } = self.mode
             && time_now() >= self.last + interval as i64
         {
@@ -96,6 +115,7 @@ impl Progress {
 
     /// The frame is done.
     pub fn end(&mut self) {
+        PCT_DONE.store(100f64.to_bits(), Ordering::Relaxed);
         if let Mode::Reports { .. } = self.mode {
             self.report(100.0);
         }
