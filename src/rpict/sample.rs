@@ -458,13 +458,18 @@ impl<'a> Sampler<'a> {
         self
     }
 
+    /// What its speculation needs of this sampler.
+    fn params(&self) -> Params<'a> {
+        Params { width: self.width, hstep: self.hstep, maxdiff: self.maxdiff, source: self.source, rows_done: self.rows_done, encoder: self.encoder }
+    }
+
     /// Fill base line `y` exactly as Radiance's fillscanline decides, from
     /// its speculation (settled with the same densities, so normally kept).
     fn fill_line(&mut self, mut spec: LineSpec) -> BaseLine {
         self.calls += 1;
         let odd = self.calls & 1 == 1;
         let mut changed = vec![0u64; spec.row.sampled.len()];
-        let p = Params { width: self.width, hstep: self.hstep, maxdiff: self.maxdiff, source: self.source, rows_done: self.rows_done, encoder: self.encoder };
+        let p = self.params();
         settle_line(&p, &mut spec, odd, self.density.as_mut(), Some(&mut changed));
         BaseLine { row: spec.row, changed }
     }

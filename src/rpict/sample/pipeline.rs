@@ -61,6 +61,13 @@ fn scanlines(rows: &[Row]) -> Vec<Scanline<'_>> {
     rows.iter().map(|r| Scanline { px: &r.px, encoded: r.fresh.then_some(&r.encoded[..]) }).collect()
 }
 
+/// The error for a step whose prerequisite is missing: a bug in the
+/// scheduling, reported rather than a panic (the program name is added
+/// when it is printed).
+fn lost(what: &str) -> crate::Error {
+    crate::Error::user(format!("adaptive sampling lost a {what} (a bug)"))
+}
+
 fn locked<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
@@ -158,7 +165,7 @@ impl<'s, 'a, 'e> Pipeline<'s, 'a, 'e> {
 
     fn take_settled(&self, j: usize) -> crate::Result<LineSpec> {
         let line = self.settled[j].write().unwrap_or_else(|e| e.into_inner()).take();
-        line.ok_or_else(|| crate::Error::user("rpict: adaptive sampling lost a scanline (a bug)"))
+        line.ok_or_else(|| lost("scanline"))
     }
 
     /// Band b in Radiance's order: its base line, its columns, the overlay,
@@ -169,8 +176,8 @@ impl<'s, 'a, 'e> Pipeline<'s, 'a, 'e> {
         }
         let (y, n) = self.bands[b];
         let mut lo = r.sampler.fill_line(self.take_settled(b + 1)?);
-        let hi = r.prev.take().ok_or_else(|| crate::Error::user("rpict: adaptive sampling lost a scanline (a bug)"))?;
-        let mut band = locked(&self.spec_bands[b]).take().ok_or_else(|| crate::Error::user("rpict: adaptive sampling lost a band (a bug)"))?;
+        let hi = r.prev.take().ok_or_else(|| lost("scanline"))?;
+        let mut band = locked(&self.spec_bands[b]).take().ok_or_else(|| lost("band"))?;
         let n = n as usize;
         if n > 1 {
             r.sampler.fill_bar(&mut band, &lo, &hi, y, n);
@@ -233,7 +240,7 @@ pub(super) fn render(sampler: &mut Sampler, emit: &mut Emit) -> crate::Result<()
     let mut lines = vec![(h - 1, true, sampler.hstep / 2)];
     lines.extend(bands.iter().zip(2u32..).map(|(&(y, _), call)| (y, call & 1 == 1, 0)));
     let nb = bands.len();
-    let p = Params { width: sampler.width, hstep: sampler.hstep, maxdiff: sampler.maxdiff, source: sampler.source, rows_done: sampler.rows_done, encoder: sampler.encoder };
+    let p = sampler.params();
     let density = sampler.density.clone();
     let pipe = Pipeline {
         p,
@@ -265,7 +272,7 @@ pub(super) fn render(sampler: &mut Sampler, emit: &mut Emit) -> crate::Result<()
         Some(l) => l,
         None => match settled.into_iter().next().and_then(|l| l.into_inner().ok().flatten()) {
             Some(first) => sampler.fill_line(first),
-            None => return Err(crate::Error::user("rpict: adaptive sampling lost a scanline (a bug)")),
+            None => return Err(lost("scanline")),
         },
     };
     emit(&scanlines(std::slice::from_ref(&last.row)), 1.0)
