@@ -86,7 +86,7 @@ fn main() {
             }
         })
         .collect();
-    let trace = |&(o, d): &(Vec3, Vec3)| bvh.closest_hit(o, d, f64::INFINITY, |_| false, |a, b| a > b).is_some();
+    let trace = |&(o, d): &(Vec3, Vec3)| bvh.closest_hit(o, d, f64::INFINITY, &radiance::accel::bvh::HitRules { skip: &|_| false, prefer: &|a, _, b, _| a > b }).is_some();
 
     let t2 = Instant::now();
     let hits1 = rays.iter().filter(|r| trace(r)).count();

@@ -12,6 +12,7 @@ pub mod generators;
 pub mod geometry;
 pub mod io;
 pub mod light;
+pub mod mesh;
 pub mod material;
 pub mod oconv;
 pub mod options;

@@ -111,7 +111,7 @@ fn bvh_matches_rtrace() {
             let dir = Vec3::new(r[3], r[4], r[5]).normalize();
             // Rays that miss their object may go on to another one: cap the
             // distance to keep the comparison to this object.
-            let h = bvh.closest_hit(org, dir, 60.0, |_| false, |_, _| false);
+            let h = bvh.closest_hit(org, dir, 60.0, &radiance::accel::bvh::PLAIN);
             if r[6] < 1e9 {
                 let h = h.unwrap_or_else(|| panic!("{}: lost hit {r:?}", case.obj.name));
                 assert_eq!(h.obj, 3 * i);

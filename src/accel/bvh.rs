@@ -1,18 +1,8 @@
-//! A bounding-volume hierarchy over exact shapes: obvhs's compressed wide
-//! BVH (single-precision boxes) for culling, double-precision intersections
-//! on the shapes themselves.
-//!
-//! # Robustness
-//! The f32 boxes must never lose a hit the f64 shapes would report. So:
-//! * boxes are built in coordinates centred on the scene, enlarged by a
-//!   margin `m = 1e-5·(R + BACK)` (R: the scene's half extent) and rounded
-//!   outward to f32, which covers the f32 rounding of the ray (≈ 1e-7·R) many
-//!   times over;
-//! * the ray is first clipped in f64 to the scene box (so its f32 origin is
-//!   near the scene however far away it starts) and then backed up by
-//!   `BACK`, because obvhs's node test ignores boxes left before t = 1e-4;
-//! * the f32 culling distance is the f64 limit widened by a relative 1e-6
-//!   and the margin.
+//! A bounding-volume hierarchy over exact shapes: a [`BoxTree`] of
+//! single-precision boxes for culling, double-precision intersections on
+//! the shapes themselves. Instances and meshes are shapes too: their
+//! intersection walks the hierarchy of the instanced octree or the mesh and
+//! brings back a [`VolumeHit`] with what shades the hit.
 //!
 //! # Self-intersection (Radiance's rule)
 //! Radiance does not exclude the object a ray leaves: `rayorigin()` starts a
@@ -24,43 +14,48 @@
 //! secondary rays behave as Radiance's do.
 //!
 //! # Coincident hits
-//! As `rayreject()`: a candidate closer than the best by more than FTINY
-//! replaces it; one within FTINY of the best replaces it only if
-//! `prefer(candidate, best)` (material / transparency / front-side /
-//! modifier order, decided by the caller); farther ones are ignored.
+//! As `rayreject()`: a candidate surface closer than the best by more than
+//! FTINY replaces it; one within FTINY of the best replaces it only if
+//! `prefer` says so (material / transparency / front-side / modifier order,
+//! decided by the caller from the shading objects and the sides hit);
+//! farther ones are ignored. An instance or mesh replaces the best only when
+//! strictly closer (`o_instance`, `o_mesh` make no such comparison).
 
-use obvhs::aabb::Aabb;
-use obvhs::bvh2::Bvh2;
-use obvhs::bvh2::reinsertion::ReinsertionOptimizer;
-use obvhs::cwbvh::CwBvh;
-use obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh;
-use obvhs::ploc::{PlocBuilder, PlocSearchDistance, SortPrecision};
-use obvhs::ray::{Ray, RayHit};
-
+use super::boxtree::{BoxTree, Visit};
+use crate::geometry::volume::VolumeHit;
 use crate::geometry::Shape;
 use crate::scene::ObjIndex;
 use crate::{FTINY, Vec3};
 
 /// The nearest surface along a ray.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Hit {
+    /// The object of this hierarchy that was hit (for an instance or mesh,
+    /// the volume itself: Radiance's `robj`).
     pub obj: ObjIndex,
     pub t: f64,
+    /// What an instance or mesh hit brings back.
+    pub volume: Option<VolumeHit>,
 }
 
-/// How far the f32 ray starts before its (clipped) f64 origin: more than
-/// obvhs's node-test epsilon of 1e-4.
-const BACK: f64 = 2e-4;
-
-/// obvhs's wide-BVH traversal keeps a fixed stack of 32 node groups; deeper
-/// trees (pathological inputs only) use the binary BVH instead.
-const MAX_WIDE_DEPTH: usize = 30;
-
-enum Tree {
-    Empty,
-    Wide(CwBvh),
-    Binary(Bvh2),
+impl Hit {
+    /// The object whose modifiers shade the hit (Radiance's `ro`).
+    pub fn shading(&self) -> ObjIndex {
+        self.volume.as_ref().map_or(self.obj, |v| v.shading)
+    }
 }
+
+/// The caller's rules for a search, passed down into instances.
+pub struct HitRules<'a> {
+    /// True: ignore this object (antimatter clip sets).
+    pub skip: &'a dyn Fn(ObjIndex) -> bool,
+    /// Coincident hits: should the candidate (shading object, −D·N)
+    /// replace the best (shading object, −D·N)?
+    pub prefer: &'a dyn Fn(ObjIndex, f64, ObjIndex, f64) -> bool,
+}
+
+/// Rules that skip nothing and never prefer a coincident candidate.
+pub const PLAIN: HitRules<'static> = HitRules { skip: &|_| false, prefer: &|_, _, _, _| false };
 
 /// A BVH over shapes, each tagged with its scene object index.
 pub struct Bvh {
@@ -69,96 +64,17 @@ pub struct Bvh {
     objs: Vec<ObjIndex>,
     /// Object index -> position in `shapes` (`u32::MAX`: none).
     slot: Vec<u32>,
-    tree: Tree,
-    lo: Vec3,
-    hi: Vec3,
-    center: Vec3,
-    margin: f64,
-}
-
-fn down(x: f64) -> f32 {
-    let f = x as f32;
-    if f as f64 > x { f.next_down() } else { f }
-}
-
-fn up(x: f64) -> f32 {
-    let f = x as f32;
-    if (f as f64) < x { f.next_up() } else { f }
-}
-
-/// To f32, with -0 made +0: obvhs picks a box's near side by `d < 0` but
-/// inverts -0 to a negative number, which would reject every box.
-fn to_f32(v: Vec3) -> glam::Vec3A {
-    glam::Vec3A::new(v.x as f32 + 0.0, v.y as f32 + 0.0, v.z as f32 + 0.0)
-}
-
-/// Depth of a wide BVH, walked without recursion.
-fn wide_depth(bvh: &CwBvh) -> usize {
-    if bvh.nodes.is_empty() {
-        return 0;
-    }
-    let mut max = 0;
-    let mut stack = vec![(0u32, 1usize)];
-    while let Some((i, d)) = stack.pop() {
-        max = max.max(d);
-        let node = &bvh.nodes[i as usize];
-        for k in 0..node.imask.count_ones() {
-            stack.push((node.child_base_idx + k, d + 1));
-        }
-    }
-    max
+    tree: BoxTree,
 }
 
 impl Bvh {
     /// Build over shapes, each tagged with its scene object index.
     pub fn build(shapes: Vec<(ObjIndex, Shape)>) -> Bvh {
         let bounds: Vec<(Vec3, Vec3)> = shapes.iter().map(|(_, s)| s.bounds()).collect();
-        let (lo, hi) = bounds
-            .iter()
-            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), (a, b)| (lo.min(*a), hi.max(*b)));
         let slot_len = shapes.iter().map(|(o, _)| o + 1).max().unwrap_or(0);
-        if shapes.is_empty() {
-            return Bvh {
-                shapes: vec![],
-                objs: vec![],
-                slot: vec![],
-                tree: Tree::Empty,
-                lo: Vec3::ZERO,
-                hi: Vec3::ZERO,
-                center: Vec3::ZERO,
-                margin: 0.0,
-            };
-        }
-        let center = (lo + hi) * 0.5;
-        let half = ((hi - lo) * 0.5).max_element();
-        let margin = 1e-5 * (half + BACK);
-        let aabbs: Vec<Aabb> = bounds
-            .iter()
-            .map(|(a, b)| {
-                let (a, b) = (*a - center - margin, *b - center + margin);
-                Aabb::new(
-                    glam::Vec3A::new(down(a.x), down(a.y), down(a.z)),
-                    glam::Vec3A::new(up(b.x), up(b.y), up(b.z)),
-                )
-            })
-            .collect();
-        let n = aabbs.len();
-        let mut bvh2 = PlocBuilder::with_capacity(n).build(
-            PlocSearchDistance::Medium,
-            &aabbs,
-            (0..n as u32).collect(),
-            SortPrecision::U64,
-            3,
-        );
-        ReinsertionOptimizer::default().run(&mut bvh2, 0.05, None);
-        // One primitive per leaf: fewer exact tests than 3 (5% fewer
-        // instructions at -ab 2 on the room, 0.7% on the office).
-        let wide = bvh2_to_cwbvh(&bvh2, 1, true, false);
-        let (order, tree) = if wide_depth(&wide) <= MAX_WIDE_DEPTH {
-            (wide.primitive_indices.clone(), Tree::Wide(wide))
-        } else {
-            (bvh2.primitive_indices.clone(), Tree::Binary(bvh2))
-        };
+        let (tree, order) = BoxTree::build(&bounds);
+        drop(bounds);
+        let n = order.len();
         let mut taken: Vec<Option<(ObjIndex, Shape)>> = shapes.into_iter().map(Some).collect();
         let mut ordered = Vec::with_capacity(n);
         let mut objs = Vec::with_capacity(n);
@@ -171,7 +87,7 @@ impl Bvh {
                 ordered.push(shape);
             }
         }
-        Bvh { shapes: ordered, objs, slot, tree, lo, hi, center, margin }
+        Bvh { shapes: ordered, objs, slot, tree }
     }
 
     /// The shape of a scene object, if it is in the tree.
@@ -182,7 +98,7 @@ impl Bvh {
 
     /// The union of the shapes' bounds (exact, double precision).
     pub fn bounds(&self) -> (Vec3, Vec3) {
-        (self.lo, self.hi)
+        self.tree.bounds()
     }
 
     pub fn len(&self) -> usize {
@@ -193,130 +109,87 @@ impl Bvh {
         self.shapes.is_empty()
     }
 
-    /// Approximate heap bytes held (tree nodes, index maps and shapes).
+    /// Approximate heap bytes held (tree nodes, index maps and shapes; not
+    /// the instanced octrees and meshes, which are shared).
     pub fn memory_bytes(&self) -> usize {
-        let tree = match &self.tree {
-            Tree::Empty => 0,
-            Tree::Wide(w) => {
-                w.nodes.capacity() * size_of::<obvhs::cwbvh::node::CwBvhNode>()
-                    + w.primitive_indices.capacity() * 4
-            }
-            Tree::Binary(b) => {
-                b.nodes.capacity() * size_of::<obvhs::bvh2::node::Bvh2Node>() + b.primitive_indices.capacity() * 4
-            }
-        };
-        let shapes: usize = self
-            .shapes
-            .iter()
-            .map(|s| match s {
-                Shape::Polygon(p) => p.vertices.capacity() * size_of::<Vec3>() + p.vertices.len() * size_of::<[f64; 2]>(),
-                _ => 0,
-            })
-            .sum();
-        tree + shapes
+        let shapes: usize = self.shapes.iter().map(Shape::heap_bytes).sum();
+        self.tree.memory_bytes()
+            + shapes
             + self.shapes.capacity() * size_of::<Shape>()
             + self.objs.capacity() * size_of::<ObjIndex>()
             + self.slot.capacity() * 4
     }
 
     /// Closest hit with `t` in (FTINY, tmax) along the unit direction `dir`.
-    /// `skip(obj)` true ignores that object (antimatter clip sets).
-    /// Coincident hits (|t − best.t| ≤ FTINY): the candidate replaces the
-    /// current best iff `prefer(candidate, best)`.
-    pub fn closest_hit<S: Fn(ObjIndex) -> bool, P: Fn(ObjIndex, ObjIndex) -> bool>(
-        &self,
-        org: Vec3,
-        dir: Vec3,
-        tmax: f64,
-        skip: S,
-        prefer: P,
-    ) -> Option<Hit> {
-        self.closest_hit_or_stop(org, dir, tmax, skip, prefer, |_, _| false).0
+    pub fn closest_hit(&self, org: Vec3, dir: Vec3, tmax: f64, rules: &HitRules) -> Option<Hit> {
+        self.closest_hit_or_stop(org, dir, tmax, rules, |_, _| false).0
     }
 
     /// As [`closest_hit`](Self::closest_hit), but the search ends at the
-    /// first hit for which `stop(obj, t)` is true, which is then returned
-    /// with `true` (it need not be the closest). Shadow rays use it to quit
-    /// at the first surface that certainly blocks them.
-    pub fn closest_hit_or_stop<
-        S: Fn(ObjIndex) -> bool,
-        P: Fn(ObjIndex, ObjIndex) -> bool,
-        Q: Fn(ObjIndex, f64) -> bool,
-    >(
+    /// first hit for which `stop(shading object, t)` is true, which is then
+    /// returned with `true` (it need not be the closest). Shadow rays use it
+    /// to quit at the first surface that certainly blocks them.
+    pub fn closest_hit_or_stop<Q: Fn(ObjIndex, f64) -> bool>(
         &self,
         org: Vec3,
         dir: Vec3,
         tmax: f64,
-        skip: S,
-        prefer: P,
+        rules: &HitRules,
         stop: Q,
     ) -> (Option<Hit>, bool) {
-        if matches!(self.tree, Tree::Empty) || !(tmax > FTINY) {
-            return (None, false);
-        }
-        // Clip to the scene box, enlarged beyond the boxes' margin, in f64.
-        let pad = 2.0 * self.margin;
-        let (lo, hi) = (self.lo - pad, self.hi + pad);
-        let (mut tn, mut tf) = (f64::NEG_INFINITY, f64::INFINITY);
-        for i in 0..3 {
-            if dir[i] != 0.0 {
-                let (a, b) = ((lo[i] - org[i]) / dir[i], (hi[i] - org[i]) / dir[i]);
-                tn = tn.max(a.min(b));
-                tf = tf.min(a.max(b));
-            } else if org[i] < lo[i] || org[i] > hi[i] {
-                return (None, false);
-            }
-        }
-        if tf < tn || tf <= FTINY || tn >= tmax {
-            return (None, false);
-        }
-        let ts = tn.max(0.0) - BACK - pad;
-        let local_org = org + dir * ts - self.center;
-        let cull = |limit: f64| up((limit - ts) * (1.0 + 1e-6) + self.margin);
-        let ray = Ray::new(to_f32(local_org), to_f32(dir), 0.0, cull(tmax.min(tf)));
-
         let mut best: Option<Hit> = None;
         let mut stopped = false;
-        let mut test = |_: &Ray, id: usize| -> f32 {
-            if stopped {
-                return -1.0; // below the ray's range: every node is culled
+        // −D·N of a surface of this tree hit at distance t.
+        let rod = |pos: usize, t: f64| -dir.dot(self.shapes[pos].normal_at(org + dir * t));
+        let mut best_pos = usize::MAX;
+        self.tree.traverse(org, dir, tmax, |pos| {
+            let obj = self.objs[pos];
+            if (rules.skip)(obj) {
+                return Visit::Keep;
             }
-            let obj = self.objs[id];
-            if skip(obj) {
-                return f32::INFINITY;
+            let shape = &self.shapes[pos];
+            if shape.is_volume() {
+                let limit = best.as_ref().map_or(tmax, |b| b.t.min(tmax));
+                let Some(v) = shape.intersect_volume(org, dir, limit, rules) else { return Visit::Keep };
+                let t = v.t;
+                if stop(v.shading, t) {
+                    best = Some(Hit { obj, t, volume: Some(v) });
+                    stopped = true;
+                    return Visit::Stop;
+                }
+                best = Some(Hit { obj, t, volume: Some(v) });
+                best_pos = pos;
+                return Visit::Limit(t + FTINY);
             }
-            let limit = match best {
+            let limit = match &best {
                 Some(b) => (b.t + FTINY).min(tmax),
                 None => tmax,
             };
-            let Some(t) = self.shapes[id].intersect(org, dir, limit) else {
-                return f32::INFINITY;
-            };
+            let Some(t) = shape.intersect(org, dir, limit) else { return Visit::Keep };
             if stop(obj, t) {
-                best = Some(Hit { obj, t });
+                best = Some(Hit { obj, t, volume: None });
                 stopped = true;
-                return -1.0;
+                return Visit::Stop;
             }
-            let take = match best {
+            let take = match &best {
                 None => true,
-                Some(b) => t < b.t - FTINY || (obj != b.obj && prefer(obj, b.obj)),
+                Some(b) if t < b.t - FTINY => true,
+                Some(b) if obj == b.obj => false,
+                Some(b) => {
+                    let best_rod = match &b.volume {
+                        Some(v) => v.rod,
+                        None => rod(best_pos, b.t),
+                    };
+                    (rules.prefer)(obj, rod(pos, t), b.shading(), best_rod)
+                }
             };
             if !take {
-                return f32::INFINITY;
+                return Visit::Keep;
             }
-            best = Some(Hit { obj, t });
-            cull((t + FTINY).min(tmax))
-        };
-        let mut rh = RayHit::none();
-        match &self.tree {
-            Tree::Empty => {}
-            Tree::Wide(w) => {
-                w.ray_traverse(ray, &mut rh, &mut test);
-            }
-            Tree::Binary(b) => {
-                b.ray_traverse(ray, &mut rh, &mut test);
-            }
-        }
+            best = Some(Hit { obj, t, volume: None });
+            best_pos = pos;
+            Visit::Limit(t + FTINY)
+        });
         (best, stopped)
     }
 }
@@ -340,8 +213,8 @@ mod tests {
         let mut best: Option<Hit> = None;
         for (o, s) in shapes {
             if let Some(t) = s.intersect(org, dir, 1e30) {
-                if best.is_none_or(|b| t < b.t - FTINY || (t <= b.t + FTINY && *o > b.obj)) {
-                    best = Some(Hit { obj: *o, t });
+                if best.as_ref().is_none_or(|b| t < b.t - FTINY || (t <= b.t + FTINY && *o > b.obj)) {
+                    best = Some(Hit { obj: *o, t, volume: None });
                 }
             }
         }
@@ -351,15 +224,15 @@ mod tests {
     #[test]
     fn empty_and_single() {
         let e = Bvh::build(vec![]);
-        assert!(e.closest_hit(Vec3::ZERO, Vec3::Z, 1e10, |_| false, |_, _| false).is_none());
+        assert!(e.closest_hit(Vec3::ZERO, Vec3::Z, 1e10, &PLAIN).is_none());
         let b = Bvh::build(vec![(7, shape(ObjType::Sphere, &[0., 0., 0., 1.]))]);
-        let h = b.closest_hit(Vec3::new(0., 0., -5.), Vec3::Z, 1e10, |_| false, |_, _| false).unwrap();
+        let h = b.closest_hit(Vec3::new(0., 0., -5.), Vec3::Z, 1e10, &PLAIN).unwrap();
         assert_eq!((h.obj, h.t), (7, 4.0));
         assert!(b.shape(7).is_some());
         assert!(b.shape(6).is_none());
         assert!(b.shape(100).is_none());
-        assert!(b.closest_hit(Vec3::new(0., 0., -5.), Vec3::Z, 3.0, |_| false, |_, _| false).is_none());
-        assert!(b.closest_hit(Vec3::new(0., 0., -5.), Vec3::Z, 1e10, |o| o == 7, |_, _| false).is_none());
+        assert!(b.closest_hit(Vec3::new(0., 0., -5.), Vec3::Z, 3.0, &PLAIN).is_none());
+        assert!(b.closest_hit(Vec3::new(0., 0., -5.), Vec3::Z, 1e10, &HitRules { skip: &|o| o == 7, prefer: &|_, _, _, _| false }).is_none());
     }
 
     #[test]
@@ -386,7 +259,7 @@ mod tests {
             let org = Vec3::new(rnd() * 14.0 - 2.0, rnd() * 14.0 - 2.0, rnd() * 14.0 - 2.0);
             let dir = Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5).normalize();
             let want = brute(&shapes, org, dir);
-            let got = bvh.closest_hit(org, dir, f64::INFINITY, |_| false, |a, b| a > b);
+            let got = bvh.closest_hit(org, dir, f64::INFINITY, &HitRules { skip: &|_| false, prefer: &|a, _, b, _| a > b });
             assert_eq!(got, want, "org {org} dir {dir}");
             hits += usize::from(got.is_some());
         }
@@ -401,14 +274,14 @@ mod tests {
         let target = Vec3::new(1.05e-4, 1.05e-4, 0.0);
         let org = target + Vec3::new(3e3, -2e3, 5e3);
         let dir = (target - org).normalize();
-        let h = bvh.closest_hit(org, dir, f64::INFINITY, |_| false, |_, _| false).unwrap();
+        let h = bvh.closest_hit(org, dir, f64::INFINITY, &PLAIN).unwrap();
         assert_eq!(h.obj, 1);
         // Leaving surface 0 upward: surface 1 is 3e-6 away (> FTINY), found.
-        let h = bvh.closest_hit(target, Vec3::Z, f64::INFINITY, |_| false, |_, _| false).unwrap();
+        let h = bvh.closest_hit(target, Vec3::Z, f64::INFINITY, &PLAIN).unwrap();
         assert_eq!(h.obj, 1);
         assert!((h.t - 3e-6).abs() < 1e-12);
         // Leaving surface 1 downward finds surface 0.
-        let h = bvh.closest_hit(target + Vec3::Z * 3e-6, -Vec3::Z, f64::INFINITY, |_| false, |_, _| false);
+        let h = bvh.closest_hit(target + Vec3::Z * 3e-6, -Vec3::Z, f64::INFINITY, &PLAIN);
         assert_eq!(h.map(|h| h.obj), Some(0));
     }
 
@@ -417,13 +290,13 @@ mod tests {
         let shapes = vec![(3, quad(0., 0., 0., 1.)), (5, quad(0., 0., 5e-7, 1.)), (9, quad(0., 0., 1., 1.))];
         let bvh = Bvh::build(shapes);
         let org = Vec3::new(0.5, 0.5, -1.0);
-        let pick = |pref: &dyn Fn(usize, usize) -> bool| {
-            bvh.closest_hit(org, Vec3::Z, 1e10, |_| false, pref).unwrap().obj
+        let pick = |pref: &dyn Fn(usize, f64, usize, f64) -> bool| {
+            bvh.closest_hit(org, Vec3::Z, 1e10, &HitRules { skip: &|_| false, prefer: pref }).unwrap().obj
         };
-        assert_eq!(pick(&|a, b| a > b), 5);
-        assert_eq!(pick(&|a, b| a < b), 3);
+        assert_eq!(pick(&|a, _, b, _| a > b), 5);
+        assert_eq!(pick(&|a, _, b, _| a < b), 3);
         // Skipping the coincident pair leaves the far quad.
-        let h = bvh.closest_hit(org, Vec3::Z, 1e10, |o| o != 9, |_, _| false).unwrap();
+        let h = bvh.closest_hit(org, Vec3::Z, 1e10, &HitRules { skip: &|o| o != 9, prefer: &|_, _, _, _| false }).unwrap();
         assert_eq!((h.obj, h.t), (9, 2.0));
     }
 
@@ -437,7 +310,7 @@ mod tests {
                 s.spawn(move || {
                     for i in 0..1000usize {
                         let org = Vec3::new((i % 32) as f64 + 0.45, (i / 32) as f64 + 0.45, 1.0 + k as f64);
-                        let h = bvh.closest_hit(org, -Vec3::Z, 1e10, |_| false, |_, _| false).unwrap();
+                        let h = bvh.closest_hit(org, -Vec3::Z, 1e10, &PLAIN).unwrap();
                         assert_eq!(h.obj, i);
                     }
                 });

@@ -11,22 +11,27 @@ pub mod cone;
 pub mod polygon;
 pub mod ring;
 pub mod sphere;
+pub mod volume;
 
 pub use cone::{Cone, ConeKind};
 pub use polygon::Polygon;
 pub use ring::Ring;
 pub use sphere::Sphere;
+pub use volume::{InstanceShape, MeshShape, VolumeHit};
 
 use crate::scene::{ObjType, Object};
 use crate::{Error, FTINY, Result, Vec3};
 
-/// One surface primitive, normalised the way Radiance normalises it.
-#[derive(Clone, Debug, PartialEq)]
+/// One surface primitive, normalised the way Radiance normalises it, or a
+/// volume (instance, mesh) that holds surfaces.
+#[derive(Clone, Debug)]
 pub enum Shape {
     Sphere(Sphere),
     Polygon(Polygon),
     Cone(Cone),
     Ring(Ring),
+    Instance(Box<InstanceShape>),
+    Mesh(Box<MeshShape>),
 }
 
 impl Shape {
@@ -55,6 +60,40 @@ impl Shape {
             Shape::Polygon(p) => p.intersect(org, dir, tmax),
             Shape::Cone(c) => c.intersect(org, dir, tmax),
             Shape::Ring(r) => r.intersect(org, dir, tmax),
+            Shape::Instance(_) | Shape::Mesh(_) => {
+                self.intersect_volume(org, dir, tmax, &crate::accel::bvh::PLAIN).map(|v| v.t)
+            }
+        }
+    }
+
+    /// Is this an instance or a mesh?
+    pub fn is_volume(&self) -> bool {
+        matches!(self, Shape::Instance(_) | Shape::Mesh(_))
+    }
+
+    /// A volume's nearest hit strictly closer than `tmax`, with what shades
+    /// it; None for surfaces and misses.
+    pub fn intersect_volume(
+        &self,
+        org: Vec3,
+        dir: Vec3,
+        tmax: f64,
+        rules: &crate::accel::bvh::HitRules,
+    ) -> Option<VolumeHit> {
+        match self {
+            Shape::Instance(i) => i.intersect(org, dir, tmax, rules),
+            Shape::Mesh(m) => m.intersect(org, dir, tmax),
+            _ => None,
+        }
+    }
+
+    /// Heap bytes held by the shape itself (not shared volume contents).
+    pub fn heap_bytes(&self) -> usize {
+        match self {
+            Shape::Polygon(p) => p.vertices.capacity() * size_of::<Vec3>() + p.vertices.len() * size_of::<[f64; 2]>(),
+            Shape::Instance(_) => size_of::<InstanceShape>(),
+            Shape::Mesh(_) => size_of::<MeshShape>(),
+            _ => 0,
         }
     }
 
@@ -67,6 +106,9 @@ impl Shape {
             Shape::Polygon(p) => p.normal,
             Shape::Cone(c) => c.normal_at(point),
             Shape::Ring(r) => r.normal,
+            // A volume has no normal of its own: its hits carry their
+            // surface's (`VolumeHit::normal`).
+            Shape::Instance(_) | Shape::Mesh(_) => Vec3::ZERO,
         }
     }
 
@@ -77,6 +119,8 @@ impl Shape {
             Shape::Polygon(p) => p.bounds(),
             Shape::Cone(c) => c.bounds(),
             Shape::Ring(r) => r.bounds(),
+            Shape::Instance(i) => i.bounds(),
+            Shape::Mesh(m) => m.bounds(),
         }
     }
 

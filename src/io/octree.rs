@@ -267,26 +267,32 @@ impl OctreeBody {
     }
 }
 
-/// Reading state of one octree body.
-struct Decoder<'a> {
-    r: ByteReader<'a>,
+/// Reading state of one octree body (also the body of a mesh file, which
+/// holds a tree and a scene section in the same encoding).
+pub(crate) struct Decoder<'a> {
+    pub(crate) r: ByteReader<'a>,
     name: &'a str,
-    width: usize,
+    /// Object-index width of the writer.
+    pub(crate) width: usize,
 }
 
 /// Tree nesting beyond this is certainly damage (cubes would be < 2^-200).
 const MAX_DEPTH: usize = 200;
 
-impl Decoder<'_> {
-    fn err(&self, msg: &str) -> Error {
+impl<'a> Decoder<'a> {
+    pub(crate) fn new(data: &'a [u8], name: &'a str, width: usize) -> Decoder<'a> {
+        Decoder { r: ByteReader::new(data), name, width }
+    }
+
+    pub(crate) fn err(&self, msg: &str) -> Error {
         Error::user(format!("({}): {msg}", self.name))
     }
 
-    fn int(&mut self, n: usize) -> Result<i64> {
+    pub(crate) fn int(&mut self, n: usize) -> Result<i64> {
         self.r.int(n).ok_or_else(|| self.err("truncated octree"))
     }
 
-    fn string(&mut self) -> Result<String> {
+    pub(crate) fn string(&mut self) -> Result<String> {
         match self.r.string() {
             Some(s) => Ok(String::from_utf8_lossy(s).into_owned()),
             None => Err(self.err("truncated octree")),
@@ -298,7 +304,7 @@ impl Decoder<'_> {
         usize::try_from(v).map_err(|_| self.err("bad object index in octree"))
     }
 
-    fn tree(&mut self, depth: usize) -> Result<OctNode> {
+    pub(crate) fn tree(&mut self, depth: usize) -> Result<OctNode> {
         if depth > MAX_DEPTH {
             return Err(self.err("damaged octree"));
         }
@@ -329,7 +335,7 @@ impl Decoder<'_> {
     }
 
     /// The frozen scene section: type table, records, 0xFF.
-    fn scene(&mut self) -> Result<Scene> {
+    pub(crate) fn scene(&mut self) -> Result<Scene> {
         let mut table: Vec<Option<ObjType>> = Vec::new();
         loop {
             let t = self.string()?;

@@ -256,7 +256,10 @@ impl Aniso {
     /// into the world, then made perpendicular to the perturbed normal.
     fn orient(&self, tracer: &mut Tracer, r: &Ray, nd: &mut AnisoHit) {
         let args = &tracer.rs.scene.objects[self.obj].rargs;
-        let fns = Functions::new(tracer, RayHost::new(r, &self.space, args));
+        // The expressions see the hit through the instance or mesh; the u
+        // vector they give turns by the material's own transform only
+        // (aniso.c: mf->fxp, not the volume's).
+        let fns = Functions::new(tracer, RayHost::new(r, &self.space.seen_by(r), args));
         let mut u = [0.0; 3];
         let mut ok = true;
         for k in 0..3 {

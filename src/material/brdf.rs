@@ -254,10 +254,12 @@ impl Brdf {
         }
         let rs = tracer.rs;
         let args = &rs.scene.objects[self.obj].rargs;
-        let mut host = RayHost::new(r, &self.space, args);
-        host.set_brdf(&self.space, pnorm, pdot, mcolor);
+        let space = self.space.seen_by(r);
+        let mut host = RayHost::new(r, &space, args);
+        host.set_brdf(&space, pnorm, pdot, mcolor);
         let hit = BrdfHit {
             m: self,
+            space,
             fns: Functions::new(tracer, host),
             tables: &rs.patterns.tables,
             pnorm,
@@ -275,6 +277,8 @@ impl Brdf {
 /// One hit on a plasfunc … transdata surface (m_brdf.c's BRDFDAT).
 struct BrdfHit<'m, 'a> {
     m: &'m Brdf,
+    /// The material's function space as this hit sees it.
+    space: std::borrow::Cow<'m, FunctionSpace>,
     fns: Functions<'a>,
     tables: &'a [DataTable],
     pnorm: Vec3,
@@ -289,7 +293,7 @@ impl BrdfHit<'_, '_> {
     /// after an error.
     fn value(&self, l: Vec3, omega: f64) -> Option<f64> {
         let m = self.m;
-        let lddx = function_direction(&m.space, l, omega);
+        let lddx = function_direction(&self.space, l, omega);
         self.fns.clear();
         let v = match m.table {
             None => self.fns.call(m.func, &lddx)?,

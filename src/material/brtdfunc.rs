@@ -80,8 +80,9 @@ impl BrtdFunc {
     /// The ray variables with the BRDF ones of this hit.
     fn host<'a>(&self, tracer: &Tracer<'a>, r: &Ray, pnorm: Vec3, pdot: f64, mcolor: Color) -> RayHost<'a> {
         let args = &tracer.rs.scene.objects[self.obj].rargs;
-        let mut host = RayHost::new(r, &self.space, args);
-        host.set_brdf(&self.space, pnorm, pdot, mcolor);
+        let space = self.space.seen_by(r);
+        let mut host = RayHost::new(r, &space, args);
+        host.set_brdf(&space, pnorm, pdot, mcolor);
         host
     }
 
@@ -179,6 +180,7 @@ impl BrtdFunc {
             let rs = tracer.rs;
             let hit = BrtdHit {
                 m: self,
+                space: self.space.seen_by(r),
                 fns: Functions::new(tracer, host),
                 pnorm,
                 rdiff,
@@ -194,6 +196,8 @@ impl BrtdFunc {
 
 struct BrtdHit<'m, 'a> {
     m: &'m BrtdFunc,
+    /// The material's function space as this hit sees it.
+    space: std::borrow::Cow<'m, FunctionSpace>,
     fns: Functions<'a>,
     pnorm: Vec3,
     rdiff: Color,
@@ -210,7 +214,7 @@ impl DirectCoefficient for BrtdHit<'_, '_> {
             return Color::ZERO;
         }
         let mut c = if ldot > 0.0 { self.rdiff * (ldot * omega / PI) } else { self.tdiff * (-ldot * omega / PI) };
-        let lddx = function_direction(&self.m.space, l, omega);
+        let lddx = function_direction(&self.space, l, omega);
         self.fns.clear();
         let mut f = [0.0; 3];
         for k in 0..3 {

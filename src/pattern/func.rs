@@ -47,6 +47,20 @@ impl FunctionSpace {
         Ok(FunctionSpace { inverse, forward })
     }
 
+    /// This space as a ray's hit sees it: when an instance's or mesh's own
+    /// materials shade the hit, world coordinates are first taken into the
+    /// volume's (Radiance's `funcxf`: the volume's inverse, then ours), and
+    /// displacements back out through both forward transforms.
+    pub fn seen_by(&self, r: &Ray) -> std::borrow::Cow<'_, FunctionSpace> {
+        match r.rox.placement() {
+            None => std::borrow::Cow::Borrowed(self),
+            Some(p) => std::borrow::Cow::Owned(FunctionSpace {
+                inverse: p.inverse().then(&self.inverse),
+                forward: self.forward.then(p.forward()),
+            }),
+        }
+    }
+
     /// A displacement computed in function space, as a world perturbation:
     /// forward-transformed and divided by the forward scale (`t_func`).
     pub fn displacement_to_world(&self, d: crate::Vec3) -> crate::Vec3 {

@@ -226,12 +226,12 @@ impl Patterns {
         match self.mods[p].kind {
             Kind::Text { text, fore, back } => {
                 let t = &self.texts[text];
-                r.pcol *= if t.contains(&self.fonts[t.font], r.point) { fore } else { back };
+                r.pcol *= if t.contains(&self.fonts[t.font], text_point(r)) { fore } else { back };
                 Some(Outcome::Done)
             }
             Kind::MixText { text, fore, back } => {
                 let t = &self.texts[text];
-                Some(Outcome::Select(if t.contains(&self.fonts[t.font], r.point) { fore } else { back }))
+                Some(Outcome::Select(if t.contains(&self.fonts[t.font], text_point(r)) { fore } else { back }))
             }
             _ => None,
         }
@@ -386,7 +386,8 @@ impl Patterns {
     /// leaves the ray unchanged.
     pub fn apply(&self, p: usize, o: &Object, ev: &mut Evaluator, r: &mut Ray) -> Result<Outcome> {
         let m = &self.mods[p];
-        let host = RayHost::new(r, &m.space, &o.rargs);
+        let space = m.space.seen_by(r);
+        let host = RayHost::new(r, &space, &o.rargs);
         ev.next_frame();
         let raised = std::cell::Cell::new(false);
         let eval = |ev: &mut Evaluator, e: &Expr| -> Result<f64> {
@@ -436,7 +437,7 @@ impl Patterns {
                         return Ok(Outcome::Done);
                     }
                 }
-                r.pert += m.space.displacement_to_world(Vec3::from_array(d));
+                r.pert += space.displacement_to_world(Vec3::from_array(d));
             }
             Kind::Mix { fore, back, coef } => {
                 let c = eval(ev, coef)?;
@@ -518,7 +519,7 @@ impl Patterns {
                 if raised.get() {
                     compute_error();
                 } else {
-                    r.pert += m.space.displacement_to_world(Vec3::from_array(d));
+                    r.pert += space.displacement_to_world(Vec3::from_array(d));
                 }
             }
             Kind::Text { .. } | Kind::MixText { .. } => {
@@ -564,4 +565,10 @@ fn color_of(
         raised |= ev.errno().is_some();
     }
     Ok((!raised).then(|| Color::from_array(c)))
+}
+
+/// Where text patterns look at a hit: in the coordinates of the instance or
+/// mesh whose own materials shade it (`do_text`), else the world's.
+fn text_point(r: &Ray) -> Vec3 {
+    r.rox.placement().map_or(r.point, |p| p.inverse().point(r.point))
 }

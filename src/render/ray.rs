@@ -84,6 +84,9 @@ pub struct Ray {
     /// Number of flips applied to the normal (`rflips`).
     pub flips: u32,
     pub uv: [f64; 2],
+    /// The space of the instance or mesh whose own materials shade the hit
+    /// (`rox`): patterns see the hit in its coordinates.
+    pub rox: crate::geometry::volume::Space,
     // What it brings back.
     /// Value (`rcol`), mirrored part (`mcol`), and their distances.
     pub value: Color,
@@ -121,6 +124,7 @@ impl Ray {
             pcol: Color::ONE,
             flips: 0,
             uv: [0.0, 0.0],
+            rox: crate::geometry::volume::Space::World,
             value: Color::ZERO,
             mirrored: Color::ZERO,
             mirrored_length: FHUGE,
@@ -144,6 +148,7 @@ impl Ray {
         self.pert = Vec3::ZERO;
         self.flips = 0;
         self.uv = [0.0, 0.0];
+        self.rox = crate::geometry::volume::Space::World;
         self.pcol = Color::ONE;
         self.mirrored = Color::ZERO;
         self.value = Color::ZERO;
@@ -209,12 +214,10 @@ impl Ray {
 
     /// The perturbed normal and its dot product with −D (`raynormal`).
     pub fn perturbed_normal(&self) -> (Vec3, f64) {
-        let n = self.normal + self.pert;
-        let len = n.length();
-        if len == 0.0 {
+        let mut n = self.normal + self.pert;
+        if crate::geometry::normalize(&mut n) == 0.0 {
             return (self.normal, self.rod);
         }
-        let mut n = n / len;
         let mut newdot = -n.dot(self.dir);
         if (newdot > 0.0) != (self.rod > 0.0) {
             n += 2.0 * newdot * self.dir;

@@ -3,7 +3,6 @@
 
 use crate::accel::Bvh;
 use crate::error::{Error, Result};
-use crate::geometry::Shape;
 use crate::light::{collect_sources, LightSource};
 use crate::material::{Alternate, Aniso, Brdf, BrtdFunc, Dielectric, Emitter, EmitterKind, Glass, Material, Mirror, Model, Normal};
 use crate::render::RenderOptions;
@@ -54,6 +53,9 @@ pub struct RenderScene {
     /// This scene among all made by the process (from 1), so that a
     /// thread's per-scene state is never used for another.
     pub id: u64,
+    /// Objects before this are the scene's own; after it, what its
+    /// instances and meshes placed (their objects, materials and stand-ins).
+    pub top_len: usize,
     /// The shadow cache as cast at setup, made on first use.
     shadow_cache: std::sync::OnceLock<crate::render::shadow_cache::ShadowCache>,
 }
@@ -131,19 +133,10 @@ impl RenderScene {
     /// radius limits and the cache's tree.
     pub fn new(scene: Scene, options: RenderOptions, header: Vec<String>, cube: (crate::Vec3, f64)) -> Result<RenderScene> {
         check_options(&options)?;
+        let mut scene = scene;
+        let top_len = scene.len();
+        let shapes = crate::render::volumes::scene_shapes(&mut scene)?;
         let names = ModifierNames::new(&scene);
-        let mut shapes = Vec::new();
-        for (i, o) in scene.objects.iter().enumerate() {
-            match o.otype {
-                ObjType::Instance | ObjType::Mesh => return Err(not_built(o, o.otype.name())),
-                t if t.is_geometry() => {
-                    if let Some(s) = Shape::from_object(o)? {
-                        shapes.push((i, s));
-                    }
-                }
-                _ => {}
-            }
-        }
         let mut prep = Preparer {
             scene: &scene,
             names: &names,
@@ -154,13 +147,15 @@ impl RenderScene {
         };
         let mut surface_material = vec![None; scene.len()];
         for (i, o) in scene.objects.iter().enumerate() {
-            if o.otype.class() == Class::Surface {
+            if matches!(o.otype.class(), Class::Surface | Class::Volume) {
                 prep.prepare_chain(o.modifier)?;
                 surface_material[i] = find_material_with(&scene, &names, i);
             }
         }
         let Preparer { materials, shaders, patterns, .. } = prep;
-        let material_of = |obj: ObjIndex| surface_material[obj];
+        // Sources are the scene's own surfaces: Radiance never sees those
+        // inside instances and meshes when it looks for sources.
+        let material_of = |obj: ObjIndex| if obj < top_len { surface_material[obj] } else { None };
         let sources = collect_sources(&scene, &material_of)?;
         let bvh = Bvh::build(shapes);
         let ambient = crate::ambient::compute::cache_for(cube.0, cube.1, &options);
@@ -183,6 +178,7 @@ impl RenderScene {
             cube,
             id: LAST_SCENE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
             shadow_cache: std::sync::OnceLock::new(),
+            top_len,
         };
         let bv = rs.options.backface_visible;
         rs.blocks_shadows = (0..rs.scene.len()).map(|o| rs.surface_shader(o).is_some_and(|m| m.blocks_shadows(bv))).collect();

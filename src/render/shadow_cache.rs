@@ -297,11 +297,15 @@ fn layout(src: &LightSource, cube_origin: Vec3, cube_size: f64) -> Option<Layout
 
 /// May surface `obj`, found blocking a shadow ray toward `src`, be
 /// cached (`srcblocker`)? Not the source itself, and only with an opaque
-/// material. (Radiance also refuses instance members, volumes and materials
-/// an antimatter may clip; we build neither instances nor antimatter, so
-/// no such surface reaches here.)
+/// material; never what an instance or mesh holds nor the volume itself
+/// (Radiance records no such "complex blockers"). (Radiance also refuses
+/// materials an antimatter may clip; antimatter is not built, so no such
+/// surface reaches here.)
 pub fn reliable_blocker(rs: &RenderScene, src: &LightSource, obj: ObjIndex) -> bool {
-    obj != src.obj && rs.surface_material[obj].is_some_and(|m| is_opaque(&rs.scene.objects[m]))
+    obj != src.obj
+        && obj < rs.top_len
+        && rs.scene.objects[obj].otype.class() != crate::scene::Class::Volume
+        && rs.surface_material[obj].is_some_and(|m| is_opaque(&rs.scene.objects[m]))
 }
 
 /// Radiance's `isopaque`: materials that stop every shadow ray. Illum is

@@ -5,6 +5,7 @@
 use crate::material::Material;
 use crate::pattern::Outcome;
 use crate::render::ray::{rtype, Ray, Target};
+use crate::accel::bvh::HitRules;
 use crate::render::record::RayRecord;
 use crate::render::scene::{RenderScene, Shader};
 use crate::render::random::Rng;
@@ -167,34 +168,44 @@ impl<'a> Tracer<'a> {
         let tmax = if r.rmax > FTINY { r.rmax } else { crate::render::record::FHUGE };
         let rs = self.rs;
         let (org, dir) = (r.org, r.dir);
+        let prefer = |cand, cand_rod, best, best_rod| prefer_hit(rs, cand, cand_rod, best, best_rod);
+        let rules = HitRules { skip: &|_| false, prefer: &prefer };
         let (hit, blocked) = match shadow_until {
             // Strictly before the source: ties with it are left to `prefer`.
             // Nothing beyond the source can be the closest hit: the source
             // itself is found at `until`, so the search is cut just past it.
             Some((src, until)) => {
-                let prefer = |cand, best| prefer_hit(rs, org, dir, cand, best);
-                rs.bvh.closest_hit_or_stop(org, dir, tmax.min(until + 2.0 * FTINY), |_| false, prefer, |obj, t| {
+                rs.bvh.closest_hit_or_stop(org, dir, tmax.min(until + 2.0 * FTINY), &rules, |obj, t| {
                     stop && rs.blocks_shadows[obj] && obj != src && t < until - FTINY
                 })
             }
-            None => (nearest_hit(rs, org, dir, tmax), false),
+            None => (rs.bvh.closest_hit(org, dir, tmax, &rules), false),
         };
         if blocked {
             return hit.map_or(Hit::Nothing, |h| Hit::Blocked(h.obj));
         }
-        match hit {
-            Some(h) => {
+        let Some(h) = hit else { return Hit::Nothing };
+        r.t = h.t;
+        r.unmirrored_length = r.t;
+        match h.volume {
+            Some(v) => {
+                r.target = Target::Surface(v.shading);
+                r.point = v.point;
+                r.normal = v.normal;
+                r.rod = v.rod;
+                r.pert = v.pert;
+                r.uv = v.uv;
+                r.rox = v.space;
+            }
+            None => {
                 let Some(shape) = rs.bvh.shape(h.obj) else { return Hit::Nothing };
                 r.target = Target::Surface(h.obj);
-                r.t = h.t;
                 r.point = org + dir * h.t;
                 r.normal = shape.normal_at(r.point);
                 r.rod = -dir.dot(r.normal);
-                r.unmirrored_length = r.t;
-                Hit::Surface
             }
-            None => Hit::Nothing,
         }
+        Hit::Surface
     }
 
     /// A ray that escaped the scene: does it see a distant source (`sourcehit`)?
@@ -457,12 +468,14 @@ pub fn participate(r: &mut Ray) {
 /// The nearest surface along a ray, closer than `tmax`, with Radiance's
 /// tie-break between coincident surfaces (`localhit`).
 pub(crate) fn nearest_hit(rs: &RenderScene, org: Vec3, dir: Vec3, tmax: f64) -> Option<crate::accel::bvh::Hit> {
-    rs.bvh.closest_hit(org, dir, tmax, |_| false, |cand, best| prefer_hit(rs, org, dir, cand, best))
+    let prefer = |cand, cand_rod, best, best_rod| prefer_hit(rs, cand, cand_rod, best, best_rod);
+    rs.bvh.closest_hit(org, dir, tmax, &HitRules { skip: &|_| false, prefer: &prefer })
 }
 
 /// Coincident-hit tie-break (raytrace.c `rayreject`, §2.1): should the
-/// candidate replace the current best?
-fn prefer_hit(rs: &RenderScene, org: Vec3, dir: Vec3, cand: ObjIndex, best: ObjIndex) -> bool {
+/// candidate replace the current best? Both are shading objects, with the
+/// −D·N of their hits.
+fn prefer_hit(rs: &RenderScene, cand: ObjIndex, rod_new: f64, best: ObjIndex, rod_old: f64) -> bool {
     let mnew = rs.surface_material[cand];
     let mold = rs.surface_material[best];
     let transp = |m: ObjIndex| rs.scene.objects[m].otype.is_transparent();
@@ -479,12 +492,6 @@ fn prefer_hit(rs: &RenderScene, org: Vec3, dir: Vec3, cand: ObjIndex, best: ObjI
         }
         (None, None) => {}
     }
-    let rod_of = |o: ObjIndex| -> f64 {
-        let Some(shape) = rs.bvh.shape(o) else { return 0.0 };
-        let t = shape.intersect(org, dir, crate::render::record::FHUGE).unwrap_or(0.0);
-        -dir.dot(shape.normal_at(org + dir * t))
-    };
-    let (rod_new, rod_old) = (rod_of(cand), rod_of(best));
     if rod_new <= 0.0 {
         if rod_old > 0.0 {
             return false;

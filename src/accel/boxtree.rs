@@ -1,0 +1,223 @@
+//! The culling half of a BVH: obvhs's compressed wide BVH over
+//! single-precision boxes of any primitives, walked along a double-precision
+//! ray. What the primitives are (shapes, mesh triangles) and how they are
+//! intersected is the caller's: [`BoxTree::traverse`] hands it each
+//! primitive whose box the ray reaches, in tree order.
+//!
+//! # Robustness
+//! The f32 boxes must never lose a hit the f64 primitives would report. So:
+//! * boxes are built in coordinates centred on the scene, enlarged by a
+//!   margin `m = 1e-5·(R + BACK)` (R: the scene's half extent) and rounded
+//!   outward to f32, which covers the f32 rounding of the ray (≈ 1e-7·R) many
+//!   times over;
+//! * the ray is first clipped in f64 to the scene box (so its f32 origin is
+//!   near the scene however far away it starts) and then backed up by
+//!   `BACK`, because obvhs's node test ignores boxes left before t = 1e-4;
+//! * the f32 culling distance is the f64 limit widened by a relative 1e-6
+//!   and the margin.
+
+use obvhs::aabb::Aabb;
+use obvhs::bvh2::Bvh2;
+use obvhs::bvh2::reinsertion::ReinsertionOptimizer;
+use obvhs::cwbvh::CwBvh;
+use obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh;
+use obvhs::ploc::{PlocBuilder, PlocSearchDistance, SortPrecision};
+use obvhs::ray::{Ray, RayHit};
+
+use crate::{FTINY, Vec3};
+
+/// How far the f32 ray starts before its (clipped) f64 origin: more than
+/// obvhs's node-test epsilon of 1e-4.
+const BACK: f64 = 2e-4;
+
+/// obvhs's wide-BVH traversal keeps a fixed stack of 32 node groups; deeper
+/// trees (pathological inputs only) use the binary BVH instead.
+const MAX_WIDE_DEPTH: usize = 30;
+
+enum Tree {
+    Empty,
+    Wide(CwBvh),
+    Binary(Bvh2),
+}
+
+/// What a primitive's test tells the walk.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Visit {
+    /// Nothing new: go on with the same limit.
+    Keep,
+    /// A hit: boxes beyond this distance need not be visited.
+    Limit(f64),
+    /// The search is over.
+    Stop,
+}
+
+/// Boxes of primitives in a wide BVH, with the frame their f32 copies use.
+pub struct BoxTree {
+    tree: Tree,
+    lo: Vec3,
+    hi: Vec3,
+    center: Vec3,
+    margin: f64,
+}
+
+fn down(x: f64) -> f32 {
+    let f = x as f32;
+    if f as f64 > x { f.next_down() } else { f }
+}
+
+fn up(x: f64) -> f32 {
+    let f = x as f32;
+    if (f as f64) < x { f.next_up() } else { f }
+}
+
+/// To f32, with -0 made +0: obvhs picks a box's near side by `d < 0` but
+/// inverts -0 to a negative number, which would reject every box.
+fn to_f32(v: Vec3) -> glam::Vec3A {
+    glam::Vec3A::new(v.x as f32 + 0.0, v.y as f32 + 0.0, v.z as f32 + 0.0)
+}
+
+/// Depth of a wide BVH, walked without recursion.
+fn wide_depth(bvh: &CwBvh) -> usize {
+    if bvh.nodes.is_empty() {
+        return 0;
+    }
+    let mut max = 0;
+    let mut stack = vec![(0u32, 1usize)];
+    while let Some((i, d)) = stack.pop() {
+        max = max.max(d);
+        let node = &bvh.nodes[i as usize];
+        for k in 0..node.imask.count_ones() {
+            stack.push((node.child_base_idx + k, d + 1));
+        }
+    }
+    max
+}
+
+impl BoxTree {
+    /// Build over primitive bounds (min, max); also returns the primitives'
+    /// order in the tree (position → index into `bounds`), in which the
+    /// caller stores them: [`traverse`](Self::traverse) reports positions.
+    pub fn build(bounds: &[(Vec3, Vec3)]) -> (BoxTree, Vec<u32>) {
+        if bounds.is_empty() {
+            let empty = BoxTree { tree: Tree::Empty, lo: Vec3::ZERO, hi: Vec3::ZERO, center: Vec3::ZERO, margin: 0.0 };
+            return (empty, vec![]);
+        }
+        let (lo, hi) = bounds
+            .iter()
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), (a, b)| (lo.min(*a), hi.max(*b)));
+        let center = (lo + hi) * 0.5;
+        let half = ((hi - lo) * 0.5).max_element();
+        let margin = 1e-5 * (half + BACK);
+        let aabbs: Vec<Aabb> = bounds
+            .iter()
+            .map(|(a, b)| {
+                let (a, b) = (*a - center - margin, *b - center + margin);
+                Aabb::new(
+                    glam::Vec3A::new(down(a.x), down(a.y), down(a.z)),
+                    glam::Vec3A::new(up(b.x), up(b.y), up(b.z)),
+                )
+            })
+            .collect();
+        let n = aabbs.len();
+        let mut bvh2 = PlocBuilder::with_capacity(n).build(
+            PlocSearchDistance::Medium,
+            &aabbs,
+            (0..n as u32).collect(),
+            SortPrecision::U64,
+            3,
+        );
+        drop(aabbs);
+        ReinsertionOptimizer::default().run(&mut bvh2, 0.05, None);
+        // One primitive per leaf: fewer exact tests than 3 (5% fewer
+        // instructions at -ab 2 on the room, 0.7% on the office).
+        let wide = bvh2_to_cwbvh(&bvh2, 1, true, false);
+        let (order, tree) = if wide_depth(&wide) <= MAX_WIDE_DEPTH {
+            let mut wide = wide;
+            let order = std::mem::take(&mut wide.primitive_indices);
+            // The walk reports leaf positions; the map back to input order
+            // is the caller's (it stores the primitives in this order).
+            wide.nodes.shrink_to_fit();
+            (order, Tree::Wide(wide))
+        } else {
+            let order = std::mem::take(&mut bvh2.primitive_indices);
+            (order, Tree::Binary(bvh2))
+        };
+        (BoxTree { tree, lo, hi, center, margin }, order)
+    }
+
+    /// The union of the primitives' bounds (exact, double precision).
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        (self.lo, self.hi)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        matches!(self.tree, Tree::Empty)
+    }
+
+    /// Approximate heap bytes held by the tree.
+    pub fn memory_bytes(&self) -> usize {
+        match &self.tree {
+            Tree::Empty => 0,
+            Tree::Wide(w) => {
+                w.nodes.capacity() * size_of::<obvhs::cwbvh::node::CwBvhNode>() + w.primitive_indices.capacity() * 4
+            }
+            Tree::Binary(b) => {
+                b.nodes.capacity() * size_of::<obvhs::bvh2::node::Bvh2Node>() + b.primitive_indices.capacity() * 4
+            }
+        }
+    }
+
+    /// Walk the boxes the ray from `org` along the unit `dir` reaches
+    /// before `tmax`, calling `test(position)` for each primitive in them;
+    /// a [`Visit::Limit`] shortens the walk, [`Visit::Stop`] ends it.
+    #[inline]
+    pub fn traverse(&self, org: Vec3, dir: Vec3, tmax: f64, mut test: impl FnMut(usize) -> Visit) {
+        if matches!(self.tree, Tree::Empty) || !(tmax > FTINY) {
+            return;
+        }
+        // Clip to the scene box, enlarged beyond the boxes' margin, in f64.
+        let pad = 2.0 * self.margin;
+        let (lo, hi) = (self.lo - pad, self.hi + pad);
+        let (mut tn, mut tf) = (f64::NEG_INFINITY, f64::INFINITY);
+        for i in 0..3 {
+            if dir[i] != 0.0 {
+                let (a, b) = ((lo[i] - org[i]) / dir[i], (hi[i] - org[i]) / dir[i]);
+                tn = tn.max(a.min(b));
+                tf = tf.min(a.max(b));
+            } else if org[i] < lo[i] || org[i] > hi[i] {
+                return;
+            }
+        }
+        if tf < tn || tf <= FTINY || tn >= tmax {
+            return;
+        }
+        let ts = tn.max(0.0) - BACK - pad;
+        let local_org = org + dir * ts - self.center;
+        let cull = |limit: f64| up((limit - ts) * (1.0 + 1e-6) + self.margin);
+        let ray = Ray::new(to_f32(local_org), to_f32(dir), 0.0, cull(tmax.min(tf)));
+        let mut stopped = false;
+        let mut visit = |_: &Ray, id: usize| -> f32 {
+            if stopped {
+                return -1.0; // below the ray's range: every node is culled
+            }
+            match test(id) {
+                Visit::Keep => f32::INFINITY,
+                Visit::Limit(t) => cull(t.min(tmax)),
+                Visit::Stop => {
+                    stopped = true;
+                    -1.0
+                }
+            }
+        };
+        let mut rh = RayHit::none();
+        match &self.tree {
+            Tree::Empty => {}
+            Tree::Wide(w) => {
+                w.ray_traverse(ray, &mut rh, &mut visit);
+            }
+            Tree::Binary(b) => {
+                b.ray_traverse(ray, &mut rh, &mut visit);
+            }
+        }
+    }
+}

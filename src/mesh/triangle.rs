@@ -1,0 +1,146 @@
+//! A ray against one mesh triangle, as Radiance's `o_mesh` tests it (in the
+//! mesh's own coordinates): the signs of the three signed volumes the ray
+//! makes with the triangle's edges (Segura & Feito, WSCG 2001) decide
+//! whether it passes inside, each edge's volume computed from its lower
+//! vertex number so that neighbouring triangles agree on their shared edge
+//! (no ray slips through a seam); then the plane distance. And the
+//! barycentric weights Radiance interpolates normals and (u, v) with.
+
+use super::{Mesh, Triangle};
+use crate::{Vec3, FTINY};
+
+/// Sign of the signed volume of the tetrahedron the ray's origin, its
+/// direction and the edge (a, b) span, taken with the lower-numbered vertex
+/// first; never 0.
+#[inline]
+fn edge_side(mesh: &Mesh, a: u32, b: u32, org: Vec3, dir: Vec3) -> i8 {
+    let (lo, hi, flip) = if a > b { (b, a, -1) } else { (a, b, 1) };
+    let p = mesh.position(lo) - org;
+    let q = mesh.position(hi) - org;
+    let vol = p.x * (q.y * dir.z - q.z * dir.y) + p.y * (q.z * dir.x - q.x * dir.z) + p.z * (q.x * dir.y - q.y * dir.x);
+    if vol > 0.0 { flip } else { -flip }
+}
+
+/// The distance to triangle `t` along the ray (mesh coordinates, unit
+/// direction) when it lies in (FTINY, tmax), with the triangle's
+/// unnormalised geometric normal (v0 − v2) × (v1 − v0).
+#[inline]
+pub fn intersect(mesh: &Mesh, t: &Triangle, org: Vec3, dir: Vec3, tmax: f64) -> Option<(f64, Vec3)> {
+    let [i0, i1, i2] = t.v;
+    let s1 = edge_side(mesh, i0, i1, org, dir);
+    if s1 != edge_side(mesh, i1, i2, org, dir) || s1 != edge_side(mesh, i2, i0, org, dir) {
+        return None;
+    }
+    let (v0, v1, v2) = (mesh.position(i0), mesh.position(i1), mesh.position(i2));
+    let normal = (v0 - v2).cross(v1 - v0);
+    let along = dir.dot(normal);
+    if along == 0.0 {
+        return None; // the ray runs in the triangle's plane
+    }
+    let d = (v0 - org).dot(normal) / along;
+    if d <= FTINY || d >= tmax {
+        return None;
+    }
+    Some((d, normal))
+}
+
+/// Barycentric weights of point `p` in triangle (v1, v2, v3), computed in
+/// the plane of the two coordinates across the normal's dominant axis
+/// (Radiance's `comp_baryc`/`eval_baryc`); None for a sliver too thin to
+/// invert.
+pub fn barycentric(p: Vec3, v: [Vec3; 3]) -> Option<[f64; 3]> {
+    let n = (v[0] - v[1]).cross(v[2] - v[1]);
+    let mut ax = usize::from(n.y * n.y > n.x * n.x);
+    if n.z * n.z > n[ax] * n[ax] {
+        ax = 2;
+    }
+    let (a0, a1) = ((ax + 1) % 3, (ax + 2) % 3);
+    // Row k of the map from (u, w) to weight k: for vertex k, the gradient
+    // of the linear function that is 1 there and 0 on the opposite edge.
+    let mut rows = [[0.0; 3]; 2];
+    let mut tri = v;
+    for row in &mut rows {
+        let [p1, p2, p3] = tri;
+        let e12 = [p1[a0] - p2[a0], p1[a1] - p2[a1]];
+        let e32 = [p3[a0] - p2[a0], p3[a1] - p2[a1]];
+        let len2 = e32[0] * e32[0] + e32[1] * e32[1];
+        if len2 <= FTINY * FTINY {
+            return None;
+        }
+        let along = (e32[0] * e12[0] + e32[1] * e12[1]) / len2;
+        let mut h = [e12[0] - e32[0] * along, e12[1] - e32[1] * along];
+        let h2 = h[0] * h[0] + h[1] * h[1];
+        if h2 <= FTINY * FTINY {
+            return None;
+        }
+        let inv = 1.0 / h2;
+        h[0] *= inv;
+        h[1] *= inv;
+        *row = [h[0], h[1], -(p2[a0] * h[0] + p2[a1] * h[1])];
+        tri = [p2, p3, p1];
+    }
+    let (u, w) = (p[a0], p[a1]);
+    let w0 = u * rows[0][0] + w * rows[0][1] + rows[0][2];
+    let w1 = u * rows[1][0] + w * rows[1][1] + rows[1][2];
+    Some([w0, w1, 1.0 - w1 - w0])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+
+    /// A mesh in the unit cube with the given vertices (quantised).
+    fn mesh(verts: &[Vec3], tris: &[[u32; 3]]) -> Mesh {
+        let q = |x: f64| ((x * 4294967296.0) as u64).min(u32::MAX as u64) as u32;
+        Mesh {
+            name: "t".into(),
+            header: vec![],
+            origin: Vec3::ZERO,
+            size: 1.0,
+            uvlim: [[0.0; 2]; 2],
+            materials: Scene::default(),
+            xyz: verts.iter().map(|v| [q(v.x), q(v.y), q(v.z)]).collect(),
+            normals: vec![],
+            uv: vec![],
+            triangles: tris.iter().map(|&v| Triangle { v, material: -1 }).collect(),
+        }
+    }
+
+    #[test]
+    fn hits_inside_misses_outside_and_shared_edges_are_watertight() {
+        let m = mesh(
+            &[Vec3::new(0.1, 0.1, 0.5), Vec3::new(0.9, 0.1, 0.5), Vec3::new(0.9, 0.9, 0.5), Vec3::new(0.1, 0.9, 0.5)],
+            &[[0, 1, 2], [0, 2, 3]],
+        );
+        let down = Vec3::new(0.0, 0.0, -1.0);
+        let hit = |x: f64, y: f64| {
+            let org = Vec3::new(x, y, 1.0);
+            m.triangles.iter().filter(|t| intersect(&m, t, org, down, 10.0).is_some()).count()
+        };
+        assert_eq!(hit(0.7, 0.3), 1);
+        assert_eq!(hit(0.3, 0.7), 1);
+        assert_eq!(hit(0.95, 0.5), 0);
+        // Points on the shared diagonal: exactly one of the two triangles.
+        for k in 1..50 {
+            let s = 0.1 + 0.8 * k as f64 / 50.0;
+            let p = m.position(0) + (m.position(2) - m.position(0)) * ((s - 0.1) / 0.8);
+            assert_eq!(hit(p.x, p.y), 1, "diagonal at {s}");
+        }
+        let (d, n) = intersect(&m, &m.triangles[0], Vec3::new(0.7, 0.3, 1.0), down, 10.0).unwrap();
+        assert!((d - 0.5).abs() < 1e-6);
+        assert!(n.z > 0.0);
+        assert!(intersect(&m, &m.triangles[0], Vec3::new(0.7, 0.3, 1.0), down, 0.4).is_none());
+    }
+
+    #[test]
+    fn barycentric_weights_reproduce_the_point() {
+        let v = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(2.0, 0.0, 0.3), Vec3::new(0.0, 1.0, -0.2)];
+        let p = v[0] * 0.2 + v[1] * 0.5 + v[2] * 0.3;
+        let w = barycentric(p, v).unwrap();
+        for (a, b) in w.iter().zip([0.2, 0.5, 0.3]) {
+            assert!((a - b).abs() < 1e-12, "{w:?}");
+        }
+        assert!(barycentric(p, [v[0], v[0], v[1]]).is_none());
+    }
+}

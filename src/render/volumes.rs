@@ -1,0 +1,132 @@
+//! Loading what `instance` and `mesh` primitives place (Radiance's
+//! `getinstance`, `getmesh`): each octree or mesh file, found on RAYPATH, is
+//! read once however many primitives name it; its objects (an octree's
+//! scene, a mesh's materials) are appended to the scene's object list with
+//! their modifiers shifted, as Radiance appends them, so that every table
+//! indexed by object (materials, shaders) covers them. The surfaces of an
+//! instanced octree go into a hierarchy of their own, placed in the scene's
+//! by the instance's transform; light sources inside instances and meshes
+//! are not light sources (Radiance never sees them when it looks for
+//! sources).
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use crate::accel::Bvh;
+use crate::error::{Error, Result};
+use crate::geometry::volume::{InstanceShape, InstancedOctree, MeshGeometry, MeshShape, Placement};
+use crate::geometry::Shape;
+use crate::scene::{ObjIndex, ObjType, Object, Scene};
+
+/// The files read so far, by the name the scene gave them.
+#[derive(Default)]
+struct Loaded {
+    octrees: HashMap<String, Arc<InstancedOctree>>,
+    meshes: HashMap<String, Arc<MeshGeometry>>,
+    /// Octrees being read (an instance inside one of them naming it again
+    /// would place itself inside itself).
+    reading: Vec<String>,
+}
+
+/// An error reading what object `o` names, as one line naming the object.
+fn about(o: &Object, e: Error) -> Error {
+    Error { kind: e.kind, message: format!("{}: {} for {}", o.loc, e.message, o.describe()) }
+}
+
+/// The shapes of objects `range` of `scene` (surfaces and volumes), loading
+/// and appending what the volumes place.
+fn shapes_of(scene: &mut Scene, range: std::ops::Range<usize>, loaded: &mut Loaded) -> Result<Vec<(ObjIndex, Shape)>> {
+    let mut shapes = Vec::new();
+    for i in range {
+        let o = &scene.objects[i];
+        match o.otype {
+            ObjType::Instance => {
+                let o = o.clone();
+                let place = Placement::of(&o)?;
+                let octree = instanced_octree(scene, &o, loaded)?;
+                shapes.push((i, Shape::Instance(Box::new(InstanceShape::new(i, o.modifier.is_some(), place, octree)))));
+            }
+            ObjType::Mesh => {
+                let o = o.clone();
+                let place = Placement::of(&o)?;
+                let geometry = mesh_geometry(scene, &o, loaded)?;
+                shapes.push((i, Shape::Mesh(Box::new(MeshShape::new(&o, i, place, geometry)))));
+            }
+            t if t.is_geometry() => {
+                if let Some(s) = Shape::from_object(o)? {
+                    shapes.push((i, s));
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(shapes)
+}
+
+/// Append `objects` (their modifiers indices into `objects`) to the scene.
+fn append(scene: &mut Scene, objects: Vec<Object>) -> std::ops::Range<usize> {
+    let first = scene.len();
+    for mut o in objects {
+        o.modifier = o.modifier.map(|m| m + first);
+        scene.objects.push(o);
+    }
+    first..scene.len()
+}
+
+fn instanced_octree(scene: &mut Scene, o: &Object, loaded: &mut Loaded) -> Result<Arc<InstancedOctree>> {
+    let name = &o.sargs[0];
+    if let Some(oct) = loaded.octrees.get(name) {
+        return Ok(oct.clone());
+    }
+    if loaded.reading.contains(name) {
+        return Err(o.error(format!("octree \"{name}\" instances itself")));
+    }
+    let path = crate::cal::getpath(name, &crate::cal::raypath())
+        .ok_or_else(|| about(o, Error::system(format!("cannot find octree file \"{name}\""))))?;
+    let oct = crate::io::octree::read_octree(&path).map_err(|e| about(o, e))?;
+    // A non-frozen octree's scene files were read again, from the current
+    // directory, as real rtrace reads them (frozen ones are recommended).
+    loaded.reading.push(name.clone());
+    let range = append(scene, oct.scene.objects);
+    let shapes = shapes_of(scene, range, loaded);
+    loaded.reading.pop();
+    let octree = Arc::new(InstancedOctree { name: name.clone(), bvh: Bvh::build(shapes?) });
+    loaded.octrees.insert(name.clone(), octree.clone());
+    Ok(octree)
+}
+
+fn mesh_geometry(scene: &mut Scene, o: &Object, loaded: &mut Loaded) -> Result<Arc<MeshGeometry>> {
+    let name = &o.sargs[0];
+    if let Some(m) = loaded.meshes.get(name) {
+        return Ok(m.clone());
+    }
+    let path = crate::cal::getpath(name, &crate::cal::raypath())
+        .ok_or_else(|| about(o, Error::system(format!("cannot find mesh file \"{name}\""))))?;
+    let mut mesh = crate::mesh::read_mesh(&path, name).map_err(|e| about(o, e))?;
+    let materials = append(scene, std::mem::take(&mut mesh.materials.objects));
+    // One stand-in surface per material, modified by it: what shades a
+    // triangle of that material when the mesh's own modifier is void.
+    let pseudo0 = scene.len();
+    for m in materials {
+        let loc = scene.objects[m].loc.clone();
+        scene.objects.push(Object {
+            otype: ObjType::Polygon,
+            name: "M-Tri".into(),
+            modifier: Some(m),
+            sargs: vec![],
+            rargs: vec![],
+            loc,
+        });
+    }
+    let geometry = Arc::new(MeshGeometry::new(mesh, pseudo0));
+    loaded.meshes.insert(name.clone(), geometry.clone());
+    Ok(geometry)
+}
+
+/// The shapes of the scene's own objects, after appending to the scene
+/// everything its instances and meshes place.
+pub fn scene_shapes(scene: &mut Scene) -> Result<Vec<(ObjIndex, Shape)>> {
+    let mut loaded = Loaded::default();
+    let n = scene.len();
+    shapes_of(scene, 0..n, &mut loaded)
+}
