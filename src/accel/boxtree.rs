@@ -94,31 +94,30 @@ fn wide_depth(bvh: &CwBvh) -> usize {
 }
 
 impl BoxTree {
-    /// Build over primitive bounds (min, max); also returns the primitives'
-    /// order in the tree (position → index into `bounds`), in which the
-    /// caller stores them: [`traverse`](Self::traverse) reports positions.
-    pub fn build(bounds: &[(Vec3, Vec3)]) -> (BoxTree, Vec<u32>) {
-        if bounds.is_empty() {
+    /// Build over `n` primitives with bounds (min, max) `bound(i)`; also
+    /// returns the primitives' order in the tree (position → index), in
+    /// which the caller stores them: [`traverse`](Self::traverse) reports
+    /// positions. (Bounds are asked for twice rather than held: a million
+    /// of them are 48 MB.)
+    pub fn build(n: usize, bound: impl Fn(usize) -> (Vec3, Vec3)) -> (BoxTree, Vec<u32>) {
+        if n == 0 {
             let empty = BoxTree { tree: Tree::Empty, lo: Vec3::ZERO, hi: Vec3::ZERO, center: Vec3::ZERO, margin: 0.0 };
             return (empty, vec![]);
         }
-        let (lo, hi) = bounds
-            .iter()
-            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), (a, b)| (lo.min(*a), hi.max(*b)));
+        let (lo, hi) = (0..n).map(&bound).fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), (a, b)| (lo.min(a), hi.max(b)));
         let center = (lo + hi) * 0.5;
         let half = ((hi - lo) * 0.5).max_element();
         let margin = 1e-5 * (half + BACK);
-        let aabbs: Vec<Aabb> = bounds
-            .iter()
-            .map(|(a, b)| {
-                let (a, b) = (*a - center - margin, *b - center + margin);
+        let aabbs: Vec<Aabb> = (0..n)
+            .map(|i| {
+                let (a, b) = bound(i);
+                let (a, b) = (a - center - margin, b - center + margin);
                 Aabb::new(
                     glam::Vec3A::new(down(a.x), down(a.y), down(a.z)),
                     glam::Vec3A::new(up(b.x), up(b.y), up(b.z)),
                 )
             })
             .collect();
-        let n = aabbs.len();
         let mut bvh2 = PlocBuilder::with_capacity(n).build(
             PlocSearchDistance::Medium,
             &aabbs,

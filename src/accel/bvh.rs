@@ -70,23 +70,31 @@ pub struct Bvh {
 impl Bvh {
     /// Build over shapes, each tagged with its scene object index.
     pub fn build(shapes: Vec<(ObjIndex, Shape)>) -> Bvh {
-        let bounds: Vec<(Vec3, Vec3)> = shapes.iter().map(|(_, s)| s.bounds()).collect();
         let slot_len = shapes.iter().map(|(o, _)| o + 1).max().unwrap_or(0);
-        let (tree, order) = BoxTree::build(&bounds);
-        drop(bounds);
-        let n = order.len();
-        let mut taken: Vec<Option<(ObjIndex, Shape)>> = shapes.into_iter().map(Some).collect();
-        let mut ordered = Vec::with_capacity(n);
-        let mut objs = Vec::with_capacity(n);
-        let mut slot = vec![u32::MAX; slot_len];
-        for (pos, &i) in order.iter().enumerate() {
-            // Each primitive appears once: the builder does no spatial splits.
-            if let Some((obj, shape)) = taken[i as usize].take() {
-                slot[obj] = pos as u32;
-                objs.push(obj);
-                ordered.push(shape);
+        let (tree, order) = BoxTree::build(shapes.len(), |i| shapes[i].1.bounds());
+        // Put the shapes in tree order in place: each primitive appears
+        // once (the builder does no spatial splits), so `order` is a
+        // permutation, applied cycle by cycle.
+        let mut shapes = shapes;
+        let mut done = vec![false; order.len()];
+        for start in 0..order.len() {
+            let mut pos = start;
+            while !done[pos] {
+                done[pos] = true;
+                let from = order[pos] as usize;
+                if from == start {
+                    break;
+                }
+                shapes.swap(pos, from);
+                pos = from;
             }
         }
+        let mut slot = vec![u32::MAX; slot_len];
+        let objs: Vec<ObjIndex> = shapes.iter().map(|(o, _)| *o).collect();
+        for (pos, &o) in objs.iter().enumerate() {
+            slot[o] = pos as u32;
+        }
+        let ordered = shapes.into_iter().map(|(_, s)| s).collect();
         Bvh { shapes: ordered, objs, slot, tree }
     }
 

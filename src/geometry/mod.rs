@@ -28,7 +28,8 @@ use crate::{Error, FTINY, Result, Vec3};
 pub enum Shape {
     Sphere(Sphere),
     Polygon(Polygon),
-    Cone(Cone),
+    /// Boxed: the largest shape, and rare beside polygons.
+    Cone(Box<Cone>),
     Ring(Ring),
     Instance(Box<InstanceShape>),
     Mesh(Box<MeshShape>),
@@ -45,7 +46,7 @@ impl Shape {
             ObjType::Sphere | ObjType::Bubble => Ok(Sphere::from_object(obj)?.map(Shape::Sphere)),
             ObjType::Polygon => Ok(Polygon::from_object(obj)?.map(Shape::Polygon)),
             ObjType::Cone | ObjType::Cup | ObjType::Cylinder | ObjType::Tube => {
-                Ok(Cone::from_object(obj)?.map(Shape::Cone))
+                Ok(Cone::from_object(obj)?.map(|c| Shape::Cone(Box::new(c))))
             }
             ObjType::Ring => Ok(Ring::from_object(obj)?.map(Shape::Ring)),
             _ => Err(obj.error("no surface geometry")),
@@ -90,7 +91,8 @@ impl Shape {
     /// Heap bytes held by the shape itself (not shared volume contents).
     pub fn heap_bytes(&self) -> usize {
         match self {
-            Shape::Polygon(p) => p.vertices.capacity() * size_of::<Vec3>() + p.vertices.len() * size_of::<[f64; 2]>(),
+            Shape::Polygon(p) => p.vertices.len() * size_of::<Vec3>(),
+            Shape::Cone(_) => size_of::<Cone>(),
             Shape::Instance(_) => size_of::<InstanceShape>(),
             Shape::Mesh(_) => size_of::<MeshShape>(),
             _ => 0,

@@ -14,17 +14,14 @@ const VERTEPS: f64 = 1e-5;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polygon {
-    pub vertices: Vec<Vec3>,
+    /// Boxed, not a `Vec`: a million triangles are a million of these.
+    pub vertices: Box<[Vec3]>,
     /// Unit normal.
     pub normal: Vec3,
     /// Plane offset: mean of `normal · v` over the vertices.
     pub offset: f64,
-    pub area: f64,
     /// Dominant axis of the normal: the inside test projects along it.
-    ax: usize,
-    /// The vertices' two coordinates other than `ax` (the plane the inside
-    /// test works in), made once so that the test indexes no vectors.
-    projected: Vec<[f64; 2]>,
+    ax: u8,
 }
 
 /// `FRELEQ`: relative equality within FTINY.
@@ -119,9 +116,7 @@ impl Polygon {
         if normal.z.abs() > normal[ax].abs() {
             ax = 2;
         }
-        let (u, w) = plane_axes(ax);
-        let projected = vertices.iter().map(|v| [v[u], v[w]]).collect();
-        Ok(Some(Polygon { vertices, normal, offset, area: 0.5 * len, ax, projected }))
+        Ok(Some(Polygon { vertices: vertices.into_boxed_slice(), normal, offset, ax: ax as u8 }))
     }
 
     /// Distance to the plane, then the inside test on the plane point.
@@ -146,8 +141,14 @@ impl Polygon {
     /// Radiance's inside test (`inface`), counting points on an edge as
     /// inside (so seam edges of a hole leave no crack).
     pub fn contains(&self, p: Vec3) -> bool {
-        let (u, w) = plane_axes(self.ax);
-        inside_projected(self.projected.iter().copied(), [p[u], p[w]])
+        inside_polygon(&self.vertices, self.ax as usize, p)
+    }
+
+    /// The area (half the length of the summed edge cross products).
+    pub fn area(&self) -> f64 {
+        let v0 = self.vertices[0];
+        let sum: Vec3 = self.vertices[1..].windows(2).map(|w| (w[0] - v0).cross(w[1] - v0)).sum();
+        0.5 * sum.length()
     }
 
     pub fn bounds(&self) -> (Vec3, Vec3) {
@@ -170,7 +171,7 @@ mod tests {
         let p = poly(&[0., 0., 1., 2., 0., 1., 2., 2., 1., 0., 2., 1., 0., 0., 1.]);
         assert_eq!(p.vertices.len(), 4);
         assert_eq!(p.normal, Vec3::Z);
-        assert_eq!(p.area, 4.0);
+        assert_eq!(p.area(), 4.0);
         assert_eq!(p.offset, 1.0);
         let cw = poly(&[0., 0., 0., 0., 1., 0., 1., 0., 0.]);
         assert_eq!(cw.normal, -Vec3::Z);
@@ -192,7 +193,7 @@ mod tests {
             1., 1., 0., 1., 3., 0., 3., 3., 0., 3., 1., 0., 1., 1., 0., // hole, clockwise
         ]);
         assert_eq!(p.normal, Vec3::Z);
-        assert!((p.area - 12.0).abs() < 1e-12);
+        assert!((p.area() - 12.0).abs() < 1e-12);
         assert!(p.contains(Vec3::new(0.5, 0.5, 0.)));
         assert!(p.contains(Vec3::new(3.5, 3.5, 0.)));
         assert!(!p.contains(Vec3::new(2.0, 2.0, 0.)));

@@ -194,16 +194,10 @@ pub struct MeshGeometry {
 
 impl MeshGeometry {
     pub fn new(mut mesh: Mesh, pseudo0: ObjIndex) -> MeshGeometry {
-        let bounds: Vec<(Vec3, Vec3)> = mesh
-            .triangles
-            .iter()
-            .map(|t| {
-                let v = t.v.map(|i| mesh.position(i));
-                (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2]))
-            })
-            .collect();
-        let (tree, order) = BoxTree::build(&bounds);
-        drop(bounds);
+        let (tree, order) = BoxTree::build(mesh.triangles.len(), |k| {
+            let v = mesh.triangles[k].v.map(|i| mesh.position(i));
+            (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2]))
+        });
         mesh.triangles = order.iter().map(|&i| mesh.triangles[i as usize]).collect();
         MeshGeometry { mesh, tree, pseudo0 }
     }

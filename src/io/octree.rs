@@ -147,9 +147,21 @@ pub fn atof(s: &str) -> f64 {
 /// Read an octree file; `-` is standard input and `!command` the output
 /// of a shell command. A non-frozen octree's scene files are re-read.
 pub fn read_octree(path: &str) -> Result<Octree> {
+    read_octree_as(path, true)
+}
+
+/// As [`read_octree`], but the tree is checked and not kept (`tree` is
+/// empty): renderers build their own hierarchy from the scene, and an
+/// octree of a million surfaces would hold hundreds of megabytes.
+pub fn read_octree_scene(path: &str) -> Result<Octree> {
+    read_octree_as(path, false)
+}
+
+fn read_octree_as(path: &str, keep_tree: bool) -> Result<Octree> {
+    let read_from = |r: &mut dyn BufRead, name: &str| read_octree_with(r, name, keep_tree);
     if path == "-" {
         let stdin = std::io::stdin();
-        return read_octree_from(stdin.lock(), "standard input");
+        return read_from(&mut stdin.lock(), "standard input");
     }
     if let Some(cmd) = path.strip_prefix('!') {
         let out = std::process::Command::new("sh")
@@ -158,7 +170,7 @@ pub fn read_octree(path: &str) -> Result<Octree> {
             .stderr(std::process::Stdio::inherit())
             .output()
             .map_err(|e| Error::system(format!("cannot execute \"{path}\": {e}")))?;
-        let oct = read_octree_from(&out.stdout[..], path)?;
+        let oct = read_from(&mut &out.stdout[..], path)?;
         if !out.status.success() {
             warning(format!("bad status from \"{path}\""));
         }
@@ -166,11 +178,15 @@ pub fn read_octree(path: &str) -> Result<Octree> {
     }
     let file = std::fs::File::open(path)
         .map_err(|e| Error::io(&format!("cannot open octree file \"{path}\""), &e))?;
-    read_octree_from(std::io::BufReader::new(file), path)
+    read_from(&mut std::io::BufReader::new(file), path)
 }
 
 /// Read an octree from any stream; `name` appears in error messages.
 pub fn read_octree_from(mut reader: impl BufRead, name: &str) -> Result<Octree> {
+    read_octree_with(&mut reader, name, true)
+}
+
+fn read_octree_with(mut reader: &mut dyn BufRead, name: &str, keep_tree: bool) -> Result<Octree> {
     let err = |msg: &str| Error::user(format!("({name}): {msg}"));
     let ioerr = |e: std::io::Error| Error::system(format!("({name}): read error: {e}"));
     let header = match read_header(&mut reader).map_err(ioerr)? {
@@ -179,7 +195,8 @@ pub fn read_octree_from(mut reader: impl BufRead, name: &str) -> Result<Octree> 
     };
     let mut data = Vec::new();
     reader.read_to_end(&mut data).map_err(ioerr)?;
-    let body = OctreeBody::decode(&data, name)?;
+    let body = OctreeBody::decode(&data, name, keep_tree)?;
+    drop(data);
     if body.files.is_empty() {
         body.check_tree(name)?;
         return Ok(body.into_octree(header.lines, Scene::default(), true));
@@ -188,13 +205,12 @@ pub fn read_octree_from(mut reader: impl BufRead, name: &str) -> Result<Octree> 
     if scene.len() as i64 != body.nobjects {
         return Err(err("bad object count; octree stale?"));
     }
-    let oct = body.into_octree(header.lines, scene, false);
-    let n = oct.scene.len();
-    let nonsurface = |i: ObjIndex| i >= n || !oct.scene.objects[i].otype.is_geometry();
-    if tree_has(&oct.tree, &nonsurface) {
+    let n = scene.len();
+    let nonsurface = |i: ObjIndex| i >= n || !scene.objects[i].otype.is_geometry();
+    if body.has_member(&nonsurface) {
         return Err(err("modifier in tree; octree stale?"));
     }
-    Ok(oct)
+    Ok(body.into_octree(header.lines, scene, false))
 }
 
 /// Re-read the scene files a non-frozen octree lists.
@@ -217,11 +233,14 @@ struct OctreeBody {
     files: Vec<String>,
     nobjects: i64,
     tree: OctNode,
+    /// When the tree is not kept: which objects its leaves name (a bit
+    /// per object, for the checks).
+    members: Option<Vec<u64>>,
     scene: Scene,
 }
 
 impl OctreeBody {
-    fn decode(data: &[u8], name: &str) -> Result<OctreeBody> {
+    fn decode(data: &[u8], name: &str, keep_tree: bool) -> Result<OctreeBody> {
         let mut d = Decoder { r: ByteReader::new(data), name, width: 0 };
         let magic = d.int(2)?;
         let width = magic - OCTMAGIC;
@@ -243,19 +262,35 @@ impl OctreeBody {
         if nobjects < 0 {
             return Err(d.err("too many objects"));
         }
-        let tree = d.tree(0)?;
+        let (tree, members) = if keep_tree {
+            (d.tree(0)?, None)
+        } else {
+            let mut members = Vec::new();
+            d.skip_tree(0, &mut members, nobjects as usize)?;
+            (OctNode::Empty, Some(members))
+        };
         let mut scene = Scene::default();
         if files.is_empty() {
             scene = d.scene()?;
         }
-        Ok(OctreeBody { cube, files, nobjects, tree, scene })
+        Ok(OctreeBody { cube, files, nobjects, tree, members, scene })
+    }
+
+    /// Does some leaf name an object for which `f` is true?
+    fn has_member(&self, f: &dyn Fn(ObjIndex) -> bool) -> bool {
+        match &self.members {
+            None => tree_has(&self.tree, f),
+            Some(bits) => bits.iter().enumerate().any(|(w, &b)| {
+                b != 0 && (0..64).any(|k| b & (1 << k) != 0 && f(w * 64 + k))
+            }),
+        }
     }
 
     /// Frozen octrees: every member must be a surface of the stored scene.
     fn check_tree(&self, name: &str) -> Result<()> {
         let n = self.scene.len();
         let bad = |i: ObjIndex| i >= n || !self.scene.objects[i].otype.is_geometry();
-        if tree_has(&self.tree, &bad) {
+        if self.has_member(&bad) {
             return Err(Error::user(format!("({name}): bad object reference in octree")));
         }
         Ok(())
@@ -329,6 +364,44 @@ impl<'a> Decoder<'a> {
                 }
                 let kids: [OctNode; 8] = kids.try_into().map_err(|_| self.err("damaged octree"))?;
                 Ok(OctNode::Tree(Box::new(kids)))
+            }
+            Some(_) => Err(self.err("damaged octree")),
+        }
+    }
+
+    /// Walk a tree as [`tree`](Self::tree) reads it, keeping only which
+    /// objects its leaves name (bits of `members`).
+    pub(crate) fn skip_tree(&mut self, depth: usize, members: &mut Vec<u64>, nobjects: usize) -> Result<()> {
+        if depth > MAX_DEPTH {
+            return Err(self.err("damaged octree"));
+        }
+        match self.r.byte() {
+            None => Err(self.err("truncated octree")),
+            Some(OT_EMPTY) => Ok(()),
+            Some(OT_FULL) => {
+                let k = self.int(self.width)?;
+                if !(0..=MAXSET as i64).contains(&k) {
+                    return Err(self.err("bad set in getfullnode"));
+                }
+                for _ in 0..k {
+                    let i = self.index()?;
+                    // Beyond the file's object count: damage (and no reason
+                    // to allocate).
+                    if i >= nobjects {
+                        return Err(self.err("bad object index in octree"));
+                    }
+                    if members.len() <= i / 64 {
+                        members.resize(i / 64 + 1, 0);
+                    }
+                    members[i / 64] |= 1 << (i % 64);
+                }
+                Ok(())
+            }
+            Some(OT_TREE) => {
+                for _ in 0..8 {
+                    self.skip_tree(depth + 1, members, nobjects)?;
+                }
+                Ok(())
             }
             Some(_) => Err(self.err("damaged octree")),
         }

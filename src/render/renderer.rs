@@ -61,7 +61,7 @@ impl Renderer {
 /// Open an octree (ours or real oconv's, frozen or not) and prepare it,
 /// loading the ambient file's records into the cache when `-af` names one.
 pub fn open_tracer(octree_path: &str, options: &RenderOptions) -> Result<Renderer> {
-    let oct = crate::io::octree::read_octree(octree_path)?;
+    let oct = crate::io::octree::read_octree_scene(octree_path)?;
     let cube = (oct.cube.origin, oct.cube.size);
     let rs = RenderScene::new(oct.scene, options.clone(), oct.header, cube)?;
     let mut renderer = Renderer::new(rs);

@@ -157,6 +157,18 @@ impl RenderScene {
         // inside instances and meshes when it looks for sources.
         let material_of = |obj: ObjIndex| if obj < top_len { surface_material[obj] } else { None };
         let sources = collect_sources(&scene, &material_of)?;
+        // A polygon's vertices live on in its shape; only sources keep
+        // their arguments (a million triangles would hold them twice).
+        let mut is_source = vec![false; scene.len()];
+        for s in &sources {
+            is_source[s.obj] = true;
+        }
+        for (o, src) in scene.objects.iter_mut().zip(is_source) {
+            if o.otype == ObjType::Polygon && !src {
+                o.rargs = Vec::new();
+            }
+        }
+        scene.objects.shrink_to_fit();
         let bvh = Bvh::build(shapes);
         let ambient = crate::ambient::compute::cache_for(cube.0, cube.1, &options);
         let ambient_set = crate::ambient::compute::AmbientSet::new(&scene, &options.ambient_modifiers);

@@ -83,7 +83,7 @@ fn instanced_octree(scene: &mut Scene, o: &Object, loaded: &mut Loaded) -> Resul
     }
     let path = crate::cal::getpath(name, &crate::cal::raypath())
         .ok_or_else(|| about(o, Error::system(format!("cannot find octree file \"{name}\""))))?;
-    let oct = crate::io::octree::read_octree(&path).map_err(|e| about(o, e))?;
+    let oct = crate::io::octree::read_octree_scene(&path).map_err(|e| about(o, e))?;
     // A non-frozen octree's scene files were read again, from the current
     // directory, as real rtrace reads them (frozen ones are recommended).
     loaded.reading.push(name.clone());
