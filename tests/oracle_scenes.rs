@@ -76,6 +76,11 @@ fn curved_backfaces_has_the_inward_shapes() {
 }
 
 #[test]
+fn ashik_has_ashik2_tiles_with_a_pattern_and_a_texture() {
+    check("ashik", &["ashik2", "polygon", "colorfunc", "texfunc", "light", "source"]);
+}
+
+#[test]
 fn every_scene_directory_is_checked() {
     let mut dirs: Vec<String> =
         std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/radiance-scenes"))
@@ -88,6 +93,7 @@ fn every_scene_directory_is_checked() {
     assert_eq!(
         dirs,
         [
+            "ashik",
             "curved_backfaces",
             "glow_illum",
             "mirror_seam",

@@ -60,9 +60,7 @@ impl Aniso {
         if a[4] <= FTINY || a[5] <= FTINY {
             return Err(o.error("roughness too small"));
         }
-        let e = compile_material(patterns, o, 3, &[0, 1, 2])?;
-        done(patterns)?;
-        let [ux, uy, uz]: [Expr; 3] = e.try_into().map_err(|_| o.error("bad # arguments"))?;
+        let (u, space) = decode_orientation(o, patterns)?;
         Ok(Aniso {
             obj,
             kind,
@@ -72,10 +70,38 @@ impl Aniso {
             vrough: a[5],
             trans: if nr == 8 { a[6] } else { 0.0 },
             tspec: if nr == 8 { a[7] } else { 0.0 },
-            u: [ux, uy, uz],
-            space: FunctionSpace::of(o, 3)?,
+            u,
+            space,
         })
     }
+}
+
+/// The three u-vector expressions (strings 0–2, function file string 3)
+/// and the function space of their transform, shared with ashik2.
+pub(crate) fn decode_orientation(o: &Object, patterns: &mut Patterns) -> Result<([Expr; 3], FunctionSpace)> {
+    let e = compile_material(patterns, o, 3, &[0, 1, 2])?;
+    done(patterns)?;
+    let u: [Expr; 3] = e.try_into().map_err(|_| o.error("bad # arguments"))?;
+    Ok((u, FunctionSpace::of(o, 3)?))
+}
+
+/// The u vector of material `obj` at a hit, in world space: its three
+/// expressions evaluated in function space and turned forward; zero after
+/// a math error (`EDOM`/`ERANGE`), as `getacoords` has it.
+pub(crate) fn orientation_vector(tracer: &mut Tracer, r: &Ray, obj: ObjIndex, space: &FunctionSpace, exprs: &[Expr; 3]) -> Vec3 {
+    let args = &tracer.rs.scene.objects[obj].rargs;
+    let fns = Functions::new(tracer, RayHost::new(r, space, args));
+    let mut u = [0.0; 3];
+    let mut ok = true;
+    for k in 0..3 {
+        match fns.eval(&exprs[k]) {
+            Some(x) => u[k] = x,
+            None => ok = false,
+        }
+    }
+    let raised = fns.raised();
+    fns.release(tracer, obj);
+    if !ok || raised { Vec3::ZERO } else { space.forward.vector(Vec3::from_array(u)) }
 }
 
 /// Specularity flags (aniso.c's SP_*).
@@ -164,7 +190,7 @@ impl DirectCoefficient for AnisoHit {
 /// A unit vector perpendicular to unit `n`, chosen without randomness
 /// (`getperpendicular(…, 0)`): the cross product of the last axis (z, y,
 /// then x) along which `n` is shorter than 0.6 with `n`.
-fn fixed_perpendicular(n: Vec3) -> Vec3 {
+pub(crate) fn fixed_perpendicular(n: Vec3) -> Vec3 {
     let axis = if n.z.abs() < 0.6 {
         Vec3::Z
     } else if n.y.abs() < 0.6 {
@@ -255,19 +281,7 @@ impl Aniso {
     /// The u and v vectors (`getacoords`): u from the expressions, rotated
     /// into the world, then made perpendicular to the perturbed normal.
     fn orient(&self, tracer: &mut Tracer, r: &Ray, nd: &mut AnisoHit) {
-        let args = &tracer.rs.scene.objects[self.obj].rargs;
-        let fns = Functions::new(tracer, RayHost::new(r, &self.space, args));
-        let mut u = [0.0; 3];
-        let mut ok = true;
-        for k in 0..3 {
-            match fns.eval(&self.u[k]) {
-                Some(x) => u[k] = x,
-                None => ok = false,
-            }
-        }
-        let raised = fns.raised();
-        fns.release(tracer, self.obj);
-        let mut u = if !ok || raised { Vec3::ZERO } else { self.space.forward.vector(Vec3::from_array(u)) };
+        let mut u = orientation_vector(tracer, r, self.obj, &self.space, &self.u);
         let v = nd.pnorm.cross(u);
         let len = v.length();
         let v = if len == 0.0 {

@@ -1,6 +1,7 @@
 //! Materials: how a surface answers a ray. Each kind lives in its own file.
 
 pub mod aniso;
+pub mod ashikhmin;
 pub mod brdf;
 pub mod brtdfunc;
 pub mod dielectric;
@@ -10,6 +11,7 @@ pub mod mirror;
 pub mod normal;
 
 pub use aniso::{Aniso, AnisoKind};
+pub use ashikhmin::Ashikhmin;
 pub use brdf::{Brdf, BrdfKind};
 pub use brtdfunc::BrtdFunc;
 pub use dielectric::Dielectric;
@@ -31,6 +33,7 @@ pub enum Model {
     Glass(Glass),
     Dielectric(Dielectric),
     Aniso(Aniso),
+    Ashikhmin(Ashikhmin),
     Brdf(Brdf),
     BrtdFunc(BrtdFunc),
 }
@@ -55,6 +58,7 @@ impl Material {
             Model::Glass(m) => m.shade(tracer, r, self.omod),
             Model::Dielectric(m) => m.shade(tracer, r, self.omod),
             Model::Aniso(m) => m.shade(tracer, r, self.omod),
+            Model::Ashikhmin(m) => m.shade(tracer, r, self.omod),
             Model::Brdf(m) => m.shade(tracer, r, self.omod),
             Model::BrtdFunc(m) => m.shade(tracer, r, self.omod),
         }
@@ -68,8 +72,8 @@ impl Material {
             Model::Normal(n) => n.kind != NormalKind::Trans || (n.rough > 0.001 && backface_visible),
             Model::Mirror(m) => m.alternate == Alternate::None,
             Model::Emitter(e) => e.kind != EmitterKind::Illum,
-            // plastic2, metal2, trans2 and the *func/*data types block all.
-            Model::Aniso(_) | Model::Brdf(_) => true,
+            // plastic2, metal2, trans2, ashik2 and the *func/*data types block all.
+            Model::Aniso(_) | Model::Ashikhmin(_) | Model::Brdf(_) => true,
             // BRTDfunc passes shadow rays with its through coefficient.
             Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) => false,
         }

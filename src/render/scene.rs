@@ -5,7 +5,7 @@ use crate::accel::Bvh;
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
 use crate::light::{collect_sources, LightSource};
-use crate::material::{Alternate, Aniso, Brdf, BrtdFunc, Dielectric, Emitter, EmitterKind, Glass, Material, Mirror, Model, Normal};
+use crate::material::{Alternate, Aniso, Ashikhmin, Brdf, BrtdFunc, Dielectric, Emitter, EmitterKind, Glass, Material, Mirror, Model, Normal};
 use crate::render::RenderOptions;
 use crate::scene::modifiers::ModifierTable;
 use crate::scene::{Class, ObjIndex, ObjType, Object, Scene};
@@ -399,6 +399,7 @@ impl Preparer<'_> {
             ObjType::Plastic2 | ObjType::Metal2 | ObjType::Trans2 => {
                 Model::Aniso(Aniso::decode(obj, o, &mut self.patterns)?)
             }
+            ObjType::Ashik2 => Model::Ashikhmin(Ashikhmin::decode(obj, o, &mut self.patterns)?),
             ObjType::Plasfunc
             | ObjType::Metfunc
             | ObjType::Transfunc

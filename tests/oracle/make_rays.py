@@ -79,6 +79,13 @@ CONFIG = {
             patch((-2.6, 1.4, 0.01), (0.8, 0, 0), (0, 1.6, 0), (0, 0, 1), 3, 4),  # inside the tube
         ],
     },
+    "ashik": {
+        "grid": (16, 12),
+        "patches": [
+            patch((-2.9, -2.9, 0), (5.8, 0, 0), (0, 5.8, 0), (0, 0, 1), 9, 9),   # the tiles
+            patch((-2.9, -2.9, 0), (5.8, 0, 0), (0, 5.8, 0), (0, 0, -1), 4, 4),  # their undersides
+        ],
+    },
     # Radiance's Cornell box (../shared/radiance-tests/cornell_box): the view
     # is that of its cornell.vf; the rays are ours.
     "cornell": {
