@@ -162,6 +162,30 @@ rays_differ() {
     END { if (n) printf "%.2f%% of rays differ", 100 * nb / n }'
 }
 
+# trace_step N KIND REAL-OCTREE OUR-OCTREE OURS-OK: both rtraces on the
+# rays (ours only when OURS-OK is yes: our octree was made), their row with
+# how many rays differ, and the kind's total row.
+trace_step() {
+  local n="$1" kind="$2" note=""
+  if [ -s "$3" ]; then
+    measure "$kind.real.out" rays.txt "$bin/rtrace" -n "$real_n" "${rtrace_args[@]}" "$3"
+  else
+    skip real "no octree"
+  fi
+  record "$n" "$kind" rtrace real "$nrays"
+  if [ -n "${ours[rtrace]}" ] && [ "$5" = yes ]; then
+    measure "$kind.ours.out" rays.txt "${ours[rtrace]}" "${our_rtrace_args[@]}" "$4"
+  else
+    skip ours "no rtrace or no octree of ours"
+  fi
+  record "$n" "$kind" rtrace ours "$nrays"
+  if [ "${r_status[real]}" = ok ] && [ "${r_status[ours]}" = ok ]; then
+    note="$(rays_differ "$kind.real.out" "$kind.ours.out")"
+  fi
+  row "$n" "$kind" "rtrace ${nrays} rays" "$note"
+  total "$n" "$kind"
+}
+
 rtrace_args=(-h -ab 0)
 our_rtrace_args=("${rtrace_args[@]}")
 [ -n "$threads" ] && our_rtrace_args=(--threads "$threads" "${rtrace_args[@]}")
@@ -181,18 +205,9 @@ for n in "${sizes[@]}"; do
   measure real.oct /dev/null "$bin/oconv" grid.rad; record "$n" polygons oconv real
   if [ -n "${ours[oconv]}" ]; then measure ours.oct /dev/null "${ours[oconv]}" grid.rad; else skip ours "oconv not built"; fi
   record "$n" polygons oconv ours
+  ours_ok=$([ "$m_status" = ok ] && echo yes || echo no)
   row "$n" polygons oconv
-  measure real.out rays.txt "$bin/rtrace" -n "$real_n" "${rtrace_args[@]}" real.oct; record "$n" polygons rtrace real "$nrays"
-  if [ -n "${ours[rtrace]}" ] && [ -s ours.oct ]; then
-    measure ours.out rays.txt "${ours[rtrace]}" "${our_rtrace_args[@]}" ours.oct
-  else
-    skip ours "no rtrace or no octree"
-  fi
-  record "$n" polygons rtrace ours "$nrays"
-  note=""
-  [ "${r_status[real]}" = ok ] && [ "${r_status[ours]}" = ok ] && note="$(rays_differ real.out ours.out)"
-  row "$n" polygons "rtrace ${nrays} rays" "$note"
-  total "$n" polygons
+  trace_step "$n" polygons real.oct ours.oct "$ours_ok"
 
   # OBJ through obj2mesh
   echo "N = $n: obj2mesh" >&2
@@ -217,24 +232,9 @@ for n in "${sizes[@]}"; do
     skip ours "oconv not built"
   fi
   record "$n" obj oconv ours
-  ours_mesh_ok=$([ "$m_status" = ok ] && echo yes || echo no)
+  ours_ok=$([ "$m_status" = ok ] && echo yes || echo no)
   row "$n" obj "oconv mesh"
-  if [ -s real_mesh.oct ]; then
-    measure real_mesh.out rays.txt "$bin/rtrace" -n "$real_n" "${rtrace_args[@]}" real_mesh.oct
-  else
-    skip real "no mesh octree"
-  fi
-  record "$n" obj rtrace real "$nrays"
-  if [ -n "${ours[rtrace]}" ] && [ "$ours_mesh_ok" = yes ]; then
-    measure ours_mesh.out rays.txt "${ours[rtrace]}" "${our_rtrace_args[@]}" ours_mesh.oct
-  else
-    skip ours "no mesh octree"
-  fi
-  record "$n" obj rtrace ours "$nrays"
-  note=""
-  [ "${r_status[real]}" = ok ] && [ "${r_status[ours]}" = ok ] && note="$(rays_differ real_mesh.out ours_mesh.out)"
-  row "$n" obj "rtrace ${nrays} rays" "$note"
-  total "$n" obj
+  trace_step "$n" obj real_mesh.oct ours_mesh.oct "$ours_ok"
   cd "$work"
   [ -n "$keep" ] || rm -rf "$d"
 done
