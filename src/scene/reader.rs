@@ -145,11 +145,12 @@ impl SceneReader {
     /// One primitive: `modifier type identifier` and its arguments.
     fn read_object(&mut self, cur: &mut Cursor, file: &Arc<str>) -> Result<()> {
         let start = At { file, line: cur.line() };
-        let Some((mword, mline)) = cur.word() else { return Ok(()) };
-        let mname = text(&mword);
-        let tword = cur.word();
-        let iword = cur.word();
-        let object = match &iword {
+        let Some((mword, mline)) = cur.word_ref() else { return Ok(()) };
+        let mname = String::from_utf8_lossy(&mword);
+        let tword = cur.word_ref();
+        let iword = cur.word_ref();
+        // Only for messages: made when one is.
+        let object = || match &iword {
             Some((w, _)) => format!(" (object \"{}\")", text(w)),
             None => String::new(),
         };
@@ -157,38 +158,39 @@ impl SceneReader {
         if mname.contains('\t') {
             return Err(at_mod.error(format!("illegal tab in modifier \"{mname}\"")));
         }
-        let modifier = match mname.as_str() {
+        let modifier = match mname.as_ref() {
             "void" => Modifier::Given(None),
             INHERIT => Modifier::Inherit,
             _ => match self.mods.lookup(&mname) {
                 Some(i) => Modifier::Given(Some(i)),
-                None => return Err(at_mod.error(format!("undefined modifier \"{mname}\"{object}"))),
+                None => return Err(at_mod.error(format!("undefined modifier \"{mname}\"{}", object()))),
             },
         };
         let Some((tword, tline)) = tword else {
             return Err(start.error(format!("missing type after modifier \"{mname}\"")));
         };
-        let tname = text(&tword);
+        let tname = String::from_utf8_lossy(&tword);
         let Some(otype) = ObjType::from_name(&tname) else {
             let at = At { file, line: tline };
-            return Err(at.error(format!("unknown type \"{tname}\"{object}")));
+            return Err(at.error(format!("unknown type \"{tname}\"{}", object())));
         };
         let Some((iword, iline)) = iword else {
             return Err(start.error(format!("missing identifier for {tname}")));
         };
         let name = text(&iword);
+        let tname = tname.into_owned();
         if name.contains('\t') {
             let at = At { file, line: iline };
             return Err(at.error(format!("illegal tab in identifier \"{name}\"")));
         }
-        let what = format!("{tname} \"{name}\"");
+        let what = || format!("{tname} \"{name}\"");
         let loc = Location { file: file.clone(), line: start.line };
         let obj = if otype == ObjType::Alias {
             self.alias(cur, &start, modifier, name, loc)?
         } else {
             let (sargs, rargs) = read_arguments(cur, &start, &what)?;
             let Modifier::Given(modifier) = modifier else {
-                return Err(start.error(format!("inappropriate use of '{INHERIT}' modifier ({what})")));
+                return Err(start.error(format!("inappropriate use of '{INHERIT}' modifier ({})", what())));
             };
             let obj = Object { otype, name, modifier, sargs, rargs, loc };
             if otype.is_geometry() {
@@ -230,30 +232,30 @@ impl SceneReader {
 }
 
 /// Read an argument count word; `what` describes the object for messages.
-fn read_count(cur: &mut Cursor, start: &At, kind: &str, what: &str) -> Result<usize> {
-    let Some((w, line)) = cur.word() else {
-        return Err(start.error(format!("missing {kind} count ({what})")));
+fn read_count(cur: &mut Cursor, start: &At, kind: &str, what: &dyn Fn() -> String) -> Result<usize> {
+    let Some((w, line)) = cur.word_ref() else {
+        return Err(start.error(format!("missing {kind} count ({})", what())));
     };
     let at = At { file: start.file, line };
     match parse_int(&w).map(usize::try_from) {
         Some(Ok(n)) => Ok(n),
-        _ => Err(at.error(format!("bad {kind} count \"{}\" ({what})", text(&w)))),
+        _ => Err(at.error(format!("bad {kind} count \"{}\" ({})", text(&w), what()))),
     }
 }
 
 /// `Ns s1 … Ni Nr r1 …` with Ni = 0.
-fn read_arguments(cur: &mut Cursor, start: &At, what: &str) -> Result<(Vec<String>, Vec<f64>)> {
+fn read_arguments(cur: &mut Cursor, start: &At, what: &dyn Fn() -> String) -> Result<(Vec<String>, Vec<f64>)> {
     let ns = read_count(cur, start, "string argument", what)?;
     // Push as words come: a huge count must not allocate before the words exist.
     let mut sargs = Vec::new();
     for _ in 0..ns {
-        let Some((w, _)) = cur.word() else {
-            return Err(start.error(format!("missing string argument ({what})")));
+        let Some((w, _)) = cur.word_ref() else {
+            return Err(start.error(format!("missing string argument ({})", what())));
         };
         sargs.push(text(&w));
     }
-    let Some((w, line)) = cur.word() else {
-        return Err(start.error(format!("missing integer argument count ({what})")));
+    let Some((w, line)) = cur.word_ref() else {
+        return Err(start.error(format!("missing integer argument count ({})", what())));
     };
     if parse_int(&w) != Some(0) {
         let at = At { file: start.file, line };
@@ -261,19 +263,21 @@ fn read_arguments(cur: &mut Cursor, start: &At, what: &str) -> Result<(Vec<Strin
             Some(_) => "non-zero integer argument count",
             None => "bad integer argument count",
         };
-        return Err(at.error(format!("{msg} \"{}\" ({what})", text(&w))));
+        return Err(at.error(format!("{msg} \"{}\" ({})", text(&w), what())));
     }
     let nr = read_count(cur, start, "real argument", what)?;
-    let mut rargs = Vec::new();
+    // Counts beyond what is left of the text cannot be real: reserve
+    // exactly (no doubling slack) only when the count is plausible.
+    let mut rargs = Vec::with_capacity(nr.min(cur.remaining() / 2 + 1));
     for _ in 0..nr {
-        let Some((w, line)) = cur.word() else {
-            return Err(start.error(format!("missing real argument ({what})")));
+        let Some((w, line)) = cur.word_ref() else {
+            return Err(start.error(format!("missing real argument ({})", what())));
         };
         match parse_real(&w) {
             Some(v) => rargs.push(v),
             None => {
                 let at = At { file: start.file, line };
-                return Err(at.error(format!("bad real argument \"{}\" ({what})", text(&w))));
+                return Err(at.error(format!("bad real argument \"{}\" ({})", text(&w), what())));
             }
         }
     }

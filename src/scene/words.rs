@@ -41,6 +41,11 @@ impl<'a> Cursor<'a> {
         Cursor { text, pos: 0, line: 1 }
     }
 
+    /// Bytes not read yet.
+    pub fn remaining(&self) -> usize {
+        self.text.len() - self.pos
+    }
+
     /// The line of the next unread byte.
     pub fn line(&self) -> u32 {
         self.line
@@ -128,6 +133,25 @@ impl<'a> Cursor<'a> {
     /// Gives the word and the line it starts on, or `None` at the end.
     pub fn word(&mut self) -> Option<(Vec<u8>, u32)> {
         self.word_limited(MAX_WORD)
+    }
+
+    /// [`Cursor::word`], borrowing the word from the text when it holds no
+    /// quotes and is not cut (what nearly every word of a scene is), so
+    /// that reading a million polygons allocates no word.
+    pub fn word_ref(&mut self) -> Option<(std::borrow::Cow<'a, [u8]>, u32)> {
+        self.skip_space();
+        let start = self.pos;
+        let line = self.line;
+        let rest = &self.text[start..];
+        let len = rest.iter().position(|&c| is_space(c) || is_quote(c)).unwrap_or(rest.len());
+        if len == 0 || len > MAX_WORD || rest.get(len).is_some_and(|&c| is_quote(c)) {
+            return self.word().map(|(w, l)| (std::borrow::Cow::Owned(w), l));
+        }
+        self.pos += len;
+        // The white space ending the word is consumed with it (bump counts
+        // the line it may end).
+        self.bump();
+        Some((std::borrow::Cow::Borrowed(&self.text[start..start + len]), line))
     }
 
     /// [`Cursor::word`] with another length limit (`fgetword` with a
@@ -224,9 +248,48 @@ pub fn parse_int(word: &[u8]) -> Option<i32> {
 /// A real argument: `None` unless the word has real syntax; the value is
 /// as `atof` converts it (overflow gives ±infinity).
 pub fn parse_real(word: &[u8]) -> Option<f64> {
+    if let Some(v) = plain_real(word) {
+        return Some(v);
+    }
     let s = std::str::from_utf8(word).ok()?;
     let (_, text) = real(s).ok()?;
     text.parse::<f64>().ok()
+}
+
+/// The common case of [`parse_real`] without the parser combinators: no
+/// leading space, `[+-]digits[.digits][e[+-]digits]` (or `.digits…`); None
+/// for anything else, which the full syntax then decides.
+fn plain_real(w: &[u8]) -> Option<f64> {
+    let mut i = usize::from(matches!(w.first(), Some(b'+' | b'-')));
+    let digits = |i: &mut usize| {
+        let start = *i;
+        while w.get(*i).is_some_and(u8::is_ascii_digit) {
+            *i += 1;
+        }
+        *i - start
+    };
+    let mut n = digits(&mut i);
+    if w.get(i) == Some(&b'.') {
+        i += 1;
+        n += digits(&mut i);
+    }
+    if n == 0 {
+        return None;
+    }
+    if matches!(w.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        if matches!(w.get(i), Some(b'+' | b'-')) {
+            i += 1;
+        }
+        if digits(&mut i) == 0 {
+            return None;
+        }
+    }
+    if i != w.len() {
+        return None;
+    }
+    // Only ASCII digits, signs, '.' and 'e' were accepted above.
+    std::str::from_utf8(w).ok()?.parse().ok()
 }
 
 #[cfg(test)]
