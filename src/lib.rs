@@ -13,6 +13,7 @@ pub mod geometry;
 pub mod io;
 pub mod light;
 pub mod material;
+pub mod obj2mesh;
 pub mod oconv;
 pub mod options;
 pub mod pattern;
@@ -21,6 +22,7 @@ pub mod rpict;
 pub mod rtrace;
 pub mod scene;
 pub mod view;
+pub mod wavefront;
 
 /// Radiance's geometric tolerance (`FTINY` in double-precision builds).
 pub const FTINY: f64 = 1e-6;

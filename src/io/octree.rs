@@ -19,7 +19,7 @@ pub const OCTREE_FORMAT: &str = "Radiance_octree";
 const OCTMAGIC: i64 = 283;
 
 /// Object-index width oconv writes.
-const WRITE_WIDTH: usize = 4;
+pub const WRITE_WIDTH: usize = 4;
 
 /// Most members a leaf set may have (`MAXSET`).
 pub const MAXSET: usize = 511;
@@ -413,7 +413,8 @@ pub fn encode_octree(o: &OctreeOut) -> Vec<u8> {
     out
 }
 
-fn put_tree(out: &mut Vec<u8>, node: &OctNode) {
+/// The tree in pre-order (§3), members at the writing width.
+pub fn put_tree(out: &mut Vec<u8>, node: &OctNode) {
     match node {
         OctNode::Empty => out.push(OT_EMPTY),
         OctNode::Full(set) => {
@@ -434,11 +435,17 @@ fn put_tree(out: &mut Vec<u8>, node: &OctNode) {
 
 /// The frozen scene section with the 6.0a type table.
 fn put_scene(out: &mut Vec<u8>, scene: &Scene) {
+    put_scene_objects(out, &scene.objects);
+}
+
+/// A scene section (§4) of these objects: the type table, the records,
+/// the terminator (meshes store their materials so).
+pub fn put_scene_objects(out: &mut Vec<u8>, objects: &[Object]) {
     for t in crate::scene::types::TYPE_TABLE {
         put_str(out, t.name());
     }
     put_str(out, "");
-    for o in &scene.objects {
+    for o in objects {
         put_int(out, o.otype.code() as i64, 1);
         put_int(out, o.modifier.map_or(-1, |m| m as i64), WRITE_WIDTH);
         put_str(out, &o.name);

@@ -1,0 +1,50 @@
+//! `obj2mesh [-a matfile][-l matlib][-n objlim][-r maxres][-w] [input.obj [output.rtm]]`:
+//! compile a Wavefront .OBJ file into a Radiance triangle mesh.
+
+use std::io::Write;
+
+use radiance::error::{exit_with, set_progname, set_warnings, Error, Result};
+use radiance::io::cformat::c_atoi;
+use radiance::obj2mesh::{obj2mesh, Options};
+
+fn run(argv: &[String]) -> Result<()> {
+    let mut opts = Options::default();
+    let mut i = 1;
+    let value = |i: usize| -> Result<&String> {
+        argv.get(i).ok_or_else(|| Error::user(format!("missing argument for '{}'", argv[i - 1])))
+    };
+    while i < argv.len() && argv[i].starts_with('-') {
+        let a = &argv[i];
+        match a.as_bytes().get(1) {
+            Some(b'n') => opts.objlim = c_atoi(value(i + 1)?),
+            Some(b'r') => opts.resolu = c_atoi(value(i + 1)?),
+            Some(b'a') => opts.materials.push(value(i + 1)?.clone()),
+            Some(b'l') => opts.materials.push(radiance::obj2mesh::find_library(value(i + 1)?)?),
+            Some(b'w') => set_warnings(false),
+            _ => return Err(Error::user(format!("unknown option: '{a}'"))),
+        }
+        i += if matches!(a.as_bytes().get(1), Some(b'w')) { 1 } else { 2 };
+    }
+    if i + 2 < argv.len() {
+        return Err(Error::user("too many file arguments"));
+    }
+    opts.input = argv.get(i).cloned();
+    let output = argv.get(i + 1);
+    let shown = if i < argv.len() { i + 1 } else { argv.len() };
+    let bytes = obj2mesh(&radiance::io::header::command_line(&argv[..shown]), &opts)?;
+    let write = |out: &mut dyn Write| out.write_all(&bytes).and_then(|_| out.flush());
+    match output {
+        Some(f) => {
+            let mut file = std::fs::File::create(f).map_err(|e| Error::io("cannot open output file", &e))?;
+            write(&mut file)
+        }
+        None => write(&mut std::io::stdout().lock()),
+    }
+    .map_err(|e| Error::io("write error in writemesh", &e))
+}
+
+fn main() {
+    let argv: Vec<String> = std::env::args().collect();
+    set_progname(argv.first().map_or("obj2mesh", String::as_str));
+    exit_with(run(&argv));
+}

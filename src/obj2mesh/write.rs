@@ -1,0 +1,105 @@
+//! The `Radiance_tmesh` file (octree-file.md §7): header, magic, cube, uv
+//! limits, the tree of triangle IDs, the materials' scene section, the
+//! patches.
+
+use super::patches::{Patch, MT_N, MT_UV, MT_V};
+use crate::io::header::{write_header, RADIANCE_ID};
+use crate::io::octree::{put_scene_objects, put_tree, Cube, OctNode, WRITE_WIDTH};
+use crate::io::portable::{put_int, put_real, put_str};
+use crate::scene::Object;
+
+/// The mesh file format name.
+pub const MESH_FORMAT: &str = "Radiance_tmesh";
+/// 1·8 + 311: the magic number before the integer width is added.
+pub const MESH_MAGIC: i64 = 1 * 8 + 311;
+
+/// What [`encode_mesh`] writes.
+pub struct MeshOut<'a> {
+    pub command: &'a str,
+    pub cube: &'a Cube,
+    /// `[[umin, vmin], [umax, vmax]]`.
+    pub uvlim: [[f64; 2]; 2],
+    pub tree: &'a OctNode,
+    pub materials: &'a [Object],
+    pub patches: &'a [Patch],
+}
+
+/// The bytes of a mesh file as obj2mesh writes them.
+pub fn encode_mesh(m: &MeshOut) -> Vec<u8> {
+    let mut out = Vec::new();
+    write_header(&mut out, &[RADIANCE_ID.to_string(), m.command.to_string()], MESH_FORMAT);
+    put_int(&mut out, MESH_MAGIC + WRITE_WIDTH as i64, 2);
+    for s in &m.cube.strings {
+        put_str(&mut out, s);
+    }
+    for i in 0..2 {
+        put_real(&mut out, m.uvlim[0][i]);
+        put_real(&mut out, m.uvlim[1][i]);
+    }
+    put_tree(&mut out, m.tree);
+    put_scene_objects(&mut out, m.materials);
+    put_int(&mut out, m.patches.len() as i64, 4);
+    for p in m.patches {
+        put_patch(&mut out, p);
+    }
+    out
+}
+
+fn put_patch(out: &mut Vec<u8>, p: &Patch) {
+    let mut flags = MT_V;
+    if p.norm.is_some() {
+        flags |= MT_N;
+    }
+    if p.uv.is_some() {
+        flags |= MT_UV;
+    }
+    put_int(out, flags as i64, 1);
+    put_int(out, p.xyz.len() as i64, 2);
+    for v in &p.xyz {
+        for &q in v {
+            put_int(out, q as i64, 4);
+        }
+    }
+    if let Some(n) = &p.norm {
+        for &c in n {
+            put_int(out, c as i64, 4);
+        }
+    }
+    if let Some(uv) = &p.uv {
+        for v in uv {
+            for &q in v {
+                put_int(out, q as i64, 4);
+            }
+        }
+    }
+    put_int(out, p.tris.len() as i64, 2);
+    for t in &p.tris {
+        out.extend_from_slice(t);
+    }
+    match &p.trimat {
+        None => {
+            put_int(out, 1, 2);
+            put_int(out, p.solemat as i64, 2);
+        }
+        Some(tm) => {
+            put_int(out, tm.len() as i64, 2);
+            for &m in tm {
+                put_int(out, m as i64, 2);
+            }
+        }
+    }
+    put_int(out, p.j1.len() as i64, 2);
+    for j in &p.j1 {
+        put_int(out, j.v1j as i64, 4);
+        out.push(j.v2);
+        out.push(j.v3);
+        put_int(out, j.mat as i64, 2);
+    }
+    put_int(out, p.j2.len() as i64, 2);
+    for j in &p.j2 {
+        put_int(out, j.v1j as i64, 4);
+        put_int(out, j.v2j as i64, 4);
+        out.push(j.v3);
+        put_int(out, j.mat as i64, 2);
+    }
+}
