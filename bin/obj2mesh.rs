@@ -5,7 +5,8 @@ use std::io::Write;
 
 use radiance::error::{exit_with, set_progname, set_warnings, Error, Result};
 use radiance::io::cformat::c_atoi;
-use radiance::obj2mesh::{obj2mesh, Options};
+use radiance::io::header::command_line;
+use radiance::obj2mesh::{obj2mesh, Failure, Options};
 
 fn run(argv: &[String]) -> Result<()> {
     let mut opts = Options::default();
@@ -31,7 +32,12 @@ fn run(argv: &[String]) -> Result<()> {
     opts.input = argv.get(i).cloned();
     let output = argv.get(i + 1);
     let shown = if i < argv.len() { i + 1 } else { argv.len() };
-    let bytes = obj2mesh(&radiance::io::header::command_line(&argv[..shown]), &opts)?;
+    let result = obj2mesh(&command_line(&argv[..shown]), &opts);
+    let (bytes, error) = match result {
+        Ok(bytes) => (bytes, None),
+        Err(Failure { error, partial }) if partial.is_empty() => return Err(error),
+        Err(Failure { error, partial }) => (partial, Some(error)),
+    };
     let write = |out: &mut dyn Write| out.write_all(&bytes).and_then(|_| out.flush());
     match output {
         Some(f) => {
@@ -40,7 +46,8 @@ fn run(argv: &[String]) -> Result<()> {
         }
         None => write(&mut std::io::stdout().lock()),
     }
-    .map_err(|e| Error::io("write error in writemesh", &e))
+    .map_err(|e| Error::io("write error in writemesh", &e))?;
+    error.map_or(Ok(()), Err)
 }
 
 fn main() {

@@ -39,7 +39,16 @@ fn rel_eq(a: f64, b: f64) -> bool {
 /// oconv all use this one test.
 pub fn inside_polygon(vertices: &[Vec3], ax: usize, p: Vec3) -> bool {
     let (u, w) = plane_axes(ax);
-    inside_projected(vertices.iter().map(|v| [v[u], v[w]]), [p[u], p[w]])
+    inside_projected(vertices.iter().map(|v| [v[u], v[w]]), [p[u], p[w]], rel_eq)
+}
+
+/// The same test with Radiance 6.0 face.c's absolute tolerance (`FABSEQ`,
+/// |a − b| ≤ ε) for the edge cases, as oconv's and obj2mesh's cube tests
+/// use it (a relative tolerance loses triangles from leaves: checked
+/// against real obj2mesh -n 3).
+pub fn inside_polygon_abs(vertices: &[Vec3], ax: usize, p: Vec3) -> bool {
+    let (u, w) = plane_axes(ax);
+    inside_projected(vertices.iter().map(|v| [v[u], v[w]]), [p[u], p[w]], |a, b| (a - b).abs() <= FTINY)
 }
 
 /// The two coordinates of the plane the inside test projects onto.
@@ -49,7 +58,11 @@ fn plane_axes(ax: usize) -> (usize, usize) {
 }
 
 /// [`inside_polygon`] on vertices already projected to the plane's (u, w).
-fn inside_projected(vertices: impl DoubleEndedIterator<Item = [f64; 2]> + Clone, [x, y]: [f64; 2]) -> bool {
+fn inside_projected(
+    vertices: impl DoubleEndedIterator<Item = [f64; 2]> + Clone,
+    [x, y]: [f64; 2],
+    rel_eq: impl Fn(f64, f64) -> bool,
+) -> bool {
     let mut crossings = 0u32;
     let Some(last) = vertices.clone().next_back() else { return false };
     let mut prev = last;
@@ -147,7 +160,7 @@ impl Polygon {
     /// inside (so seam edges of a hole leave no crack).
     pub fn contains(&self, p: Vec3) -> bool {
         let (u, w) = plane_axes(self.ax);
-        inside_projected(self.projected.iter().copied(), [p[u], p[w]])
+        inside_projected(self.projected.iter().copied(), [p[u], p[w]], rel_eq)
     }
 
     pub fn bounds(&self) -> (Vec3, Vec3) {

@@ -65,6 +65,10 @@ struct Mesh {
     lo: Vec3,
     hi: Vec3,
     uvlim: [[f64; 2]; 2],
+    /// The last triangle object was made and found of zero area, with no
+    /// good one after: Radiance keeps it as a last object, whose cube test
+    /// warns once more.
+    leftover: bool,
 }
 
 /// The reading state of wfconv.
@@ -244,10 +248,11 @@ impl Reader<'_> {
             self.scratch.rargs.extend_from_slice(&q.to_array());
         }
         let f = face_setup(&self.scratch, true)?;
-        if f.area == 0.0 {
+        let m = &mut self.mesh;
+        m.leftover = f.area == 0.0;
+        if m.leftover {
             return Ok(());
         }
-        let m = &mut self.mesh;
         for q in &p {
             m.lo = m.lo.min(*q);
             m.hi = m.hi.max(*q);
@@ -280,6 +285,7 @@ fn read_obj(text: &[u8], name: &str, scene: &Scene) -> Result<Mesh> {
             lo: Vec3::splat(f64::MAX),
             hi: Vec3::splat(-f64::MAX),
             uvlim: [[f64::MAX; 2], [-f64::MAX; 2]],
+            leftover: false,
         },
         scratch: Object {
             otype: ObjType::Polygon,
@@ -383,16 +389,30 @@ fn mesh_verts(mesh: &Mesh, t: &Tri) -> [MeshVert; 3] {
     })
 }
 
+/// A failure once the output was started: obj2mesh has written the header
+/// by then, so the output gets `partial` before the error is reported.
+#[derive(Debug)]
+pub struct Failure {
+    pub error: Error,
+    pub partial: Vec<u8>,
+}
+
+impl From<Error> for Failure {
+    fn from(error: Error) -> Failure {
+        Failure { error, partial: Vec::new() }
+    }
+}
+
 /// Read the materials, then the OBJ text, and give the `.rtm` bytes;
 /// `command` is the header's command line.
-pub fn obj2mesh(command: &str, opts: &Options) -> Result<Vec<u8>> {
+pub fn obj2mesh(command: &str, opts: &Options) -> std::result::Result<Vec<u8>, Failure> {
     let mut reader = SceneReader::new();
     for f in &opts.materials {
         reader.read_input(f)?;
     }
     let scene = reader.finish();
     if let Some(o) = scene.objects.iter().find(|o| o.otype.is_geometry()) {
-        return Err(Error::unsupported(format!("cannot put {} of a material file in a mesh", o.describe())));
+        return Err(Error::unsupported(format!("cannot put {} of a material file in a mesh", o.describe())).into());
     }
     let (text, name) = match &opts.input {
         Some(f) => (std::fs::read(f).map_err(|_| Error::user(format!("cannot open \"{f}\"")))?, f.as_str()),
@@ -403,9 +423,24 @@ pub fn obj2mesh(command: &str, opts: &Options) -> Result<Vec<u8>> {
             (buf, "<stdin>")
         }
     };
-    let mut mesh = read_obj(&text, name, &scene)?;
+    let mesh = read_obj(&text, name, &scene)?;
     drop(text);
     let (org, size, uvlim) = mesh_bounds(&mesh)?;
+    let header = write::header(command);
+    build(header, &scene, mesh, org, size, uvlim, opts)
+}
+
+/// The tree, the patches and the file, after the header is out.
+fn build(
+    header: Vec<u8>,
+    scene: &Scene,
+    mut mesh: Mesh,
+    org: Vec3,
+    size: f64,
+    uvlim: [[f64; 2]; 2],
+    opts: &Options,
+) -> std::result::Result<Vec<u8>, Failure> {
+    let fail = |error: Error| Failure { error, partial: header.clone() };
 
     let first = scene.len();
     let ntri = mesh.tris.len();
@@ -422,7 +457,10 @@ pub fn obj2mesh(command: &str, opts: &Options) -> Result<Vec<u8>> {
     };
     let mut root = OctNode::Empty;
     for i in first..first + ntri {
-        builder.add(&mut root, org, size, i)?;
+        builder.add(&mut root, org, size, i).map_err(fail)?;
+    }
+    if mesh.leftover {
+        warning(format!("zero area for polygon \"t{}\"", first + ntri));
     }
     drop(cells);
     drop(names);
@@ -432,18 +470,17 @@ pub fn obj2mesh(command: &str, opts: &Options) -> Result<Vec<u8>> {
     }
     let mut patches = Patches::new(org, size, uvlim);
     let mut ids = vec![u32::MAX; ntri];
-    convert_leaves(&mut tree, first, &mesh, &mut patches, &mut ids)?;
+    convert_leaves(&mut tree, first, &mesh, &mut patches, &mut ids).map_err(fail)?;
 
     let nmats = patches.nmats.max(0) as usize;
     if let Some(o) = scene.objects[..nmats].iter().rev().find(|o| !o.otype.is_modifier()) {
-        return Err(Error::user(format!("non-modifier in mesh ({})", o.describe())));
+        return Err(fail(Error::user(format!("non-modifier in mesh ({})", o.describe()))));
     }
     if tree == OctNode::Empty {
         warning("empty mesh octree");
     }
-    patches.check_materials()?;
-    Ok(write::encode_mesh(&write::MeshOut {
-        command,
+    patches.check_materials().map_err(fail)?;
+    Ok(write::encode_mesh(header, &write::MeshOut {
         cube: &Cube::new(org, size),
         uvlim,
         tree: &tree,

@@ -15,7 +15,6 @@ pub const MESH_MAGIC: i64 = 1 * 8 + 311;
 
 /// What [`encode_mesh`] writes.
 pub struct MeshOut<'a> {
-    pub command: &'a str,
     pub cube: &'a Cube,
     /// `[[umin, vmin], [umax, vmax]]`.
     pub uvlim: [[f64; 2]; 2],
@@ -24,10 +23,16 @@ pub struct MeshOut<'a> {
     pub patches: &'a [Patch],
 }
 
-/// The bytes of a mesh file as obj2mesh writes them.
-pub fn encode_mesh(m: &MeshOut) -> Vec<u8> {
+/// The header of a mesh file with this command line.
+pub fn header(command: &str) -> Vec<u8> {
     let mut out = Vec::new();
-    write_header(&mut out, &[RADIANCE_ID.to_string(), m.command.to_string()], MESH_FORMAT);
+    write_header(&mut out, &[RADIANCE_ID.to_string(), command.to_string()], MESH_FORMAT);
+    out
+}
+
+/// The bytes of a mesh file as obj2mesh writes them, after `header`.
+pub fn encode_mesh(header: Vec<u8>, m: &MeshOut) -> Vec<u8> {
+    let mut out = header;
     put_int(&mut out, MESH_MAGIC + WRITE_WIDTH as i64, 2);
     for s in &m.cube.strings {
         put_str(&mut out, s);
