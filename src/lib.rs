@@ -14,6 +14,7 @@ pub mod io;
 pub mod light;
 pub mod material;
 pub mod obj2mesh;
+pub mod obj2rad;
 pub mod oconv;
 pub mod options;
 pub mod pattern;

@@ -123,7 +123,7 @@ impl Reader<'_> {
                     return Err(self.syntax(st, "bad normal"));
                 }
                 let mut nv = Vec3::from_array(floats::<3>(st));
-                if crate::oconv::overlap::normalize(&mut nv) == 0.0 {
+                if crate::wavefront::normalize_as_built(&mut nv) == 0.0 {
                     return Err(self.syntax(st, "zero normal"));
                 }
                 self.mesh.verts.vn.push(nv.to_array());

@@ -299,14 +299,39 @@ pub enum Flatness {
 /// Cosine of the angle below which a normal counts as bent.
 const COSTOL: f64 = 0.999995;
 
-/// Compare the unit normals `n` at the corners `v` with the face normal.
+/// Radiance's `normalize` (scale to unit length, with the first-order
+/// shortcut near 1; gives the old length, 0 for the zero vector) computed
+/// as the Radiance 6.0 binaries we compare with compute it: their build
+/// (GCC 8 with reassociation) sums the squares as x² + (z² + y²), which
+/// differs from the source's order in the last bit now and then (seen in
+/// obj2rad's Phong coefficients).
+pub fn normalize_as_built(v: &mut crate::Vec3) -> f64 {
+    let d = v.x * v.x + (v.z * v.z + v.y * v.y);
+    if d == 0.0 {
+        return 0.0;
+    }
+    let (len, f) = if d <= 1.0 + crate::FTINY && d >= 1.0 - crate::FTINY {
+        let len = (d + 1.0) * 0.5;
+        (len, 2.0 - len)
+    } else {
+        let len = d.sqrt();
+        (len, 1.0 / len)
+    };
+    *v *= f;
+    len
+}
+
+/// Compare the unit normals `n` at the corners `v` with the face normal
+/// (`flat_tri`; the second and third dot products in the reference
+/// build's order, (z + x) + y).
 pub fn flat_tri(v: [crate::Vec3; 3], n: [crate::Vec3; 3]) -> Flatness {
-    use crate::oconv::overlap::{cross, dot, normalize};
+    use crate::oconv::overlap::{cross, dot};
     let mut vn = cross(v[1] - v[0], v[2] - v[1]);
-    if normalize(&mut vn) == 0.0 {
+    if normalize_as_built(&mut vn) == 0.0 {
         return Flatness::Degenerate;
     }
-    let d = n.map(|ni| dot(vn, ni));
+    let dot_zxy = |a: crate::Vec3| (a.z * vn.z + a.x * vn.x) + a.y * vn.y;
+    let d = [dot(vn, n[0]), dot_zxy(n[1]), dot_zxy(n[2])];
     if d.iter().all(|&x| x < 0.0) {
         if d.iter().any(|&x| x > -COSTOL) {
             return Flatness::ReversedBent;
