@@ -323,6 +323,10 @@ fn mesh_bounds(m: &Mesh) -> Result<(Vec3, f64, [[f64; 2]; 2])> {
         }
     }
     let org = Vec3::new((hi.x + lo.x - size) * 0.5, (hi.y + lo.y - size) * 0.5, (hi.z + lo.z - size) * 0.5);
+    if !size.is_finite() || !org.is_finite() {
+        // Radiance would subdivide without end; refuse instead.
+        return Err(Error::user(format!("mesh bounds are not finite (cube size {size})")));
+    }
     let mut uv = m.uvlim;
     if uv[0][0] > uv[1][0] {
         uv = [[0.0; 2]; 2];
@@ -403,17 +407,10 @@ impl From<Error> for Failure {
     }
 }
 
-/// Read the materials, then the OBJ text, and give the `.rtm` bytes;
+/// Read the materials, then the OBJ input, and give the `.rtm` bytes;
 /// `command` is the header's command line.
 pub fn obj2mesh(command: &str, opts: &Options) -> std::result::Result<Vec<u8>, Failure> {
-    let mut reader = SceneReader::new();
-    for f in &opts.materials {
-        reader.read_input(f)?;
-    }
-    let scene = reader.finish();
-    if let Some(o) = scene.objects.iter().find(|o| o.otype.is_geometry()) {
-        return Err(Error::unsupported(format!("cannot put {} of a material file in a mesh", o.describe())).into());
-    }
+    let scene = read_materials(opts)?;
     let (text, name) = match &opts.input {
         Some(f) => (std::fs::read(f).map_err(|_| Error::user(format!("cannot open \"{f}\"")))?, f.as_str()),
         None => {
@@ -423,11 +420,39 @@ pub fn obj2mesh(command: &str, opts: &Options) -> std::result::Result<Vec<u8>, F
             (buf, "<stdin>")
         }
     };
-    let mesh = read_obj(&text, name, &scene)?;
-    drop(text);
+    compile(command, opts, &scene, &text, name)
+}
+
+/// The `-a`/`-l` files as one scene of materials.
+pub fn read_materials(opts: &Options) -> Result<Scene> {
+    let mut reader = SceneReader::new();
+    for f in &opts.materials {
+        reader.read_input(f)?;
+    }
+    let scene = reader.finish();
+    if let Some(o) = scene.objects.iter().find(|o| o.otype.is_geometry()) {
+        return Err(Error::unsupported(format!("cannot put {} of a material file in a mesh", o.describe())));
+    }
+    Ok(scene)
+}
+
+/// Compile OBJ `text` (named `name` in messages) with the materials of
+/// `scene`.
+pub fn compile(
+    command: &str,
+    opts: &Options,
+    scene: &Scene,
+    text: &[u8],
+    name: &str,
+) -> std::result::Result<Vec<u8>, Failure> {
+    if opts.resolu < 0 {
+        // Radiance recurses without end here; refuse instead.
+        return Err(Error::user(format!("bad resolution {} (must not be negative)", opts.resolu)).into());
+    }
+    let mesh = read_obj(text, name, scene)?;
     let (org, size, uvlim) = mesh_bounds(&mesh)?;
     let header = write::header(command);
-    build(header, &scene, mesh, org, size, uvlim, opts)
+    build(header, scene, mesh, org, size, uvlim, opts)
 }
 
 /// The tree, the patches and the file, after the header is out.
