@@ -3,17 +3,101 @@
 
 /// Format `v` exactly as C `printf("%.{prec}g", v)` does.
 pub fn format_g(v: f64, prec: usize) -> String {
+    let mut out = Vec::with_capacity(24);
+    push_g(&mut out, v, 0, prec);
+    String::from_utf8(out).unwrap_or_default()
+}
+
+/// C `printf("%{width}.{prec}g", v)`: right-justified in `width` columns.
+pub fn format_gw(v: f64, width: usize, prec: usize) -> String {
+    let mut out = Vec::with_capacity(width.max(24));
+    push_g(&mut out, v, width, prec);
+    String::from_utf8(out).unwrap_or_default()
+}
+
+/// Append C `printf("%{width}.{prec}g", v)` to `out` (no allocation for
+/// precisions up to 40).
+pub fn push_g(out: &mut Vec<u8>, v: f64, width: usize, prec: usize) {
+    use std::io::Write;
     let p = prec.max(1);
+    let mut res = [0u8; 400];
+    let mut n = 0;
+    let mut put = |bytes: &[u8], n: &mut usize| {
+        let k = bytes.len().min(res.len() - *n);
+        res[*n..*n + k].copy_from_slice(&bytes[..k]);
+        *n += k;
+    };
     if v.is_nan() {
-        return if v.is_sign_negative() { "-nan".into() } else { "nan".into() };
+        put(if v.is_sign_negative() { b"-nan" } else { b"nan" }, &mut n);
+    } else if v.is_infinite() {
+        put(if v < 0.0 { b"-inf" } else { b"inf" }, &mut n);
+    } else if v == 0.0 {
+        put(if v.is_sign_negative() { b"-0" } else { b"0" }, &mut n);
+    } else if p > 40 {
+        put(format_g_slow(v, p).as_bytes(), &mut n);
+    } else {
+        // The exponent after rounding to p significant digits decides the
+        // style; both styles show those same p digits.
+        let mut sci = [0u8; 64];
+        let len = {
+            let mut c = std::io::Cursor::new(&mut sci[..]);
+            let _ = write!(c, "{:.*e}", p - 1, v);
+            c.position() as usize
+        };
+        let sci = &sci[..len];
+        let e = sci.iter().position(|&c| c == b'e').unwrap_or(len);
+        let x: i64 = std::str::from_utf8(&sci[(e + 1).min(len)..]).ok().and_then(|t| t.parse().ok()).unwrap_or(0);
+        let neg = sci.first() == Some(&b'-');
+        let mant = &sci[usize::from(neg)..e];
+        let mut digits = [0u8; 48];
+        let mut nd = 0;
+        for &c in mant.iter().filter(|&&c| c != b'.') {
+            digits[nd] = c;
+            nd += 1;
+        }
+        // Significant digits left once trailing zeros go.
+        let mut keep = nd;
+        while keep > 1 && digits[keep - 1] == b'0' {
+            keep -= 1;
+        }
+        if neg {
+            put(b"-", &mut n);
+        }
+        if x < -4 || x >= p as i64 {
+            put(&digits[..1], &mut n);
+            if keep > 1 {
+                put(b".", &mut n);
+                put(&digits[1..keep], &mut n);
+            }
+            put(if x < 0 { b"e-" } else { b"e+" }, &mut n);
+            let ax = x.unsigned_abs();
+            if ax < 10 {
+                put(b"0", &mut n);
+            }
+            put(ax.to_string().as_bytes(), &mut n);
+        } else if x >= 0 {
+            let k = x as usize + 1;
+            put(&digits[..k], &mut n);
+            if keep > k {
+                put(b".", &mut n);
+                put(&digits[k..keep], &mut n);
+            }
+        } else {
+            put(b"0.", &mut n);
+            for _ in 0..(-x - 1) {
+                put(b"0", &mut n);
+            }
+            put(&digits[..keep], &mut n);
+        }
     }
-    if v.is_infinite() {
-        return if v < 0.0 { "-inf".into() } else { "inf".into() };
+    for _ in n..width {
+        out.push(b' ');
     }
-    if v == 0.0 {
-        return if v.is_sign_negative() { "-0".into() } else { "0".into() };
-    }
-    // The exponent after rounding to p significant digits decides the style.
+    out.extend_from_slice(&res[..n]);
+}
+
+/// `%.{p}g` for precisions too long for [`push_g`]'s buffers.
+fn format_g_slow(v: f64, p: usize) -> String {
     let sci = format!("{:.*e}", p - 1, v);
     let (mant, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
     let x: i64 = exp.parse().unwrap_or(0);
@@ -25,11 +109,6 @@ pub fn format_g(v: f64, prec: usize) -> String {
         let decimals = (p as i64 - 1 - x) as usize;
         strip_zeros(&format!("{:.*}", decimals, v)).to_string()
     }
-}
-
-/// C `printf("%{width}.{prec}g", v)`: right-justified in `width` columns.
-pub fn format_gw(v: f64, width: usize, prec: usize) -> String {
-    format!("{:>width$}", format_g(v, prec))
 }
 
 /// C `printf("%.{prec}e", v)`.
@@ -193,6 +272,15 @@ mod tests {
         assert_eq!(format_g(1234567890123.0, 12), "1.23456789012e+12");
         assert_eq!(format_g(0.0001, 12), "0.0001");
         assert_eq!(format_g(0.00001234, 12), "1.234e-05");
+        assert_eq!(format_g(9.9999999999996, 12), "10");
+        assert_eq!(format_g(-0.00012345678901234, 12), "-0.000123456789012");
+        assert_eq!(format_g(0.5, 3), "0.5");
+        assert_eq!(format_g(99.95, 3), "100");
+        assert_eq!(format_g(-3.197597, 12), "-3.197597");
+        assert_eq!(format_g(1e300, 12), "1e+300");
+        assert_eq!(format_g(-2.5e-300, 3), "-2.5e-300");
+        assert_eq!(format_gw(-1.5, 8, 12), "    -1.5");
+        assert_eq!(format_g(1.0 / 3.0, 50), format_g_slow(1.0 / 3.0, 50));
         assert_eq!(format_g(999999999999.5, 12), "1e+12");
         assert_eq!(format_g(1e100, 12), "1e+100");
         assert_eq!(format_g(0.1 + 0.2, 12), "0.3");

@@ -19,7 +19,7 @@ use crate::oconv::tree::{combine, Geom, TreeBuilder};
 use crate::scene::modifiers::ModifierTable;
 use crate::scene::object::Location;
 use crate::scene::{ObjIndex, ObjType, Object, Scene, SceneReader};
-use crate::wavefront::{flat_tri, floats, floats_ok, Corner, Flatness, Statements, Vertices, OBJ2MESH_LIMITS};
+use crate::wavefront::{flat_tri, floats, normalize_as_built, Corner, Flatness, Statements, Vertices, OBJ2MESH_LIMITS};
 use crate::{Vec3, FTINY};
 
 use patches::{MeshVert, Patches, MT_N, MT_UV, MT_V};
@@ -113,24 +113,20 @@ impl Reader<'_> {
         let n = st.len();
         match w0 {
             b"v" => {
-                if !floats_ok(st, 3) {
-                    return Err(self.syntax(st, "bad vertex"));
-                }
-                self.mesh.verts.v.push(floats::<3>(st));
+                let p = floats::<3>(st).ok_or_else(|| self.syntax(st, "bad vertex"))?;
+                self.mesh.verts.v.push(p);
             }
             b"vn" => {
-                if !floats_ok(st, 3) {
-                    return Err(self.syntax(st, "bad normal"));
-                }
-                let mut nv = Vec3::from_array(floats::<3>(st));
-                if crate::wavefront::normalize_as_built(&mut nv) == 0.0 {
+                let n = floats::<3>(st).ok_or_else(|| self.syntax(st, "bad normal"))?;
+                let mut nv = Vec3::from_array(n);
+                if normalize_as_built(&mut nv) == 0.0 {
                     return Err(self.syntax(st, "zero normal"));
                 }
                 self.mesh.verts.vn.push(nv.to_array());
             }
             b"vt" => {
-                if floats_ok(st, 2) {
-                    self.mesh.verts.vt.push(floats::<2>(st));
+                if let Some(uv) = floats::<2>(st) {
+                    self.mesh.verts.vt.push(uv);
                 } else {
                     *unknown += 1;
                 }

@@ -8,10 +8,10 @@ pub mod mapping;
 
 use std::io::Write;
 
-use crate::io::cformat::format_gw;
+use crate::io::cformat::push_g;
 use crate::oconv::overlap::{cross, dot};
 use crate::wavefront::{
-    flat_tri, floats, floats_ok, normalize_as_built, Flatness, Statements, OBJ2RAD_LIMITS,
+    flat_tri, floats, normalize_as_built, Flatness, Statements, OBJ2RAD_LIMITS,
 };
 use crate::{Vec3, FTINY};
 use mapping::{Rule, QUALIFIERS, Q_FAC, Q_GRP, Q_MAP, Q_MTL, Q_OBJ};
@@ -62,6 +62,8 @@ struct Converter<'a, W: Write> {
     faceno: i32,
     ndegen: usize,
     n0norm: usize,
+    /// Output not yet written.
+    buf: Vec<u8>,
 }
 
 impl<W: Write> Converter<'_, W> {
@@ -76,18 +78,18 @@ impl<W: Write> Converter<'_, W> {
     }
 
     /// `getmtl`: `None` drops the face.
-    fn material(&self) -> Option<Vec<u8>> {
+    fn material(&self) -> Option<&[u8]> {
         let Some(rules) = &self.opts.mapping else {
             if !self.matname.is_empty() {
-                return Some(self.matname.clone());
+                return Some(&self.matname);
             }
             if let Some(g) = self.groups.first() {
-                return Some(g.clone());
+                return Some(g);
             }
-            return Some(b"white".to_vec());
+            return Some(b"white");
         };
         let rule = rules.iter().rev().find(|r| self.matches(r))?;
-        (rule.material != b"void").then(|| rule.material.clone())
+        (rule.material != b"void").then_some(rule.material.as_slice())
     }
 
     fn matches(&self, r: &Rule) -> bool {
@@ -102,60 +104,81 @@ impl<W: Write> Converter<'_, W> {
             && r.conds[Q_FAC].as_ref().is_none_or(|m| m.matches_number(self.faceno))
     }
 
-    /// `getonm`: the object name, else the groups joined by dots (cut as
-    /// Radiance's 64-byte buffer cuts it), else the default.
-    fn object_name(&self) -> Vec<u8> {
+    /// `getonm` appended to `out`: the object name, else the groups
+    /// joined by dots (cut as Radiance's 64-byte buffer cuts it), else the
+    /// default.
+    fn push_object_name(&self, out: &mut Vec<u8>) {
         if !self.objname.is_empty() {
-            return self.objname.clone();
+            out.extend_from_slice(&self.objname);
+            return;
         }
         if self.groups.is_empty() {
-            return self.opts.object.as_deref().unwrap_or("unnamed").as_bytes().to_vec();
+            out.extend_from_slice(self.opts.object.as_deref().unwrap_or("unnamed").as_bytes());
+            return;
         }
-        let mut name = Vec::new();
+        let start = out.len();
         for g in &self.groups {
-            if !name.is_empty() {
-                name.push(b'.');
+            if out.len() > start {
+                out.push(b'.');
             }
             for &c in g {
-                name.push(c);
-                if name.len() >= 62 {
-                    return name;
+                out.push(c);
+                if out.len() - start >= 62 {
+                    return;
                 }
             }
         }
-        name
+    }
+
+    /// `\n<mat> polygon <name>.<face>\n0\n0\n<n>\n`
+    fn push_polygon_head(&self, out: &mut Vec<u8>, mat: &[u8], nreals: usize) {
+        out.push(b'\n');
+        out.extend_from_slice(mat);
+        out.extend_from_slice(b" polygon ");
+        self.push_object_name(out);
+        out.extend_from_slice(format!(".{}\n0\n0\n{nreals}\n", self.faceno).as_bytes());
     }
 
     fn put(&mut self, bytes: &[u8]) -> Res<()> {
-        self.out.write_all(bytes).map_err(io_fail)
+        self.buf.extend_from_slice(bytes);
+        self.spill()
+    }
+
+    /// Write out the buffer once it is big.
+    fn spill(&mut self) -> Res<()> {
+        if self.buf.len() >= 1 << 16 {
+            self.out.write_all(&self.buf).map_err(io_fail)?;
+            self.buf.clear();
+        }
+        Ok(())
     }
 
     fn pvect(&mut self, p: Vec3) -> Res<()> {
-        let line = format!(" {} {} {}\n", format_gw(p.x, 18, 12), format_gw(p.y, 18, 12), format_gw(p.z, 18, 12));
-        self.put(line.as_bytes())
+        for c in [p.x, p.y, p.z] {
+            self.buf.push(b' ');
+            push_g(&mut self.buf, c, 18, 12);
+        }
+        self.buf.push(b'\n');
+        self.spill()
     }
 
     fn statement(&mut self, st: &Statements, unknown: &mut usize) -> Res<()> {
         let n = st.len();
         match st.word(0) {
             b"v" => {
-                if !floats_ok(st, 3) {
-                    return Err(self.syntax(st, "Bad vertex"));
-                }
-                self.v.push(Vec3::from_array(floats::<3>(st)));
+                let p = floats::<3>(st).ok_or_else(|| self.syntax(st, "Bad vertex"))?;
+                self.v.push(Vec3::from_array(p));
             }
             b"vn" => {
-                if !floats_ok(st, 3) {
-                    return Err(self.syntax(st, "Bad normal"));
-                }
-                let mut nv = Vec3::from_array(floats::<3>(st));
+                let n = floats::<3>(st).ok_or_else(|| self.syntax(st, "Bad normal"))?;
+                let mut nv = Vec3::from_array(n);
                 if normalize_as_built(&mut nv) == 0.0 {
                     self.n0norm += 1;
                 }
                 self.vn.push(nv);
             }
             b"vt" => {
-                if floats_ok(st, 2) {
+                if floats::<2>(st).is_some() {
                     self.nvt += 1;
                 } else {
                     *unknown += 1;
@@ -268,16 +291,13 @@ impl<W: Write> Converter<'_, W> {
             }
             return Ok(1);
         }
-        let Some(mat) = self.material() else { return Ok(-1) };
-        let head = [
-            b"\n".as_slice(),
-            &mat,
-            b" polygon ",
-            &self.object_name(),
-            format!(".{}\n0\n0\n{}\n", self.faceno, 3 * words.len()).as_bytes(),
-        ]
-        .concat();
-        self.put(&head)?;
+        let mut out = std::mem::take(&mut self.buf);
+        let Some(mat) = self.material() else {
+            self.buf = out;
+            return Ok(-1);
+        };
+        self.push_polygon_head(&mut out, mat, 3 * words.len());
+        self.buf = out;
         for w in words {
             let Some(c) = self.cvtndx(w) else { return Ok(0) };
             self.pvect(self.v[c.v])?;
@@ -287,7 +307,9 @@ impl<W: Write> Converter<'_, W> {
 
     /// `puttri`: 1 done, 0 a bad vertex, −1 dropped (void or degenerate).
     fn triangle(&mut self, w1: &[u8], w2: &[u8], w3: &[u8]) -> Res<i32> {
-        let Some(mut mat) = self.material() else { return Ok(-1) };
+        if self.material().is_none() {
+            return Ok(-1);
+        }
         let (Some(a), Some(b), Some(c)) = (self.cvtndx(w1), self.cvtndx(w2), self.cvtndx(w3)) else {
             return Ok(0);
         };
@@ -309,8 +331,12 @@ impl<W: Write> Converter<'_, W> {
             smooth = false;
         }
         let bary = if smooth { barycentric(p) } else { None };
+        let mut text = std::mem::take(&mut self.buf);
+        let mut mat = self.material().unwrap_or_default();
         if let (Some((ax, tm)), Some(n)) = (bary, normals) {
-            let mut text = [b"\n".as_slice(), &mat, b" texfunc Phong\n4 dx dy dz tmesh.cal\n0\n"].concat();
+            text.push(b'\n');
+            text.extend_from_slice(mat);
+            text.extend_from_slice(b" texfunc Phong\n4 dx dy dz tmesh.cal\n0\n");
             text.extend_from_slice(format!("10\t{ax}\n").as_bytes());
             for i in 0..3 {
                 let (a, b) = (n[0][i] - n[2][i], n[1][i] - n[2][i]);
@@ -324,18 +350,10 @@ impl<W: Write> Converter<'_, W> {
                     .as_bytes(),
                 );
             }
-            self.put(&text)?;
-            mat = b"Phong".to_vec();
+            mat = b"Phong";
         }
-        let head = [
-            b"\n".as_slice(),
-            &mat,
-            b" polygon ",
-            &self.object_name(),
-            format!(".{}\n0\n0\n9\n", self.faceno).as_bytes(),
-        ]
-        .concat();
-        self.put(&head)?;
+        self.push_polygon_head(&mut text, mat, 9);
+        self.buf = text;
         let order = if matches!(flatness, Flatness::ReversedFlat | Flatness::ReversedBent) { [2, 1, 0] } else { [0, 1, 2] };
         for k in order {
             self.pvect(p[k])?;
@@ -447,12 +465,17 @@ pub fn obj2rad(text: &[u8], inpfile: &str, command: &str, opts: &Options, out: &
         faceno: 0,
         ndegen: 0,
         n0norm: 0,
+        buf: Vec::with_capacity(1 << 17),
     };
     let mut st = Statements::new(text, OBJ2RAD_LIMITS);
     let (mut nstats, mut unknown) = (0usize, 0usize);
     while st.next_statement() {
         warn_truncated(&st);
-        c.statement(&st, &mut unknown)?;
+        if let Err(f) = c.statement(&st, &mut unknown) {
+            // What was converted before the error is still written.
+            c.out.write_all(&c.buf).map_err(io_fail)?;
+            return Err(f);
+        }
         nstats += 1;
     }
     let mut tail = format!(
@@ -465,7 +488,8 @@ pub fn obj2rad(text: &[u8], inpfile: &str, command: &str, opts: &Options, out: &
     if c.n0norm > 0 {
         tail.push_str(&format!("# {} invalid (zero) normals\n", c.n0norm));
     }
-    c.put(tail.as_bytes())?;
+    c.buf.extend_from_slice(tail.as_bytes());
+    c.out.write_all(&c.buf).map_err(io_fail)?;
     c.out.flush().map_err(io_fail)
 }
 

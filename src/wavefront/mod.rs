@@ -25,6 +25,30 @@ pub const OBJ2MESH_LIMITS: Limits = Limits { bufsize: 512 * 16, maxarg: 512, car
 /// obj2rad's reading limits.
 pub const OBJ2RAD_LIMITS: Limits = Limits { bufsize: 8192 * 32, maxarg: 8192, caret_quotes: true };
 
+/// Bytes skipped between words: C white space and backslashes.
+static SKIP: [bool; 256] = {
+    let mut t = [false; 256];
+    let mut i = 0;
+    while i < 256 {
+        let c = i as u8;
+        t[i] = matches!(c, b' ' | b'\t' | b'\n' | 0x0b | 0x0c | b'\r' | b'\\');
+        i += 1;
+    }
+    t
+};
+
+/// Bytes that end a word: C white space and NUL.
+static ENDS_WORD: [bool; 256] = {
+    let mut t = [false; 256];
+    let mut i = 0;
+    while i < 256 {
+        let c = i as u8;
+        t[i] = matches!(c, b' ' | b'\t' | b'\n' | 0x0b | 0x0c | b'\r' | 0);
+        i += 1;
+    }
+    t
+};
+
 /// Statements of an OBJ text, one at a time.
 pub struct Statements<'a> {
     data: &'a [u8],
@@ -45,10 +69,21 @@ impl<'a> Statements<'a> {
 
     /// Read one physical line as `fgetline` does: `\r\n` and a lone `\r`
     /// are newlines, a newline after a backslash is kept in the line, at
-    /// most `bufsize - 1` bytes. False at end of input.
+    /// most `bufsize - 1` bytes (the ending newline counts). False at end
+    /// of input.
     fn read_line(&mut self) -> bool {
         self.line.clear();
-        let mut room = self.limits.bufsize.saturating_sub(1);
+        let room = self.limits.bufsize.saturating_sub(1);
+        // Fast path: a plain line ending in a newline within the room.
+        let chunk = &self.data[self.pos..self.data.len().min(self.pos + room)];
+        if let Some(k) = chunk.iter().position(|&c| c == b'\n' || c == b'\r') {
+            if chunk[k] == b'\n' && (k == 0 || chunk[k - 1] != b'\\') {
+                self.line.extend_from_slice(&chunk[..k]);
+                self.pos += k + 1;
+                return true;
+            }
+        }
+        let mut room = room;
         let mut hit_eof = false;
         while room > 0 {
             room -= 1;
@@ -85,7 +120,7 @@ impl<'a> Statements<'a> {
             let n = line.len();
             let mut p = 0;
             loop {
-                while p < n && (is_space(line[p]) || line[p] == b'\\') {
+                while p < n && SKIP[line[p] as usize] {
                     if line[p] == b'\n' {
                         self.lineno += 1;
                     }
@@ -99,11 +134,17 @@ impl<'a> Statements<'a> {
                     break;
                 }
                 let start = p;
-                while p < n && line[p] != 0 && (p == start || !is_space(line[p])) {
-                    if self.limits.caret_quotes && (line[p] == b'"' || line[p] == b'\'') {
-                        line[p] = b'^';
+                if self.limits.caret_quotes {
+                    while p < n && !ENDS_WORD[line[p] as usize] {
+                        if line[p] == b'"' || line[p] == b'\'' {
+                            line[p] = b'^';
+                        }
+                        p += 1;
                     }
-                    p += 1;
+                } else {
+                    while p < n && !ENDS_WORD[line[p] as usize] {
+                        p += 1;
+                    }
                 }
                 self.words.push((start, p));
             }
@@ -198,6 +239,49 @@ pub fn is_float(w: &[u8]) -> bool {
     float_end(w).is_some_and(|e| e == w.len() || matches!(w[e], b' ' | b'\t' | b'\r' | b'\n'))
 }
 
+/// Exact powers of ten as doubles.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18,
+    1e19, 1e20, 1e21, 1e22,
+];
+
+/// The value of a word `is_float` accepts, `None` if it is no such word.
+/// Plain decimals of up to 15 digits and small exponents are converted
+/// directly (exactly, as one correctly rounded operation on exact
+/// operands); others go through the full decimal conversion.
+pub fn parse_float(w: &[u8]) -> Option<f64> {
+    let mut p = 0;
+    let neg = w.first() == Some(&b'-');
+    if matches!(w.first(), Some(b'-' | b'+')) {
+        p = 1;
+    }
+    let mut mant: u64 = 0;
+    let mut ndigits = 0usize;
+    let mut frac = 0i32;
+    while let Some(&d) = w.get(p).filter(|d| d.is_ascii_digit()) {
+        mant = mant.wrapping_mul(10).wrapping_add((d - b'0') as u64);
+        ndigits += 1;
+        p += 1;
+    }
+    if w.get(p) == Some(&b'.') {
+        p += 1;
+        while let Some(&d) = w.get(p).filter(|d| d.is_ascii_digit()) {
+            mant = mant.wrapping_mul(10).wrapping_add((d - b'0') as u64);
+            ndigits += 1;
+            frac += 1;
+            p += 1;
+        }
+    }
+    if p == w.len() && ndigits > 0 && ndigits <= 15 && frac <= 22 {
+        let v = mant as f64 / POW10[frac as usize];
+        return Some(if neg { -v } else { v });
+    }
+    if !is_float(w) {
+        return None;
+    }
+    Some(float_value(w))
+}
+
 /// The value of a word `is_float` accepts (C `atof`).
 pub fn float_value(w: &[u8]) -> f64 {
     let end = float_end(w).unwrap_or(0);
@@ -208,14 +292,17 @@ pub fn float_value(w: &[u8]) -> f64 {
     }
 }
 
-/// `badarg(ac, av, "ff…")` for `n` floats in words `1..=n` of a statement.
-pub fn floats_ok(st: &Statements, n: usize) -> bool {
-    (1..=n).all(|i| i < st.len() && is_float(st.word(i)))
-}
-
-/// Words `1..=N` of a statement as numbers (after `floats_ok`).
-pub fn floats<const N: usize>(st: &Statements) -> [f64; N] {
-    std::array::from_fn(|i| float_value(st.word(i + 1)))
+/// `badarg(ac, av, "ff…")` and `atof` for `N` floats in words `1..=N` of
+/// a statement: `None` if one is missing or malformed.
+pub fn floats<const N: usize>(st: &Statements) -> Option<[f64; N]> {
+    if st.len() <= N {
+        return None;
+    }
+    let mut out = [0.0; N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = parse_float(st.word(i + 1))?;
+    }
+    Some(out)
 }
 
 /// A face corner's vertex, texture and normal indices (0-based; texture
@@ -392,6 +479,11 @@ mod tests {
         }
         assert_eq!(float_value(b"1.e-3"), 1e-3);
         assert_eq!(float_value(b"5."), 5.0);
+        for w in ["0.1", "-3.197597", "123456789012345", "1234567890123456789", ".000000000000000000001", "5.", "1e5", "-0"] {
+            assert_eq!(parse_float(w.as_bytes()).map(f64::to_bits), Some(float_value(w.as_bytes()).to_bits()), "{w}");
+        }
+        assert_eq!(parse_float(b"1.0abc"), None);
+        assert_eq!(parse_float(b"-"), None);
     }
 
     #[test]
