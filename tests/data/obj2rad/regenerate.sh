@@ -10,20 +10,5 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp ../obj2mesh/*.obj map*.txt "$work"
 for g in ../obj2mesh/*.obj.gz; do b=$(basename "$g" .gz); gunzip -c "$g" > "$work/$b"; done
-mkdir -p golden
-grep -v '^#' cases.txt | while IFS='|' read -r name input args; do
-    name=$(echo $name); input=$(echo $input)
-    [ -n "$name" ] || continue
-    if [ "$input" = "-" ]; then input=/dev/null; else input="$work/$input"; fi
-    set +e
-    (cd "$work" && bash -c "exec -a obj2rad \"$RADIANCE_BIN/obj2rad\" $args" < "$input" > out 2> err; echo $? > rc)
-    set -e
-    if [ "$(wc -c < "$work/out")" -gt 100000 ]; then
-        gzip -9nc "$work/out" > "golden/$name.rad.gz"
-    else
-        cp "$work/out" "golden/$name.rad"
-    fi
-    cp "$work/err" "golden/$name.err"
-    cp "$work/rc" "golden/$name.rc"
-done
-ls golden | wc -l
+. ../obj2mesh/run_cases.sh
+run_cases obj2rad rad "$work"
