@@ -1,4 +1,4 @@
-//! `obj2mesh [-a matfile][-l matlib][-n objlim][-r maxres][-w] [input.obj [output.rtm]]`:
+//! `obj2mesh [-a matfile][-l matlib][-n objlim][-r maxres][-w][-v] [input.obj [output.rtm]]`:
 //! compile a Wavefront .OBJ file into a Radiance triangle mesh.
 
 use std::io::Write;
@@ -22,9 +22,10 @@ fn run(argv: &[String]) -> Result<()> {
             Some(b'a') => opts.materials.push(value(i + 1)?.clone()),
             Some(b'l') => opts.materials.push(radiance::obj2mesh::find_library(value(i + 1)?)?),
             Some(b'w') => set_warnings(false),
+            Some(b'v') => opts.verbose = true,
             _ => return Err(Error::user(format!("unknown option: '{a}'"))),
         }
-        i += if matches!(a.as_bytes().get(1), Some(b'w')) { 1 } else { 2 };
+        i += if matches!(a.as_bytes().get(1), Some(b'w' | b'v')) { 1 } else { 2 };
     }
     if i + 2 < argv.len() {
         return Err(Error::user("too many file arguments"));

@@ -38,11 +38,13 @@ pub struct Options {
     pub materials: Vec<String>,
     /// The OBJ file, `None` for standard input.
     pub input: Option<String>,
+    /// `-v`: print the mesh statistics on standard error.
+    pub verbose: bool,
 }
 
 impl Default for Options {
     fn default() -> Options {
-        Options { objlim: 9, resolu: 16384, materials: Vec::new(), input: None }
+        Options { objlim: 9, resolu: 16384, materials: Vec::new(), input: None, verbose: false }
     }
 }
 
@@ -501,6 +503,9 @@ fn build(
         warning("empty mesh octree");
     }
     patches.check_materials().map_err(fail)?;
+    if opts.verbose {
+        eprint!("{}", write::statistics(&tree, &patches.patches, nmats));
+    }
     Ok(write::encode_mesh(header, &write::MeshOut {
         cube: &Cube::new(org, size),
         uvlim,

@@ -108,3 +108,58 @@ fn put_patch(out: &mut Vec<u8>, p: &Patch) {
         put_int(out, j.mat as i64, 2);
     }
 }
+
+/// Leaves, empty leaves and set members of a tree.
+fn tally(node: &OctNode, t: &mut [usize; 3]) {
+    match node {
+        OctNode::Empty => t[1] += 1,
+        OctNode::Full(set) => {
+            t[0] += 1;
+            t[2] += set.len();
+        }
+        OctNode::Tree(kids) => kids.iter().for_each(|k| tally(k, t)),
+    }
+}
+
+/// Sizes of Radiance's patch structures, for `-v`'s memory figure.
+const PATCH_STRUCT: usize = 72;
+const PTRI: usize = 3;
+const PJOIN1: usize = 8;
+const PJOIN2: usize = 12;
+
+/// obj2mesh `-v`'s statistics (`printmeshstats`).
+pub fn statistics(tree: &OctNode, patches: &[Patch], nmats: usize) -> String {
+    let mut t = [0usize; 3];
+    tally(tree, &mut t);
+    let [full, empty, members] = t;
+    let (mut v, mut n, mut uv, mut ns, mut uvs, mut tris, mut j1, mut j2) = (0, 0, 0, 0, 0, 0, 0, 0);
+    for p in patches {
+        v += p.xyz.len();
+        if let Some(codes) = &p.norm {
+            n += codes.iter().filter(|&&c| c != 0).count();
+            ns += codes.len();
+        }
+        if let Some(q) = &p.uv {
+            uv += q.iter().filter(|q| q[0] != 0).count();
+            uvs += q.len();
+        }
+        tris += p.tris.len();
+        j1 += p.j1.len();
+        j2 += p.j2.len();
+    }
+    let bytes = patches.len() * PATCH_STRUCT + v * 12 + ns * 4 + uvs * 8 + tris * PTRI + j1 * PJOIN1 + j2 * PJOIN2;
+    let pct = |a: usize, b: usize| crate::io::cformat::format_f(100.0 * a as f64 / b as f64, 1);
+    let all = tris + j1 + j2;
+    format!(
+        "Mesh statistics:\n\t{nmats} materials\n\t{} patches ({} MBytes)\n\t{v} vertices ({}% w/ normals, {}% w/ uv)\n\t{all} triangles ({}% local, {}% joiner)\n\t{} leaves in octree ({}% empty, {} avg. set size)\n",
+        patches.len(),
+        crate::io::cformat::format_f(bytes as f64 / (1024.0 * 1024.0), 2),
+        pct(n, v),
+        pct(uv, v),
+        pct(tris, all),
+        pct(j1, all),
+        full + empty,
+        pct(empty, full + empty),
+        crate::io::cformat::format_f(members as f64 / full as f64, 2),
+    )
+}
