@@ -260,6 +260,39 @@ fn hex_float(b: &[u8], mut p: usize) -> Option<(f64, usize)> {
 mod tests {
     use super::*;
 
+    /// C's own `snprintf("%*.*g")`.
+    fn libc_g(v: f64, width: usize, prec: usize) -> String {
+        let mut buf = [0u8; 512];
+        // SAFETY: the buffer is large enough for any %g of a double at
+        // these precisions and snprintf writes at most its size.
+        let n = unsafe {
+            libc::snprintf(buf.as_mut_ptr().cast(), buf.len(), c"%*.*g".as_ptr(), width as i32, prec as i32, v)
+        };
+        String::from_utf8_lossy(&buf[..n as usize]).into_owned()
+    }
+
+    #[test]
+    fn push_g_matches_libc_on_many_values() {
+        let mut x: u64 = 0x9e3779b97f4a7c15;
+        for i in 0..200_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = match i % 4 {
+                0 => f64::from_bits(x),
+                1 => (x >> 11) as f64 / (1u64 << 53) as f64 * 10f64.powi((x % 40) as i32 - 20),
+                2 => ((x % 2_000_001) as f64 - 1e6) / 10f64.powi((x % 9) as i32),
+                _ => (x % 1000) as f64 * 0.5 - 250.0 + 0.5e-12 * ((x >> 20) % 3) as f64,
+            };
+            let prec = 1 + (x >> 40) as usize % 17;
+            let width = if i % 3 == 0 { 18 } else { 0 };
+            if v.is_nan() {
+                continue;
+            }
+            assert_eq!(format_gw(v, width, prec), libc_g(v, width, prec), "{v:e} prec {prec}");
+        }
+    }
+
     #[test]
     fn matches_c_printf() {
         assert_eq!(format_g(-1.00001, 12), "-1.00001");
