@@ -4,6 +4,7 @@
 use std::io::Write;
 
 use radiance::error::{exit_with, set_progname, set_warnings, Error, Result};
+use radiance::options::args::option_value;
 use radiance::io::cformat::c_atoi;
 use radiance::io::header::command_line;
 use radiance::obj2mesh::{obj2mesh, Failure, Options};
@@ -11,9 +12,7 @@ use radiance::obj2mesh::{obj2mesh, Failure, Options};
 fn run(argv: &[String]) -> Result<()> {
     let mut opts = Options::default();
     let mut i = 1;
-    let value = |i: usize| -> Result<&String> {
-        argv.get(i).ok_or_else(|| Error::user(format!("missing argument for '{}'", argv[i - 1])))
-    };
+    let value = |i: usize| option_value(argv, i);
     while i < argv.len() && argv[i].starts_with('-') {
         let a = &argv[i];
         match a.as_bytes().get(1) {

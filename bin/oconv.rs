@@ -4,14 +4,13 @@
 use std::io::Write;
 
 use radiance::error::{exit_with, set_progname, set_warnings, Error, Result};
+use radiance::options::args::option_value;
 use radiance::oconv::{oconv, Options};
 
 fn run(argv: &[String]) -> Result<()> {
     let mut opts = Options::default();
     let mut i = 1;
-    let value = |i: usize| -> Result<&String> {
-        argv.get(i).ok_or_else(|| Error::user(format!("missing argument for '{}'", argv[i - 1])))
-    };
+    let value = |i: usize| option_value(argv, i);
     while i < argv.len() && argv[i].starts_with('-') {
         let a = &argv[i];
         match a.as_bytes().get(1) {

@@ -150,3 +150,9 @@ mod tests {
         assert_eq!(expect(&w, 0, 2, "ff"), Err(command_line_error("-av")));
     }
 }
+
+/// The value word after option `argv[i - 1]`, or the error oconv-style
+/// tools give when it is missing.
+pub fn option_value(argv: &[String], i: usize) -> crate::Result<&String> {
+    argv.get(i).ok_or_else(|| crate::Error::user(format!("missing argument for '{}'", argv[i - 1])))
+}
