@@ -14,6 +14,8 @@ pub mod io;
 pub mod light;
 pub mod mesh;
 pub mod material;
+pub mod obj2mesh;
+pub mod obj2rad;
 pub mod oconv;
 pub mod options;
 pub mod pattern;
@@ -22,6 +24,7 @@ pub mod rpict;
 pub mod rtrace;
 pub mod scene;
 pub mod view;
+pub mod wavefront;
 
 /// Radiance's geometric tolerance (`FTINY` in double-precision builds).
 pub const FTINY: f64 = 1e-6;
