@@ -197,6 +197,32 @@ pub fn read_octree_from(mut reader: impl BufRead, name: &str) -> Result<Octree> 
     Ok(oct)
 }
 
+/// The cube of the octree file at `path`, read as oconv reads an
+/// instance's octree (Radiance's `IO_BOUNDS`): header, magic, cube, file
+/// list and object count are checked, the tree and scene are not read, so
+/// a non-frozen octree's scene files are not opened.
+pub fn read_octree_bounds(path: &str) -> Result<Cube> {
+    let data = std::fs::read(path)
+        .map_err(|e| Error::io(&format!("cannot open octree file \"{path}\""), &e))?;
+    read_octree_bounds_from(&data, path)
+}
+
+/// [`read_octree_bounds`] of bytes in memory; `name` appears in errors.
+pub fn read_octree_bounds_from(data: &[u8], name: &str) -> Result<Cube> {
+    let mut rest = data;
+    match read_header(&mut rest) {
+        Ok(Some(h)) if h.format_is(OCTREE_FORMAT) => {}
+        _ => return Err(Error::user(format!("({name}): not an octree"))),
+    }
+    let mut d = Decoder { r: ByteReader::new(rest), name, width: 0 };
+    let (cube, _, nobjects) = d.prefix()?;
+    // Radiance keeps the count in a 32-bit OBJECT.
+    if i32::try_from(nobjects).is_err() {
+        return Err(d.err("too many objects"));
+    }
+    Ok(cube)
+}
+
 /// Re-read the scene files a non-frozen octree lists.
 fn load_scene_files(files: &[String]) -> Result<Scene> {
     crate::scene::reader::read_scene(files)
@@ -223,23 +249,7 @@ struct OctreeBody {
 impl OctreeBody {
     fn decode(data: &[u8], name: &str) -> Result<OctreeBody> {
         let mut d = Decoder { r: ByteReader::new(data), name, width: 0 };
-        let magic = d.int(2)?;
-        let width = magic - OCTMAGIC;
-        if !(1..=8).contains(&width) {
-            return Err(d.err("incompatible octree format"));
-        }
-        d.width = width as usize;
-        let strings = [d.string()?, d.string()?, d.string()?, d.string()?];
-        let cube = Cube::from_strings(strings);
-        let mut files = Vec::new();
-        loop {
-            let f = d.string()?;
-            if f.is_empty() {
-                break;
-            }
-            files.push(f);
-        }
-        let nobjects = d.int(d.width)?;
+        let (cube, files, nobjects) = d.prefix()?;
         if nobjects < 0 {
             return Err(d.err("too many objects"));
         }
@@ -280,6 +290,29 @@ const MAX_DEPTH: usize = 200;
 impl Decoder<'_> {
     fn err(&self, msg: &str) -> Error {
         Error::user(format!("({}): {msg}", self.name))
+    }
+
+    /// Magic, cube, file list and object count: what every reader of an
+    /// octree reads before its tree.
+    fn prefix(&mut self) -> Result<(Cube, Vec<String>, i64)> {
+        let magic = self.int(2)?;
+        let width = magic - OCTMAGIC;
+        if !(1..=8).contains(&width) {
+            return Err(self.err("incompatible octree format"));
+        }
+        self.width = width as usize;
+        let strings = [self.string()?, self.string()?, self.string()?, self.string()?];
+        let cube = Cube::from_strings(strings);
+        let mut files = Vec::new();
+        loop {
+            let f = self.string()?;
+            if f.is_empty() {
+                break;
+            }
+            files.push(f);
+        }
+        let nobjects = self.int(self.width)?;
+        Ok((cube, files, nobjects))
     }
 
     fn int(&mut self, n: usize) -> Result<i64> {

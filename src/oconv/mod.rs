@@ -5,6 +5,7 @@
 pub mod bounds;
 pub mod overlap;
 pub mod tree;
+mod volume;
 
 use crate::error::{warning, Error, Result};
 use crate::io::header::{command_line, RADIANCE_ID};
@@ -17,6 +18,7 @@ use crate::{Vec3, FTINY};
 use bounds::{BBox, OMARGIN};
 use overlap::{cone_setup, face_setup, sphere_args, sphere_setup};
 use tree::{combine, Geom, TreeBuilder};
+use volume::VolumeFiles;
 
 /// Most scene files an octree may list.
 const MAXOBJFIL: usize = 255;
@@ -94,8 +96,9 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
 
     let mut geoms: Vec<Geom> = Vec::with_capacity(scene.len());
     let mut bbox = BBox::default();
+    let mut files_read = VolumeFiles::default();
     for o in &mut scene.objects[start..] {
-        geoms.push(bound_object(o, &mut bbox)?);
+        geoms.push(bound_object(o, &mut bbox, &mut files_read)?);
     }
     if size == 0.0 {
         (org, size) = bbox.cube();
@@ -113,17 +116,20 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
     // memory, which a frozen output shows; collect them and apply after.
     let old = &scene.objects;
     let changed: RefCell<Vec<(ObjIndex, Object)>> = RefCell::new(Vec::new());
+    let files_read = RefCell::new(files_read);
     let late = |i: ObjIndex| {
         let mut o = old[i].clone();
-        let g = old_object_setup(&mut o);
+        let g = old_object_setup(&mut o, &mut files_read.borrow_mut())?;
         if o != old[i] {
             changed.borrow_mut().push((i, o));
         }
-        g
+        Ok(g)
     };
+    let volumes: Vec<bool> = old.iter().map(|o| matches!(o.otype, ObjType::Instance | ObjType::Mesh)).collect();
     let builder = TreeBuilder {
         geoms: &cells,
         late_setup: &late,
+        volumes: &volumes,
         names: &names,
         objlim: opts.objlim,
         mincusize,
@@ -141,21 +147,23 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
 }
 
 /// Geometry of an object of an `-i` octree, set up (with its warnings)
-/// when a split first tests it.
-fn old_object_setup(o: &mut Object) -> Geom {
+/// when a split first tests it. An instance or mesh reads its file then.
+fn old_object_setup(o: &mut Object, files: &mut VolumeFiles) -> Result<Geom> {
     use ObjType::*;
     let g = match o.otype {
         Sphere | Bubble => sphere_setup(o, true).ok().flatten().map(|(c, r)| Geom::Sphere(c, r)),
         Polygon => face_setup(o, true).ok().map(Geom::Face),
         Cone | Cup | Cylinder | Tube | Ring => cone_setup(o, true).ok().flatten().map(Geom::Cone),
+        Instance | Mesh => Some(Geom::Volume(Box::new(files.volume(o)?))),
         _ => None,
     };
-    g.unwrap_or(Geom::None)
+    Ok(g.unwrap_or(Geom::None))
 }
 
 /// oconv's bounding-box pass over one new object: checks its arguments,
-/// sets up polygons and cones (with their warnings) and grows `bbox`.
-fn bound_object(o: &mut Object, bbox: &mut BBox) -> Result<Geom> {
+/// sets up polygons and cones (with their warnings), reads the cube of an
+/// instance's octree or a mesh's file, and grows `bbox`.
+fn bound_object(o: &mut Object, bbox: &mut BBox, files: &mut VolumeFiles) -> Result<Geom> {
     use ObjType::*;
     Ok(match o.otype {
         Sphere | Bubble => {
@@ -176,7 +184,11 @@ fn bound_object(o: &mut Object, bbox: &mut BBox) -> Result<Geom> {
             None => Geom::None,
         },
         Instance | Mesh => {
-            return Err(Error::unsupported(format!("cannot place {} in an octree yet", o.describe())));
+            let v = files.volume(o)?;
+            for &c in v.corners() {
+                bbox.add_point(c);
+            }
+            Geom::Volume(Box::new(v))
         }
         _ => Geom::None,
     })

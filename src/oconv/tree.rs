@@ -5,6 +5,7 @@ use std::cell::OnceCell;
 use std::sync::Arc;
 
 use super::overlap::{cone_overlap, face_overlap, sphere_overlap, Cone, Face, Overlap};
+use super::volume::Volume;
 use crate::error::{Error, Result};
 use crate::io::octree::{child_cube, OctNode, MAXSET};
 use crate::scene::ObjIndex;
@@ -18,6 +19,8 @@ pub enum Geom {
     Sphere(Vec3, f64),
     Face(Face),
     Cone(Cone),
+    /// An instance or mesh.
+    Volume(Box<Volume>),
 }
 
 /// The builder's settings and the prepared geometry of every object.
@@ -25,7 +28,9 @@ pub struct TreeBuilder<'a> {
     /// Geometry by object; an unset entry (objects of an `-i` octree) is
     /// set up by `late_setup` when first tested, as oconv does.
     pub geoms: &'a [OnceCell<Geom>],
-    pub late_setup: &'a dyn Fn(ObjIndex) -> Geom,
+    pub late_setup: &'a dyn Fn(ObjIndex) -> Result<Geom>,
+    /// Which objects are instances or meshes (known before set-up).
+    pub volumes: &'a [bool],
     /// Names, for the set-overflow message.
     pub names: &'a [String],
     /// `-n`: set size before a leaf splits.
@@ -35,18 +40,27 @@ pub struct TreeBuilder<'a> {
 }
 
 impl TreeBuilder<'_> {
-    fn test(&self, obj: ObjIndex, org: Vec3, size: f64) -> Overlap {
-        match self.geoms[obj].get_or_init(|| (self.late_setup)(obj)) {
+    fn test(&self, obj: ObjIndex, org: Vec3, size: f64) -> Result<Overlap> {
+        let cell = &self.geoms[obj];
+        let geom = match cell.get() {
+            Some(g) => g,
+            None => {
+                let g = (self.late_setup)(obj)?;
+                cell.get_or_init(|| g)
+            }
+        };
+        Ok(match geom {
             Geom::None => Overlap::Miss,
             Geom::Sphere(c, r) => sphere_overlap(*c, *r, org, size),
             Geom::Face(f) => face_overlap(f, org, size),
             Geom::Cone(c) => cone_overlap(c, org, size, self.mincusize),
-        }
+            Geom::Volume(v) => v.overlap(org, size),
+        })
     }
 
     /// Add `obj` to the tree under the cube (`org`, `size`).
     pub fn add(&self, node: &mut OctNode, org: Vec3, size: f64, obj: ObjIndex) -> Result<()> {
-        let inc = self.test(obj, org, size);
+        let inc = self.test(obj, org, size)?;
         if inc == Overlap::Miss {
             return Ok(());
         }
@@ -92,15 +106,29 @@ impl TreeBuilder<'_> {
             }
             return Ok(OctNode::Full(v.into()));
         }
-        // Surfaces only (volumes are not built): split into eight children,
-        // old members first, then the new object.
+        // Split into eight children: surfaces first, then the new object,
+        // then the volumes that only touch this cube, then those that
+        // fill it.
+        let mut surfaces = Vec::new();
+        let mut partial = Vec::new();
+        let mut filling = Vec::new();
+        for &m in set {
+            if !self.volumes.get(m).copied().unwrap_or(false) {
+                surfaces.push(m);
+            } else if self.test(m, org, size)? == Overlap::In {
+                filling.push(m);
+            } else {
+                partial.push(m);
+            }
+        }
+        let order: Vec<ObjIndex> =
+            surfaces.into_iter().chain([obj]).chain(partial).chain(filling).collect();
         let mut kids: [OctNode; 8] = Default::default();
         for (i, kid) in kids.iter_mut().enumerate() {
             let (ko, ks) = child_cube(org, size, i);
-            for &m in set {
+            for &m in &order {
                 self.add(kid, ko, ks, m)?;
             }
-            self.add(kid, ko, ks, obj)?;
         }
         Ok(OctNode::Tree(Box::new(kids)))
     }
@@ -139,7 +167,8 @@ mod tests {
         let cells: Vec<OnceCell<Geom>> = geoms.iter().cloned().map(OnceCell::from).collect();
         let b = TreeBuilder {
             geoms: &cells,
-            late_setup: &|_| Geom::None,
+            late_setup: &|_| Ok(Geom::None),
+            volumes: &vec![false; geoms.len()],
             names: &names,
             objlim,
             mincusize: size / 16384.0 - 1e-6,
