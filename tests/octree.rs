@@ -32,7 +32,7 @@ fn warnings(text: &str) -> Vec<&str> {
 #[test]
 fn our_oconv_writes_real_oconvs_bytes() {
     let cases = golden_cases();
-    assert!(cases.len() >= 15);
+    assert!(cases.len() >= 39);
     for (out, args) in cases {
         let run = Command::new(env!("CARGO_BIN_EXE_oconv"))
             .args(&args)
@@ -43,9 +43,15 @@ fn our_oconv_writes_real_oconvs_bytes() {
         let want_err = std::fs::read_to_string(data_dir().join(format!("{out}.err"))).unwrap();
         let got_err = String::from_utf8_lossy(&run.stderr);
         assert_eq!(warnings(&got_err), warnings(&want_err), "warnings of oconv {args:?}");
-        if let Some(fatal) = want_err.lines().find_map(|l| l.split_once("fatal - ")) {
-            assert_eq!(run.status.code(), Some(1), "oconv {args:?}");
-            assert!(got_err.contains(fatal.1), "oconv {args:?}: {got_err}");
+        // Real oconv's message, without its program name, is the tail of
+        // ours (which adds the scene file, line and object before it).
+        for (kind, code) in [("fatal - ", 1), ("system - ", 2)] {
+            if let Some((_, msg)) = want_err.lines().find_map(|l| l.split_once(kind)) {
+                assert_eq!(run.status.code(), Some(code), "oconv {args:?}: {got_err}");
+                assert!(got_err.contains(kind) && got_err.contains(msg), "oconv {args:?}: {got_err}");
+            }
+        }
+        if want_err.contains("fatal - ") || want_err.contains("system - ") {
             continue;
         }
         assert!(run.status.success(), "oconv {args:?}: {got_err}");

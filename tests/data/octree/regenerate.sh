@@ -5,6 +5,20 @@
 set -e
 ORACLE=${ORACLE:-/root/.cache/radiance-oracle/1.3.1/pyradiance/bin}
 cd "$(dirname "$0")"
+# Inputs of the instance and mesh cases: the mesh of our wave.obj, that
+# mesh placed many times by real xform, a truncated octree.
+"$ORACLE/obj2mesh" -a wave.mat wave.obj wave.rtm
+{
+    echo "# Made by regenerate.sh with real xform from vol_mesh_one.rad."
+    echo "void plastic w 0 0 5 .5 .5 .5 0 0"
+    "$ORACLE/xform" -n ring -rx 90 -s .8 -t 1 0 0 -a 7 -rz 51.4 -i 1 -a 3 -t 0 0 1.2 vol_mesh_one.rad
+    "$ORACLE/xform" -n flip -mx -rz 15 -t -3 -3 0 -a 4 -s 1.3 vol_mesh_one.rad
+    echo "w sphere ball 0 0 4 .5 .5 .6 .3"
+    echo "void mesh solo 7 wave.rtm -s 4 -t -8 -8 -1"
+    echo "0"
+    echo "0"
+} | grep -v '^# /' > vol_mesh.rad
+head -c 70 spheres_f.oct > vol_trunc.oct
 while read -r out args; do
     [ -z "$out" ] && continue
     case "$out" in \#*) continue ;; esac
