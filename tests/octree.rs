@@ -6,7 +6,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use proptest::prelude::*;
-use radiance::io::octree::{encode_octree, read_octree, read_octree_from, Cube, OctNode, OctreeOut};
+use radiance::io::octree::{
+    encode_octree, read_octree, read_octree_bounds, read_octree_bounds_from, read_octree_from, Cube, OctNode,
+    OctreeOut,
+};
 use radiance::scene::ObjType;
 
 fn data_dir() -> PathBuf {
@@ -174,8 +177,58 @@ fn octrees_without_format_line_or_with_other_widths_read() {
     assert_eq!(oct.cube.size, 1.0);
 }
 
+#[test]
+fn bounds_reads_stop_after_the_object_count() {
+    for name in ["f.oct", "s.oct", "vol_inst.oct", "vol_mesh_f.oct", "polys_r64.oct"] {
+        let path = data_dir().join(name);
+        let whole = read_octree_bounds(path.to_str().unwrap()).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let full = read_octree_from(&bytes[..], name);
+        if let Ok(full) = full {
+            assert_eq!(whole, full.cube, "{name}");
+        }
+        // The header, magic, cube, file list and count: all that is read.
+        let end = (0..=bytes.len()).find(|&cut| read_octree_bounds_from(&bytes[..cut], name).is_ok()).unwrap();
+        assert!(end > 0 && end < bytes.len(), "{name}");
+        assert_eq!(read_octree_bounds_from(&bytes[..end], name).unwrap(), whole);
+        let e = read_octree_bounds_from(&bytes[..end - 1], name).unwrap_err();
+        assert_eq!(e.message, format!("({name}): truncated octree"));
+    }
+    let e = read_octree_bounds("/nonexistent/x.oct").unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    let mesh = std::fs::read(data_dir().join("wave.rtm")).unwrap();
+    let e = read_octree_bounds_from(&mesh, "wave.rtm").unwrap_err();
+    assert_eq!(e.message, "(wave.rtm): not an octree");
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn bounds_of_arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..200)) {
+        if let Err(e) = read_octree_bounds_from(&bytes, "any.oct") {
+            prop_assert!(e.message.starts_with("(any.oct): "), "{}", e.message);
+        }
+        let mut headed = b"#?RADIANCE\nFORMAT=Radiance_octree\n\n\x01\x1f".to_vec();
+        headed.extend_from_slice(&bytes);
+        if let Err(e) = read_octree_bounds_from(&headed, "any.oct") {
+            prop_assert!(e.message.starts_with("(any.oct): "), "{}", e.message);
+        }
+    }
+
+    #[test]
+    fn bounds_of_mutated_octrees_never_panic(
+        edits in proptest::collection::vec((any::<usize>(), any::<u8>()), 1..6),
+    ) {
+        let mut bytes = std::fs::read(data_dir().join("vol_inst.oct")).unwrap();
+        for (at, b) in edits {
+            let i = at % 120;
+            bytes[i] = b;
+        }
+        if let Err(e) = read_octree_bounds_from(&bytes, "bad.oct") {
+            prop_assert!(e.message.starts_with("(bad.oct): "), "{}", e.message);
+        }
+    }
 
     #[test]
     fn truncated_octrees_are_errors(cut in 0usize..646) {
@@ -199,4 +252,53 @@ proptest! {
             prop_assert!(e.message.contains("bad.oct") || e.message.contains("scene"), "{}", e.message);
         }
     }
+}
+
+/// Radiance's inst.rif and mesh.rif scenes (../shared/radiance-tests/renders,
+/// read in place): our oconv, with our generators first on PATH for the
+/// scenes' `!genbox` and `!xform` lines, must write real oconv's octree
+/// (by its hash in shared_hashes.txt; inst.rif's is also its ref/inst.oct).
+#[test]
+fn radiance_instance_and_mesh_scenes_match_real_oconv() {
+    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/radiance-tests/renders");
+    if !shared.is_dir() {
+        eprintln!("notice: {} is absent; inst.rif and mesh.rif not checked", shared.display());
+        return;
+    }
+    let hashes = std::fs::read_to_string(data_dir().join("shared_hashes.txt")).unwrap();
+    let cases = std::fs::read_to_string(data_dir().join("shared_cases.txt")).unwrap();
+    let ours = Path::new(env!("CARGO_BIN_EXE_oconv")).parent().unwrap();
+    let path = format!("{}:{}", ours.display(), std::env::var("PATH").unwrap_or_default());
+    let mut checked = 0;
+    for line in cases.lines().filter(|l| !l.starts_with('#')) {
+        let mut words = line.split('\t');
+        let name = words.next().unwrap();
+        let args: Vec<&str> = words.collect();
+        let want = hashes.lines().find_map(|l| l.strip_suffix(&format!(" {name}"))).unwrap();
+        let run = Command::new(env!("CARGO_BIN_EXE_oconv"))
+            .args(&args)
+            .current_dir(&shared)
+            .env("PATH", &path)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{name}: {}", String::from_utf8_lossy(&run.stderr));
+        assert_eq!(sha256(&run.stdout), want, "{name}: our octree ({} bytes) differs from real oconv's", run.stdout.len());
+        if name == "inst" {
+            assert!(run.stdout == std::fs::read(shared.join("ref/inst.oct")).unwrap(), "inst.rif: not ref/inst.oct");
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 4);
+}
+
+/// SHA-256 in hexadecimal by coreutils' sha256sum (as regenerate.sh).
+fn sha256(bytes: &[u8]) -> String {
+    let mut child = Command::new("sha256sum")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::io::Write::write_all(&mut child.stdin.take().unwrap(), bytes).unwrap();
+    let out = child.wait_with_output().unwrap();
+    String::from_utf8_lossy(&out.stdout).split_whitespace().next().unwrap_or("").to_string()
 }

@@ -217,6 +217,57 @@ mod tests {
         assert!(read_mesh_bounds(b"no header end\n", "e").is_err());
     }
 
+    fn wave_rtm() -> Vec<u8> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        std::fs::read(dir.join("tests/data/octree/wave.rtm")).unwrap()
+    }
+
+    #[test]
+    fn obj2mesh_output_reads_and_cuts_fail() {
+        // wave.rtm: made by real obj2mesh; its cube as getinfo -d prints it.
+        let v = wave_rtm();
+        let (org, size) = read_mesh_bounds(&v, "wave.rtm").unwrap();
+        assert_eq!((org.z, size), (-1.00066, 2.00002));
+        // The cube strings and uv limits end 20 bytes after the last NUL of
+        // the cube; every shorter cut but the last byte's is an error.
+        let magic_at = v.windows(2).position(|w| w == b"\n\n").unwrap() + 2;
+        let mut strings_end = magic_at + 2;
+        for _ in 0..4 {
+            strings_end += v[strings_end..].iter().position(|&b| b == 0).unwrap() + 1;
+        }
+        for cut in 0..strings_end + 19 {
+            assert!(read_mesh_bounds(&v[..cut], "wave.rtm").is_err(), "cut {cut}");
+        }
+        assert!(read_mesh_bounds(&v[..strings_end + 19], "wave.rtm").is_ok());
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+
+        #[test]
+        fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..120)) {
+            if let Err(e) = read_mesh_bounds(&bytes, "any.rtm") {
+                proptest::prop_assert!(e.message.starts_with("(any.rtm): "));
+            }
+            let mut headed = b"#?RADIANCE\nFORMAT=Radiance_tmesh\n\n\x01\x43".to_vec();
+            headed.extend_from_slice(&bytes);
+            if let Err(e) = read_mesh_bounds(&headed, "any.rtm") {
+                proptest::prop_assert!(e.message.starts_with("(any.rtm): "));
+            }
+        }
+
+        #[test]
+        fn mutated_meshes_never_panic(edits in proptest::collection::vec((0usize..140, proptest::prelude::any::<u8>()), 1..6)) {
+            let mut v = wave_rtm();
+            for (at, b) in edits {
+                v[at] = b;
+            }
+            if let Err(e) = read_mesh_bounds(&v, "bad.rtm") {
+                proptest::prop_assert!(e.message.starts_with("(bad.rtm): "));
+            }
+        }
+    }
+
     fn unit_volume(args: &[&str]) -> Volume {
         let (xf, used) = parse_full(args);
         assert_eq!(used, args.len());

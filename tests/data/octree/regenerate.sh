@@ -25,3 +25,18 @@ while read -r out args; do
     # shellcheck disable=SC2086
     "$ORACLE/oconv" $args > "$out" 2> "$out.err" || true
 done < cases.txt
+
+# Radiance's own instance and mesh scenes (not copied here): the SHA-256 of
+# real oconv's octree of each case of shared_cases.txt, with real Radiance's
+# generators first on PATH for the scenes' ! commands.
+SHARED=../../../../shared/radiance-tests/renders
+if [ -d "$SHARED" ]; then
+    tab=$(printf '\t')
+    grep -v '^#' shared_cases.txt | while IFS= read -r line; do
+        name=${line%%"$tab"*}
+        rest=${line#*"$tab"}
+        sum=$(cd "$SHARED" && IFS=$tab && set -f && set -- $rest &&
+            PATH="$ORACLE:$PATH" "$ORACLE/oconv" "$@" | sha256sum)
+        echo "${sum%% *} $name"
+    done > shared_hashes.txt
+fi
