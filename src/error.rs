@@ -16,6 +16,9 @@ pub enum Kind {
     System,
     /// Something we do not build yet: exit 1, with a message saying so.
     Unsupported,
+    /// A limit of the program itself was reached (Radiance's INTERNAL
+    /// errors): exit 3.
+    Internal,
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -39,6 +42,10 @@ impl Error {
         Error { kind: Kind::Unsupported, message: message.into() }
     }
 
+    pub fn internal(message: impl Into<String>) -> Error {
+        Error { kind: Kind::Internal, message: message.into() }
+    }
+
     /// An I/O failure on `what` (a file name or a description).
     pub fn io(what: &str, err: &std::io::Error) -> Error {
         Error::system(format!("{what}: {}", strerror(err)))
@@ -54,6 +61,7 @@ impl Error {
         match self.kind {
             Kind::User | Kind::Unsupported => 1,
             Kind::System => 2,
+            Kind::Internal => 3,
         }
     }
 }
@@ -111,6 +119,7 @@ pub fn warning(message: impl fmt::Display) {
 pub fn report(err: &Error) -> i32 {
     let kind = match err.kind {
         Kind::System => "system",
+        Kind::Internal => "internal",
         Kind::User | Kind::Unsupported => "fatal",
     };
     eprintln!("{}: {kind} - {}", progname(), err.message);

@@ -21,8 +21,10 @@ const OCTMAGIC: i64 = 283;
 /// Object-index width oconv writes.
 const WRITE_WIDTH: usize = 4;
 
-/// Most members a leaf set may have (`MAXSET`).
-pub const MAXSET: usize = 511;
+/// Most members a leaf set may have (`MAXSET`): 8191 in Radiance 6.0a,
+/// whose oconv writes and whose readers accept sets that large (older
+/// releases had 511).
+pub const MAXSET: usize = 8191;
 
 /// Node codes of the tree stream.
 const OT_EMPTY: u8 = 0;

@@ -98,7 +98,7 @@ impl TreeBuilder<'_> {
         if inc == Overlap::In || (k as i64) < self.objlim || half < limit {
             if k >= MAXSET {
                 let name = self.names.get(obj).map_or("", String::as_str);
-                return Err(Error::user(format!("set overflow in addobject ({name})")));
+                return Err(Error::internal(format!("set overflow in addobject ({name})")));
             }
             let mut v = set.to_vec();
             if let Err(pos) = v.binary_search(&obj) {
@@ -191,6 +191,34 @@ mod tests {
         }
         let t6 = build(&g, 6, Vec3::splat(-1.50001), 3.00002);
         assert_eq!(t6, OctNode::Full([1usize, 2].as_slice().into()));
+    }
+
+    #[test]
+    fn sets_grow_to_maxset_then_overflow() {
+        // Volumes filling the cube are added without splitting, up to
+        // MAXSET members.
+        let xf = crate::scene::transform::FullTransform::default();
+        let vol = Geom::Volume(Box::new(Volume::new(Vec3::ZERO, 1.0, xf)));
+        let org = Vec3::splat(0.1);
+        let n = MAXSET + 1;
+        let cells: Vec<OnceCell<Geom>> = (0..n).map(|_| OnceCell::from(vol.clone())).collect();
+        let names: Vec<String> = (0..n).map(|i| format!("v{i}")).collect();
+        let b = TreeBuilder {
+            geoms: &cells,
+            late_setup: &|_| Ok(Geom::None),
+            volumes: &vec![true; n],
+            names: &names,
+            objlim: 6,
+            mincusize: 0.8 / 16384.0 - 1e-6,
+        };
+        let mut root = OctNode::Empty;
+        for i in 0..MAXSET {
+            b.add(&mut root, org, 0.8, i).unwrap();
+        }
+        let OctNode::Full(set) = &root else { panic!("the root must stay a leaf") };
+        assert_eq!(set.len(), MAXSET);
+        let e = b.add(&mut root, org, 0.8, MAXSET).unwrap_err();
+        assert_eq!((e.message.as_str(), e.exit_code()), ("set overflow in addobject (v8191)", 3));
     }
 
     #[test]
