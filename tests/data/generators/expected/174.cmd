@@ -1,0 +1,1 @@
+xform volumes.rad

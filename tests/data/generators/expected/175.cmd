@@ -1,0 +1,1 @@
+xform -t 1 0 0 volumes.rad

@@ -1,0 +1,1 @@
+xform -mx -s 2 -rz 15 volumes.rad

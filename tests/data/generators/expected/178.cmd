@@ -1,0 +1,1 @@
+xform -s -2 volumes.rad

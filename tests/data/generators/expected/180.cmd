@@ -1,0 +1,1 @@
+xform -n grp -m newmat -rx 90 volumes.rad

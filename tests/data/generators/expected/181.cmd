@@ -1,0 +1,1 @@
+xform -I -n a -n b volumes.rad

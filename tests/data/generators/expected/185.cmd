@@ -1,0 +1,1 @@
+xform -c -rz 45 volumes.rad
