@@ -133,6 +133,7 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
         names: &names,
         objlim: opts.objlim,
         mincusize,
+        sets: Default::default(),
     };
     for i in start..scene.len() {
         builder.add(&mut root, org, size, i)?;

@@ -1,7 +1,8 @@
 //! Building the octree: inserting objects one by one and splitting full
 //! leaves (octree-file.md §6.5), then combining identical children.
 
-use std::cell::OnceCell;
+use std::cell::{OnceCell, RefCell};
+use std::collections::HashSet;
 use std::sync::Arc;
 
 use super::overlap::{cone_overlap, face_overlap, sphere_overlap, Cone, Face, Overlap};
@@ -37,9 +38,23 @@ pub struct TreeBuilder<'a> {
     pub objlim: i64,
     /// `size/resolu − ε`.
     pub mincusize: f64,
+    /// Every leaf set made so far, so that equal sets share one copy (as
+    /// oconv's do): finely split scenes repeat a few sets millions of times.
+    pub sets: RefCell<HashSet<Arc<[ObjIndex]>>>,
 }
 
 impl TreeBuilder<'_> {
+    /// The shared copy of the set `members`.
+    fn shared(&self, members: &[ObjIndex]) -> Arc<[ObjIndex]> {
+        let mut sets = self.sets.borrow_mut();
+        if let Some(s) = sets.get(members) {
+            return s.clone();
+        }
+        let s: Arc<[ObjIndex]> = Arc::from(members);
+        sets.insert(s.clone());
+        s
+    }
+
     fn test(&self, obj: ObjIndex, org: Vec3, size: f64) -> Result<Overlap> {
         let cell = &self.geoms[obj];
         let geom = match cell.get() {
@@ -73,7 +88,7 @@ impl TreeBuilder<'_> {
                 Ok(())
             }
             OctNode::Empty => {
-                *node = OctNode::Full(Arc::from([obj]));
+                *node = OctNode::Full(self.shared(&[obj]));
                 Ok(())
             }
             OctNode::Full(set) => {
@@ -104,7 +119,7 @@ impl TreeBuilder<'_> {
             if let Err(pos) = v.binary_search(&obj) {
                 v.insert(pos, obj);
             }
-            return Ok(OctNode::Full(v.into()));
+            return Ok(OctNode::Full(self.shared(&v)));
         }
         // Split into eight children: surfaces first, then the new object,
         // then the volumes that only touch this cube, then those that
@@ -172,6 +187,7 @@ mod tests {
             names: &names,
             objlim,
             mincusize: size / 16384.0 - 1e-6,
+            sets: Default::default(),
         };
         let mut root = OctNode::Empty;
         for i in 0..geoms.len() {
@@ -210,6 +226,7 @@ mod tests {
             names: &names,
             objlim: 6,
             mincusize: 0.8 / 16384.0 - 1e-6,
+            sets: Default::default(),
         };
         let mut root = OctNode::Empty;
         for i in 0..MAXSET {
