@@ -21,8 +21,10 @@ const OCTMAGIC: i64 = 283;
 /// Object-index width oconv writes.
 pub const WRITE_WIDTH: usize = 4;
 
-/// Most members a leaf set may have (`MAXSET`).
-pub const MAXSET: usize = 511;
+/// Most members a leaf set may have (`MAXSET`): 8191 in Radiance 6.0a,
+/// whose oconv writes and whose readers accept sets that large (older
+/// releases had 511).
+pub const MAXSET: usize = 8191;
 
 /// Node codes of the tree stream.
 const OT_EMPTY: u8 = 0;
@@ -213,6 +215,32 @@ fn read_octree_with(mut reader: &mut dyn BufRead, name: &str, keep_tree: bool) -
     Ok(body.into_octree(header.lines, scene, false))
 }
 
+/// The cube of the octree file at `path`, read as oconv reads an
+/// instance's octree (Radiance's `IO_BOUNDS`): header, magic, cube, file
+/// list and object count are checked, the tree and scene are not read, so
+/// a non-frozen octree's scene files are not opened.
+pub fn read_octree_bounds(path: &str) -> Result<Cube> {
+    let data = std::fs::read(path)
+        .map_err(|e| Error::io(&format!("cannot open octree file \"{path}\""), &e))?;
+    read_octree_bounds_from(&data, path)
+}
+
+/// [`read_octree_bounds`] of bytes in memory; `name` appears in errors.
+pub fn read_octree_bounds_from(data: &[u8], name: &str) -> Result<Cube> {
+    let mut rest = data;
+    match read_header(&mut rest) {
+        Ok(Some(h)) if h.format_is(OCTREE_FORMAT) => {}
+        _ => return Err(Error::user(format!("({name}): not an octree"))),
+    }
+    let mut d = Decoder { r: ByteReader::new(rest), name, width: 0 };
+    let (cube, _, nobjects) = d.prefix()?;
+    // Radiance keeps the count in a 32-bit OBJECT.
+    if i32::try_from(nobjects).is_err() {
+        return Err(d.err("too many objects"));
+    }
+    Ok(cube)
+}
+
 /// Re-read the scene files a non-frozen octree lists.
 fn load_scene_files(files: &[String]) -> Result<Scene> {
     crate::scene::reader::read_scene(files)
@@ -242,23 +270,7 @@ struct OctreeBody {
 impl OctreeBody {
     fn decode(data: &[u8], name: &str, keep_tree: bool) -> Result<OctreeBody> {
         let mut d = Decoder { r: ByteReader::new(data), name, width: 0 };
-        let magic = d.int(2)?;
-        let width = magic - OCTMAGIC;
-        if !(1..=8).contains(&width) {
-            return Err(d.err("incompatible octree format"));
-        }
-        d.width = width as usize;
-        let strings = [d.string()?, d.string()?, d.string()?, d.string()?];
-        let cube = Cube::from_strings(strings);
-        let mut files = Vec::new();
-        loop {
-            let f = d.string()?;
-            if f.is_empty() {
-                break;
-            }
-            files.push(f);
-        }
-        let nobjects = d.int(d.width)?;
+        let (cube, files, nobjects) = d.prefix()?;
         if nobjects < 0 {
             return Err(d.err("too many objects"));
         }
@@ -321,6 +333,29 @@ impl<'a> Decoder<'a> {
 
     pub(crate) fn err(&self, msg: &str) -> Error {
         Error::user(format!("({}): {msg}", self.name))
+    }
+
+    /// Magic, cube, file list and object count: what every reader of an
+    /// octree reads before its tree.
+    fn prefix(&mut self) -> Result<(Cube, Vec<String>, i64)> {
+        let magic = self.int(2)?;
+        let width = magic - OCTMAGIC;
+        if !(1..=8).contains(&width) {
+            return Err(self.err("incompatible octree format"));
+        }
+        self.width = width as usize;
+        let strings = [self.string()?, self.string()?, self.string()?, self.string()?];
+        let cube = Cube::from_strings(strings);
+        let mut files = Vec::new();
+        loop {
+            let f = self.string()?;
+            if f.is_empty() {
+                break;
+            }
+            files.push(f);
+        }
+        let nobjects = self.int(self.width)?;
+        Ok((cube, files, nobjects))
     }
 
     pub(crate) fn int(&mut self, n: usize) -> Result<i64> {

@@ -471,12 +471,16 @@ fn build(
     cells.extend(std::mem::take(&mut mesh.faces).into_iter().map(|f| OnceCell::from(Geom::Face(f))));
     let names: Vec<String> =
         scene.objects.iter().map(|o| o.name.clone()).chain((first..first + ntri).map(|i| format!("t{i}"))).collect();
+    // A mesh holds triangles only: no volumes.
+    let volumes = vec![false; cells.len()];
     let builder = TreeBuilder {
         geoms: &cells,
-        late_setup: &|_| Geom::None,
+        late_setup: &|_| Ok(Geom::None),
+        volumes: &volumes,
         names: &names,
         objlim: opts.objlim,
         mincusize: size / opts.resolu as f64 - FTINY,
+        sets: Default::default(),
     };
     let mut root = OctNode::Empty;
     for i in first..first + ntri {
@@ -485,6 +489,7 @@ fn build(
     if mesh.leftover {
         warning(format!("zero area for polygon \"t{}\"", first + ntri));
     }
+    drop(builder);
     drop(cells);
     drop(names);
     let mut tree = combine(root);

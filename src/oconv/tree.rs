@@ -1,10 +1,12 @@
 //! Building the octree: inserting objects one by one and splitting full
 //! leaves (octree-file.md §6.5), then combining identical children.
 
-use std::cell::OnceCell;
+use std::cell::{OnceCell, RefCell};
+use std::collections::HashSet;
 use std::sync::Arc;
 
 use super::overlap::{cone_overlap, face_overlap, sphere_overlap, Cone, Face, Overlap};
+use super::volume::Volume;
 use crate::error::{Error, Result};
 use crate::io::octree::{child_cube, OctNode, MAXSET};
 use crate::scene::ObjIndex;
@@ -18,6 +20,8 @@ pub enum Geom {
     Sphere(Vec3, f64),
     Face(Face),
     Cone(Cone),
+    /// An instance or mesh.
+    Volume(Box<Volume>),
 }
 
 /// The builder's settings and the prepared geometry of every object.
@@ -25,28 +29,53 @@ pub struct TreeBuilder<'a> {
     /// Geometry by object; an unset entry (objects of an `-i` octree) is
     /// set up by `late_setup` when first tested, as oconv does.
     pub geoms: &'a [OnceCell<Geom>],
-    pub late_setup: &'a dyn Fn(ObjIndex) -> Geom,
+    pub late_setup: &'a dyn Fn(ObjIndex) -> Result<Geom>,
+    /// Which objects are instances or meshes (known before set-up).
+    pub volumes: &'a [bool],
     /// Names, for the set-overflow message.
     pub names: &'a [String],
     /// `-n`: set size before a leaf splits.
     pub objlim: i64,
     /// `size/resolu − ε`.
     pub mincusize: f64,
+    /// Every leaf set made so far, so that equal sets share one copy (as
+    /// oconv's do): finely split scenes repeat a few sets millions of times.
+    pub sets: RefCell<HashSet<Arc<[ObjIndex]>>>,
 }
 
 impl TreeBuilder<'_> {
-    fn test(&self, obj: ObjIndex, org: Vec3, size: f64) -> Overlap {
-        match self.geoms[obj].get_or_init(|| (self.late_setup)(obj)) {
+    /// The shared copy of the set `members`.
+    fn shared(&self, members: &[ObjIndex]) -> Arc<[ObjIndex]> {
+        let mut sets = self.sets.borrow_mut();
+        if let Some(s) = sets.get(members) {
+            return s.clone();
+        }
+        let s: Arc<[ObjIndex]> = Arc::from(members);
+        sets.insert(s.clone());
+        s
+    }
+
+    fn test(&self, obj: ObjIndex, org: Vec3, size: f64) -> Result<Overlap> {
+        let cell = &self.geoms[obj];
+        let geom = match cell.get() {
+            Some(g) => g,
+            None => {
+                let g = (self.late_setup)(obj)?;
+                cell.get_or_init(|| g)
+            }
+        };
+        Ok(match geom {
             Geom::None => Overlap::Miss,
             Geom::Sphere(c, r) => sphere_overlap(*c, *r, org, size),
             Geom::Face(f) => face_overlap(f, org, size),
             Geom::Cone(c) => cone_overlap(c, org, size, self.mincusize),
-        }
+            Geom::Volume(v) => v.overlap(org, size),
+        })
     }
 
     /// Add `obj` to the tree under the cube (`org`, `size`).
     pub fn add(&self, node: &mut OctNode, org: Vec3, size: f64, obj: ObjIndex) -> Result<()> {
-        let inc = self.test(obj, org, size);
+        let inc = self.test(obj, org, size)?;
         if inc == Overlap::Miss {
             return Ok(());
         }
@@ -59,7 +88,7 @@ impl TreeBuilder<'_> {
                 Ok(())
             }
             OctNode::Empty => {
-                *node = OctNode::Full(Arc::from([obj]));
+                *node = OctNode::Full(self.shared(&[obj]));
                 Ok(())
             }
             OctNode::Full(set) => {
@@ -84,23 +113,37 @@ impl TreeBuilder<'_> {
         if inc == Overlap::In || (k as i64) < self.objlim || half < limit {
             if k >= MAXSET {
                 let name = self.names.get(obj).map_or("", String::as_str);
-                return Err(Error::user(format!("set overflow in addobject ({name})")));
+                return Err(Error::internal(format!("set overflow in addobject ({name})")));
             }
             let mut v = set.to_vec();
             if let Err(pos) = v.binary_search(&obj) {
                 v.insert(pos, obj);
             }
-            return Ok(OctNode::Full(v.into()));
+            return Ok(OctNode::Full(self.shared(&v)));
         }
-        // Surfaces only (volumes are not built): split into eight children,
-        // old members first, then the new object.
+        // Split into eight children: surfaces first, then the new object,
+        // then the volumes that only touch this cube, then those that
+        // fill it.
+        let mut surfaces = Vec::new();
+        let mut partial = Vec::new();
+        let mut filling = Vec::new();
+        for &m in set {
+            if !self.volumes.get(m).copied().unwrap_or(false) {
+                surfaces.push(m);
+            } else if self.test(m, org, size)? == Overlap::In {
+                filling.push(m);
+            } else {
+                partial.push(m);
+            }
+        }
+        let order: Vec<ObjIndex> =
+            surfaces.into_iter().chain([obj]).chain(partial).chain(filling).collect();
         let mut kids: [OctNode; 8] = Default::default();
         for (i, kid) in kids.iter_mut().enumerate() {
             let (ko, ks) = child_cube(org, size, i);
-            for &m in set {
+            for &m in &order {
                 self.add(kid, ko, ks, m)?;
             }
-            self.add(kid, ko, ks, obj)?;
         }
         Ok(OctNode::Tree(Box::new(kids)))
     }
@@ -139,10 +182,12 @@ mod tests {
         let cells: Vec<OnceCell<Geom>> = geoms.iter().cloned().map(OnceCell::from).collect();
         let b = TreeBuilder {
             geoms: &cells,
-            late_setup: &|_| Geom::None,
+            late_setup: &|_| Ok(Geom::None),
+            volumes: &vec![false; geoms.len()],
             names: &names,
             objlim,
             mincusize: size / 16384.0 - 1e-6,
+            sets: Default::default(),
         };
         let mut root = OctNode::Empty;
         for i in 0..geoms.len() {
@@ -162,6 +207,35 @@ mod tests {
         }
         let t6 = build(&g, 6, Vec3::splat(-1.50001), 3.00002);
         assert_eq!(t6, OctNode::Full([1usize, 2].as_slice().into()));
+    }
+
+    #[test]
+    fn sets_grow_to_maxset_then_overflow() {
+        // Volumes filling the cube are added without splitting, up to
+        // MAXSET members.
+        let xf = crate::scene::transform::FullTransform::default();
+        let vol = Geom::Volume(Box::new(Volume::new(Vec3::ZERO, 1.0, xf)));
+        let org = Vec3::splat(0.1);
+        let n = MAXSET + 1;
+        let cells: Vec<OnceCell<Geom>> = (0..n).map(|_| OnceCell::from(vol.clone())).collect();
+        let names: Vec<String> = (0..n).map(|i| format!("v{i}")).collect();
+        let b = TreeBuilder {
+            geoms: &cells,
+            late_setup: &|_| Ok(Geom::None),
+            volumes: &vec![true; n],
+            names: &names,
+            objlim: 6,
+            mincusize: 0.8 / 16384.0 - 1e-6,
+            sets: Default::default(),
+        };
+        let mut root = OctNode::Empty;
+        for i in 0..MAXSET {
+            b.add(&mut root, org, 0.8, i).unwrap();
+        }
+        let OctNode::Full(set) = &root else { panic!("the root must stay a leaf") };
+        assert_eq!(set.len(), MAXSET);
+        let e = b.add(&mut root, org, 0.8, MAXSET).unwrap_err();
+        assert_eq!((e.message.as_str(), e.exit_code()), ("set overflow in addobject (v8191)", 3));
     }
 
     #[test]
