@@ -175,7 +175,8 @@ fn meshes_and_instances_match_live_oracle() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// Our oconv -f of a scene over `files`, then the files in `after`
+/// Our oconv of a scene over `files` (not frozen: rtrace then re-reads
+/// the scene file and knows its lines), then the files in `after`
 /// replace (empty data: remove) theirs, then our rtrace on the octree: did
 /// both succeed, and the first failure's standard error.
 fn run_scene(files: &[(&str, &[u8])], scene: &str, after: &[(&str, &[u8])]) -> (bool, String) {
@@ -187,7 +188,7 @@ fn run_scene(files: &[(&str, &[u8])], scene: &str, after: &[(&str, &[u8])]) -> (
         std::fs::write(dir.join(name), data).unwrap();
     }
     std::fs::write(dir.join("scene.rad"), scene).unwrap();
-    let oct = Command::new(env!("CARGO_BIN_EXE_oconv")).args(["-f", "scene.rad"]).current_dir(&dir).env("RAYPATH", ".").output().unwrap();
+    let oct = Command::new(env!("CARGO_BIN_EXE_oconv")).arg("scene.rad").current_dir(&dir).env("RAYPATH", ".").output().unwrap();
     if !oct.status.success() {
         std::fs::remove_dir_all(&dir).ok();
         return (false, String::from_utf8_lossy(&oct.stderr).into_owned());
