@@ -118,10 +118,11 @@ pub struct Patterns {
 
 /// Our own versions of the Radiance library files patterns name, used when
 /// RAYPATH holds none.
-pub const LIBRARY: [(&str, &str); 3] = [
+pub const LIBRARY: [(&str, &str); 4] = [
     ("source.cal", include_str!("../cal/lib/source.cal")),
     ("skybright.cal", include_str!("../cal/lib/skybright.cal")),
     ("perezlum.cal", include_str!("../cal/lib/perezlum.cal")),
+    ("tmesh.cal", include_str!("../cal/lib/tmesh.cal")),
 ];
 
 /// Is this type one we build here?
