@@ -268,3 +268,44 @@ fn an_instance_of_itself_is_refused() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("instances itself") && err.lines().count() == 1, "{err}");
 }
+
+/// Our obj2mesh makes the committed meshes byte for byte: those of
+/// tests/data/volumes were made by real obj2mesh (regenerate.sh), those of
+/// radiance-scenes/meshes by ours (make.sh; the live test below checks real
+/// obj2mesh makes the same).
+#[test]
+fn our_obj2mesh_makes_the_committed_meshes() {
+    for (dir, args) in mesh_files() {
+        let out = Command::new(env!("CARGO_BIN_EXE_obj2mesh")).args(&args).current_dir(&dir).output().unwrap();
+        assert!(out.status.success(), "obj2mesh {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        let want = std::fs::read(dir.join(args.last().unwrap().replace(".obj", ".rtm"))).unwrap();
+        assert!(out.stdout == want, "{}: our obj2mesh {args:?} differs from the committed mesh", dir.display());
+    }
+}
+
+/// Live: real obj2mesh makes the same bytes from the same OBJ files.
+#[test]
+fn real_obj2mesh_makes_the_committed_meshes() {
+    let Some(bin) = oracle() else {
+        eprintln!("notice: real Radiance not installed; live obj2mesh check skipped");
+        return;
+    };
+    for (dir, args) in mesh_files() {
+        let out = Command::new(bin.join("obj2mesh")).args(&args).current_dir(&dir).output().unwrap();
+        let want = std::fs::read(dir.join(args.last().unwrap().replace(".obj", ".rtm"))).unwrap();
+        assert!(out.stdout == want, "{}: real obj2mesh {args:?} differs from the committed mesh", dir.display());
+    }
+}
+
+/// The meshes committed with their OBJ files: folder and obj2mesh's
+/// arguments (writing to standard output).
+fn mesh_files() -> Vec<(PathBuf, Vec<String>)> {
+    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("radiance-scenes/meshes");
+    let args = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    vec![
+        (case_dir("mesh"), args(&["-a", "blob.mat", "blob.obj"])),
+        (case_dir("instance"), args(&["cube.obj"])),
+        (scenes.clone(), args(&["-a", "vase.mat", "vase.obj"])),
+        (scenes, args(&["gem.obj"])),
+    ]
+}

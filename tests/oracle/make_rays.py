@@ -86,6 +86,13 @@ CONFIG = {
             patch((-2.9, -2.9, 0), (5.8, 0, 0), (0, 5.8, 0), (0, 0, -1), 4, 4),  # their undersides
         ],
     },
+    "meshes": {
+        "grid": (20, 15),
+        "patches": [
+            patch((-2.9, -2.9, 0), (5.8, 0, 0), (0, 5.8, 0), (0, 0, 1), 10, 10),     # floor, with the meshes' shadows
+            patch((-2.9, 2.999, 0.05), (5.8, 0, 0), (0, 0, 2.4), (0, -1, 0), 6, 4),  # back wall
+        ],
+    },
     # Radiance's Cornell box (../shared/radiance-tests/cornell_box): the view
     # is that of its cornell.vf; the rays are ours.
     "cornell": {
