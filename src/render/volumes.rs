@@ -130,3 +130,36 @@ pub fn scene_shapes(scene: &mut Scene) -> Result<Vec<(ObjIndex, Shape)>> {
     let n = scene.len();
     shapes_of(scene, 0..n, &mut loaded)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::reader::SceneReader;
+
+    /// A mesh and an octree placed twice each are read and stored once:
+    /// the placements share one geometry, and the files' objects are
+    /// appended once.
+    #[test]
+    fn files_placed_many_times_are_read_once() {
+        let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/volumes");
+        let mesh = data.join("mesh/blob.rtm");
+        let oct = data.join("instance/thing.oct");
+        let text = format!(
+            "void mesh a 1 {m} 0 0\nvoid mesh b 3 {m} -s 2 0 0\nvoid instance c 1 {o} 0 0\nvoid instance d 3 {o} -s 2 0 0\n",
+            m = mesh.display(),
+            o = oct.display()
+        );
+        let mut reader = SceneReader::new();
+        reader.read_str(&text, "test.rad").unwrap();
+        let mut scene = reader.finish();
+        let shapes = scene_shapes(&mut scene).unwrap();
+        assert_eq!(shapes.len(), 4);
+        let (Shape::Mesh(a), Shape::Mesh(b)) = (&shapes[0].1, &shapes[1].1) else { panic!("meshes expected") };
+        assert!(Arc::ptr_eq(&a.geometry, &b.geometry));
+        let (Shape::Instance(c), Shape::Instance(d)) = (&shapes[2].1, &shapes[3].1) else { panic!("instances expected") };
+        assert!(Arc::ptr_eq(&c.octree, &d.octree));
+        // blob.rtm: 3 materials (red, chk, blue) and their 3 stand-ins;
+        // thing.oct: its 10 objects.
+        assert_eq!(scene.len(), 4 + 3 + 3 + 10);
+    }
+}
