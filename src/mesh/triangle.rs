@@ -44,19 +44,19 @@ pub fn intersect(mesh: &Mesh, t: &Triangle, org: Vec3, dir: Vec3, tmax: f64) -> 
     Some((d, normal))
 }
 
-/// Barycentric weights of point `p` in triangle (v1, v2, v3), computed in
-/// the plane of the two coordinates across the normal's dominant axis
-/// (Radiance's `comp_baryc`/`eval_baryc`); None for a sliver too thin to
-/// invert.
-pub fn barycentric(p: Vec3, v: [Vec3; 3]) -> Option<[f64; 3]> {
+/// The barycentric map of triangle (v1, v2, v3) (Radiance's `comp_baryc`):
+/// the axis the normal is largest along, and two rows taking the other two
+/// coordinates (u, w, in cyclic order after it) and 1 to the weights of v1
+/// and v2 (v3's is the rest); None for a sliver too thin to invert.
+pub fn barycentric_map(v: [Vec3; 3]) -> Option<(usize, [[f64; 3]; 2])> {
     let n = (v[0] - v[1]).cross(v[2] - v[1]);
     let mut ax = usize::from(n.y * n.y > n.x * n.x);
     if n.z * n.z > n[ax] * n[ax] {
         ax = 2;
     }
     let (a0, a1) = ((ax + 1) % 3, (ax + 2) % 3);
-    // Row k of the map from (u, w) to weight k: for vertex k, the gradient
-    // of the linear function that is 1 there and 0 on the opposite edge.
+    // Row k: for vertex k, the gradient of the linear function that is 1
+    // there and 0 on the opposite edge.
     let mut rows = [[0.0; 3]; 2];
     let mut tri = v;
     for row in &mut rows {
@@ -79,7 +79,14 @@ pub fn barycentric(p: Vec3, v: [Vec3; 3]) -> Option<[f64; 3]> {
         *row = [h[0], h[1], -(p2[a0] * h[0] + p2[a1] * h[1])];
         tri = [p2, p3, p1];
     }
-    let (u, w) = (p[a0], p[a1]);
+    Some((ax, rows))
+}
+
+/// Barycentric weights of point `p` in triangle (v1, v2, v3) by
+/// [`barycentric_map`] (`eval_baryc`).
+pub fn barycentric(p: Vec3, v: [Vec3; 3]) -> Option<[f64; 3]> {
+    let (ax, rows) = barycentric_map(v)?;
+    let (u, w) = (p[(ax + 1) % 3], p[(ax + 2) % 3]);
     let w0 = u * rows[0][0] + w * rows[0][1] + rows[0][2];
     let w1 = u * rows[1][0] + w * rows[1][1] + rows[1][2];
     Some([w0, w1, 1.0 - w1 - w0])

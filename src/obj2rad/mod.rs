@@ -365,34 +365,7 @@ impl<W: Write> Converter<'_, W> {
 /// `comp_baryc`: the projection axis and the two rows of barycentric
 /// coefficients, `None` for a degenerate triangle.
 fn barycentric(v: [Vec3; 3]) -> Option<(usize, [[f64; 3]; 2])> {
-    let va = cross(v[0] - v[1], v[2] - v[1]);
-    let mut ax = (va.y * va.y > va.x * va.x) as usize;
-    if va.z * va.z > va[ax] * va[ax] {
-        ax = 2;
-    }
-    let (a0, a1) = ((ax + 1) % 3, (ax + 2) % 3);
-    let mut tm = [[0.0; 3]; 2];
-    let (mut v1, mut v2, mut v3) = (v[0], v[1], v[2]);
-    for row in &mut tm {
-        let vab = [v1[a0] - v2[a0], v1[a1] - v2[a1]];
-        let vcb = [v3[a0] - v2[a0], v3[a1] - v2[a1]];
-        let d = vcb[0] * vcb[0] + vcb[1] * vcb[1];
-        if d <= FTINY * FTINY {
-            return None;
-        }
-        let d = (vcb[0] * vab[0] + vcb[1] * vab[1]) / d;
-        let mut w = [vab[0] - vcb[0] * d, vab[1] - vcb[1] * d];
-        let d = w[0] * w[0] + w[1] * w[1];
-        if d <= FTINY * FTINY {
-            return None;
-        }
-        let d = 1.0 / d;
-        w[0] *= d;
-        w[1] *= d;
-        *row = [w[0], w[1], -(v2[a0] * w[0] + v2[a1] * w[1])];
-        (v1, v2, v3) = (v2, v3, v1);
-    }
-    Some((ax, tm))
+    crate::mesh::triangle::barycentric_map(v)
 }
 
 /// A name list entry of `-n`, sorted as Radiance's `findid` keeps them.
