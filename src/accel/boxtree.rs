@@ -51,9 +51,19 @@ pub enum Visit {
     Stop,
 }
 
+/// Above this many primitives the tree's leaves are runs of [`GROUP`]
+/// primitives neighbouring in Morton order, not single ones: the builder's
+/// working memory (some 200 bytes a leaf) then no longer dominates the peak
+/// memory of scenes of millions of surfaces, for a few more exact tests.
+const GROUP_ABOVE: usize = 250_000;
+const GROUP: usize = 4;
+
 /// Boxes of primitives in a wide BVH, with the frame their f32 copies use.
 pub struct BoxTree {
     tree: Tree,
+    /// Grouped leaves: leaf `k` holds the primitives at positions
+    /// `starts[k]..starts[k + 1]` (empty: one primitive per leaf).
+    starts: Vec<u32>,
     lo: Vec3,
     hi: Vec3,
     center: Vec3,
@@ -74,6 +84,30 @@ fn up(x: f64) -> f32 {
 /// inverts -0 to a negative number, which would reject every box.
 fn to_f32(v: Vec3) -> glam::Vec3A {
     glam::Vec3A::new(v.x as f32 + 0.0, v.y as f32 + 0.0, v.z as f32 + 0.0)
+}
+
+/// Primitives in Morton order of their centres in the box (lo, hi), 21
+/// bits an axis.
+fn morton_order(n: usize, bound: &impl Fn(usize) -> (Vec3, Vec3), lo: Vec3, hi: Vec3) -> Vec<u32> {
+    let scale = (hi - lo).max(Vec3::splat(1e-300));
+    let spread = |mut x: u64| {
+        x &= 0x1f_ffff;
+        x = (x | x << 32) & 0x1f_0000_0000_ffff;
+        x = (x | x << 16) & 0x1f_0000_ff00_00ff;
+        x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+        x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+        (x | x << 2) & 0x1249_2492_4924_9249
+    };
+    let mut keys: Vec<(u64, u32)> = (0..n)
+        .map(|i| {
+            let (a, b) = bound(i);
+            let c = ((a + b) * 0.5 - lo) / scale;
+            let q = |v: f64| (v.clamp(0.0, 1.0) * 2097151.0) as u64;
+            (spread(q(c.x)) | spread(q(c.y)) << 1 | spread(q(c.z)) << 2, i as u32)
+        })
+        .collect();
+    keys.sort_unstable();
+    keys.into_iter().map(|(_, i)| i).collect()
 }
 
 /// Depth of a wide BVH, walked without recursion.
@@ -100,24 +134,49 @@ impl BoxTree {
     /// positions. (Bounds are asked for twice rather than held: a million
     /// of them are 48 MB.)
     pub fn build(n: usize, bound: impl Fn(usize) -> (Vec3, Vec3)) -> (BoxTree, Vec<u32>) {
+        Self::build_grouped(n, bound, if n > GROUP_ABOVE { GROUP } else { 1 })
+    }
+
+    /// [`build`](Self::build) with leaves of `group` primitives.
+    fn build_grouped(n: usize, bound: impl Fn(usize) -> (Vec3, Vec3), group: usize) -> (BoxTree, Vec<u32>) {
         if n == 0 {
-            let empty = BoxTree { tree: Tree::Empty, lo: Vec3::ZERO, hi: Vec3::ZERO, center: Vec3::ZERO, margin: 0.0 };
+            let empty = BoxTree {
+                tree: Tree::Empty,
+                starts: vec![],
+                lo: Vec3::ZERO,
+                hi: Vec3::ZERO,
+                center: Vec3::ZERO,
+                margin: 0.0,
+            };
             return (empty, vec![]);
         }
         let (lo, hi) = (0..n).map(&bound).fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), (a, b)| (lo.min(a), hi.max(b)));
         let center = (lo + hi) * 0.5;
         let half = ((hi - lo) * 0.5).max_element();
         let margin = 1e-5 * (half + BACK);
-        let aabbs: Vec<Aabb> = (0..n)
-            .map(|i| {
-                let (a, b) = bound(i);
-                let (a, b) = (a - center - margin, b - center + margin);
-                Aabb::new(
-                    glam::Vec3A::new(down(a.x), down(a.y), down(a.z)),
-                    glam::Vec3A::new(up(b.x), up(b.y), up(b.z)),
-                )
-            })
-            .collect();
+        let aabb_of = |i: usize| {
+            let (a, b) = bound(i);
+            let (a, b) = (a - center - margin, b - center + margin);
+            Aabb::new(
+                glam::Vec3A::new(down(a.x), down(a.y), down(a.z)),
+                glam::Vec3A::new(up(b.x), up(b.y), up(b.z)),
+            )
+        };
+        // The leaves: single primitives, or runs of `group` in Morton order
+        // of their centres (`members`, run k at k·group..).
+        let members: Vec<u32> = if group > 1 { morton_order(n, &bound, lo, hi) } else { vec![] };
+        let leaves = if group > 1 { n.div_ceil(group) } else { n };
+        let aabbs: Vec<Aabb> = if group > 1 {
+            (0..leaves)
+                .map(|k| {
+                    let run = &members[k * group..((k + 1) * group).min(n)];
+                    run.iter().skip(1).fold(aabb_of(run[0] as usize), |b, &i| b.union(&aabb_of(i as usize)))
+                })
+                .collect()
+        } else {
+            (0..n).map(aabb_of).collect()
+        };
+        let n = leaves;
         let mut bvh2 = PlocBuilder::with_capacity(n).build(
             PlocSearchDistance::Medium,
             &aabbs,
@@ -141,7 +200,20 @@ impl BoxTree {
             let order = std::mem::take(&mut bvh2.primitive_indices);
             (order, Tree::Binary(bvh2))
         };
-        (BoxTree { tree, lo, hi, center, margin }, order)
+        if group == 1 {
+            return (BoxTree { tree, starts: vec![], lo, hi, center, margin }, order);
+        }
+        // Leaf k of the tree is run order[k]: its members, in that order.
+        let total = members.len();
+        let mut starts = Vec::with_capacity(order.len() + 1);
+        let mut prims = Vec::with_capacity(total);
+        for &run in &order {
+            starts.push(prims.len() as u32);
+            let r = run as usize;
+            prims.extend_from_slice(&members[r * group..((r + 1) * group).min(total)]);
+        }
+        starts.push(prims.len() as u32);
+        (BoxTree { tree, starts, lo, hi, center, margin }, prims)
     }
 
     /// The union of the primitives' bounds (exact, double precision).
@@ -155,7 +227,7 @@ impl BoxTree {
 
     /// Approximate heap bytes held by the tree.
     pub fn memory_bytes(&self) -> usize {
-        match &self.tree {
+        let tree = match &self.tree {
             Tree::Empty => 0,
             Tree::Wide(w) => {
                 w.nodes.capacity() * size_of::<obvhs::cwbvh::node::CwBvhNode>() + w.primitive_indices.capacity() * 4
@@ -163,7 +235,8 @@ impl BoxTree {
             Tree::Binary(b) => {
                 b.nodes.capacity() * size_of::<obvhs::bvh2::node::Bvh2Node>() + b.primitive_indices.capacity() * 4
             }
-        }
+        };
+        tree + self.starts.capacity() * 4
     }
 
     /// Walk the boxes the ray from `org` along the unit `dir` reaches
@@ -199,14 +272,23 @@ impl BoxTree {
             if stopped {
                 return -1.0; // below the ray's range: every node is culled
             }
-            match test(id) {
-                Visit::Keep => f32::INFINITY,
-                Visit::Limit(t) => cull(t.min(tmax)),
-                Visit::Stop => {
-                    stopped = true;
-                    -1.0
+            let members = match self.starts.get(id..id + 2) {
+                Some(&[a, b]) => a as usize..b as usize,
+                _ => id..id + 1,
+            };
+            // obvhs keeps the smallest limit a leaf returns.
+            let mut limit = f32::INFINITY;
+            for pos in members {
+                match test(pos) {
+                    Visit::Keep => {}
+                    Visit::Limit(t) => limit = limit.min(cull(t.min(tmax))),
+                    Visit::Stop => {
+                        stopped = true;
+                        return -1.0;
+                    }
                 }
             }
+            limit
         };
         let mut rh = RayHit::none();
         match &self.tree {
@@ -216,6 +298,57 @@ impl BoxTree {
             }
             Tree::Binary(b) => {
                 b.ray_traverse(ray, &mut rh, &mut visit);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Grouped leaves find what single ones find: every primitive whose box
+    /// the ray crosses is offered to the test, once.
+    #[test]
+    fn grouped_leaves_offer_every_crossed_primitive() {
+        let mut seed = 99u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let boxes: Vec<(Vec3, Vec3)> = (0..3001)
+            .map(|_| {
+                let c = Vec3::new(rnd(), rnd(), rnd()) * 10.0;
+                let h = Vec3::new(rnd(), rnd(), rnd()) * 0.3 + 0.01;
+                (c - h, c + h)
+            })
+            .collect();
+        let (tree, order) = BoxTree::build_grouped(boxes.len(), |i| boxes[i], 4);
+        let mut seen = order.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..boxes.len() as u32).collect::<Vec<_>>(), "order is not a permutation");
+        for _ in 0..500 {
+            let org = Vec3::new(rnd(), rnd(), rnd()) * 14.0 - 2.0;
+            let dir = (Vec3::new(rnd(), rnd(), rnd()) - 0.5).normalize();
+            let crosses = |(lo, hi): (Vec3, Vec3)| {
+                let (mut tn, mut tf) = (0.0f64, 1e30f64);
+                for i in 0..3 {
+                    let (a, b) = ((lo[i] - org[i]) / dir[i], (hi[i] - org[i]) / dir[i]);
+                    tn = tn.max(a.min(b));
+                    tf = tf.min(a.max(b));
+                }
+                tn <= tf
+            };
+            let mut offered = vec![0u32; boxes.len()];
+            tree.traverse(org, dir, 1e30, |pos| {
+                offered[order[pos] as usize] += 1;
+                Visit::Keep
+            });
+            for (i, b) in boxes.iter().enumerate() {
+                assert!(offered[i] <= 1, "offered twice");
+                if crosses(*b) {
+                    assert_eq!(offered[i], 1, "a crossed box was not offered");
+                }
             }
         }
     }
