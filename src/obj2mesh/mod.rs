@@ -469,8 +469,7 @@ fn build(
     let ntri = mesh.tris.len();
     let mut cells: Vec<OnceCell<Geom>> = (0..first).map(|_| OnceCell::from(Geom::None)).collect();
     cells.extend(std::mem::take(&mut mesh.faces).into_iter().map(|f| OnceCell::from(Geom::Face(f))));
-    let names: Vec<String> =
-        scene.objects.iter().map(|o| o.name.clone()).chain((first..first + ntri).map(|i| format!("t{i}"))).collect();
+    let names = |i: ObjIndex| if i < first { scene.objects[i].name.clone() } else { format!("t{i}") };
     // A mesh holds triangles only: no volumes.
     let volumes = vec![false; cells.len()];
     let builder = TreeBuilder {
@@ -491,7 +490,6 @@ fn build(
     }
     drop(builder);
     drop(cells);
-    drop(names);
     let mut tree = combine(root);
     if tree == OctNode::Empty {
         warning("mesh is empty");

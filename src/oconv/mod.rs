@@ -111,7 +111,6 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
         cells.push(OnceCell::from(first_test_setup(o, g)?));
     }
 
-    let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
     // Old objects set up late keep oconv's normalisations (type swaps) in
     // memory, which a frozen output shows; collect them and apply after.
     let old = &scene.objects;
@@ -126,6 +125,7 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
         Ok(g)
     };
     let volumes: Vec<bool> = old.iter().map(|o| matches!(o.otype, ObjType::Instance | ObjType::Mesh)).collect();
+    let names = |i: ObjIndex| old[i].name.clone();
     let builder = TreeBuilder {
         geoms: &cells,
         late_setup: &late,

@@ -2,7 +2,6 @@
 //! leaves (octree-file.md §6.5), then combining identical children.
 
 use std::cell::{OnceCell, RefCell};
-use std::collections::HashSet;
 use std::sync::Arc;
 
 use super::overlap::{cone_overlap, face_overlap, sphere_overlap, Cone, Face, Overlap};
@@ -32,27 +31,70 @@ pub struct TreeBuilder<'a> {
     pub late_setup: &'a dyn Fn(ObjIndex) -> Result<Geom>,
     /// Which objects are instances or meshes (known before set-up).
     pub volumes: &'a [bool],
-    /// Names, for the set-overflow message.
-    pub names: &'a [String],
+    /// An object's name, for the set-overflow message.
+    pub names: &'a dyn Fn(ObjIndex) -> String,
     /// `-n`: set size before a leaf splits.
     pub objlim: i64,
     /// `size/resolu − ε`.
     pub mincusize: f64,
-    /// Every leaf set made so far, so that equal sets share one copy (as
+    /// The leaf sets in use, so that equal sets share one copy (as
     /// oconv's do): finely split scenes repeat a few sets millions of times.
-    pub sets: RefCell<HashSet<Arc<[ObjIndex]>>>,
+    pub sets: RefCell<SetTable>,
+}
+
+/// Recently made leaf sets by content (a direct-mapped cache): equal sets
+/// arise together, as a split re-inserts the same members into sibling
+/// cubes, so sharing those keeps finely split scenes small without a table
+/// of every set ever made (every insertion into a leaf makes a new set).
+pub struct SetTable {
+    slots: Vec<Option<Arc<[ObjIndex]>>>,
+}
+
+impl Default for SetTable {
+    fn default() -> SetTable {
+        SetTable { slots: vec![None; 1 << 12] }
+    }
+}
+
+/// A multiply-rotate hash of machine words (sets are lists of indices:
+/// SipHash's protection against chosen keys buys nothing here).
+#[derive(Default)]
+pub struct WordHasher(u64);
+
+impl std::hash::Hasher for WordHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u64(&mut self, w: u64) {
+        self.0 = (self.0.rotate_left(5) ^ w).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+    fn write_usize(&mut self, w: usize) {
+        self.write_u64(w as u64);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
 }
 
 impl TreeBuilder<'_> {
     /// The shared copy of the set `members`.
     fn shared(&self, members: &[ObjIndex]) -> Arc<[ObjIndex]> {
-        let mut sets = self.sets.borrow_mut();
-        if let Some(s) = sets.get(members) {
-            return s.clone();
+        use std::hash::{Hash, Hasher};
+        let mut h = WordHasher::default();
+        members.hash(&mut h);
+        let mut table = self.sets.borrow_mut();
+        let n = table.slots.len();
+        let slot = &mut table.slots[(h.finish() >> 20) as usize % n];
+        match slot {
+            Some(s) if **s == *members => s.clone(),
+            _ => {
+                let s: Arc<[ObjIndex]> = Arc::from(members);
+                *slot = Some(s.clone());
+                s
+            }
         }
-        let s: Arc<[ObjIndex]> = Arc::from(members);
-        sets.insert(s.clone());
-        s
     }
 
     fn test(&self, obj: ObjIndex, org: Vec3, size: f64) -> Result<Overlap> {
@@ -112,14 +154,26 @@ impl TreeBuilder<'_> {
         let limit = if k < MAXSET { self.mincusize } else { self.mincusize / 256.0 };
         if inc == Overlap::In || (k as i64) < self.objlim || half < limit {
             if k >= MAXSET {
-                let name = self.names.get(obj).map_or("", String::as_str);
+                let name = (self.names)(obj);
                 return Err(Error::internal(format!("set overflow in addobject ({name})")));
             }
-            let mut v = set.to_vec();
-            if let Err(pos) = v.binary_search(&obj) {
-                v.insert(pos, obj);
-            }
-            return Ok(OctNode::Full(self.shared(&v)));
+            // The new set, on the stack when small (most are: -n is 6).
+            let pos = match set.binary_search(&obj) {
+                Ok(_) => return Ok(OctNode::Full(self.shared(set))),
+                Err(pos) => pos,
+            };
+            let mut small = [0; 32];
+            let mut big = Vec::new();
+            let v: &mut [ObjIndex] = if k < small.len() {
+                &mut small[..k + 1]
+            } else {
+                big.resize(k + 1, 0);
+                &mut big
+            };
+            v[..pos].copy_from_slice(&set[..pos]);
+            v[pos] = obj;
+            v[pos + 1..].copy_from_slice(&set[pos..]);
+            return Ok(OctNode::Full(self.shared(v)));
         }
         // Split into eight children: surfaces first, then the new object,
         // then the volumes that only touch this cube, then those that
@@ -178,7 +232,7 @@ mod tests {
     }
 
     fn build(geoms: &[Geom], objlim: i64, org: Vec3, size: f64) -> OctNode {
-        let names = vec![String::new(); geoms.len()];
+        let names = |_| String::new();
         let cells: Vec<OnceCell<Geom>> = geoms.iter().cloned().map(OnceCell::from).collect();
         let b = TreeBuilder {
             geoms: &cells,
@@ -218,7 +272,7 @@ mod tests {
         let org = Vec3::splat(0.1);
         let n = MAXSET + 1;
         let cells: Vec<OnceCell<Geom>> = (0..n).map(|_| OnceCell::from(vol.clone())).collect();
-        let names: Vec<String> = (0..n).map(|i| format!("v{i}")).collect();
+        let names = |i| format!("v{i}");
         let b = TreeBuilder {
             geoms: &cells,
             late_setup: &|_| Ok(Geom::None),
