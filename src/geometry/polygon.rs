@@ -24,26 +24,15 @@ pub struct Polygon {
     ax: u8,
 }
 
-/// `FRELEQ`: relative equality within FTINY.
-fn rel_eq(a: f64, b: f64) -> bool {
-    (a - b).abs() <= FTINY * 0.5 * (a.abs() + b.abs())
-}
-
 /// Radiance's point-in-polygon test (`inface`; `octree-file.md` §6.4.2):
 /// crossings of a ray along +u in the plane of the two coordinates other than
 /// the dominant normal axis `ax`, with points on an edge inside. `p` is
-/// assumed to lie in the polygon's plane. The renderer, light sources and
-/// oconv all use this one test.
+/// assumed to lie in the polygon's plane. The renderer, light sources, oconv
+/// and obj2mesh all use this one test, with Radiance 6.0 face.c's absolute
+/// tolerance (`FABSEQ`, |a − b| ≤ ε) for the edge cases (a relative one
+/// gave a neighbouring triangle the hits along a shared edge far from the
+/// origin, and lost triangles from obj2mesh's leaves).
 pub fn inside_polygon(vertices: &[Vec3], ax: usize, p: Vec3) -> bool {
-    let (u, w) = plane_axes(ax);
-    inside_projected(vertices.iter().map(|v| [v[u], v[w]]), [p[u], p[w]], rel_eq)
-}
-
-/// The same test with Radiance 6.0 face.c's absolute tolerance (`FABSEQ`,
-/// |a − b| ≤ ε) for the edge cases, as oconv's and obj2mesh's cube tests
-/// use it (a relative tolerance loses triangles from leaves: checked
-/// against real obj2mesh -n 3).
-pub fn inside_polygon_abs(vertices: &[Vec3], ax: usize, p: Vec3) -> bool {
     let (u, w) = plane_axes(ax);
     inside_projected(vertices.iter().map(|v| [v[u], v[w]]), [p[u], p[w]], |a, b| (a - b).abs() <= FTINY)
 }
@@ -58,7 +47,7 @@ fn plane_axes(ax: usize) -> (usize, usize) {
 fn inside_projected(
     vertices: impl DoubleEndedIterator<Item = [f64; 2]> + Clone,
     [x, y]: [f64; 2],
-    rel_eq: impl Fn(f64, f64) -> bool,
+    near: impl Fn(f64, f64) -> bool,
 ) -> bool {
     let mut crossings = 0u32;
     let Some(last) = vertices.clone().next_back() else { return false };
@@ -66,7 +55,7 @@ fn inside_projected(
     for cur in vertices {
         let ([pu, pw], [qu, qw]) = (prev, cur);
         prev = cur;
-        if rel_eq(pw, y) && rel_eq(qw, y) && ((pu > x) != (qu > x)) {
+        if near(pw, y) && near(qw, y) && ((pu > x) != (qu > x)) {
             return true; // on a horizontal edge
         }
         if (pw > y) != (qw > y) {
@@ -76,11 +65,11 @@ fn inside_projected(
             } else if right == 1 {
                 let a = (pw - y) * (qu - x);
                 let b = (pu - x) * (qw - y);
-                if rel_eq(a, b) {
+                if near(a, b) {
                     return true; // on a slanted edge
                 }
                 crossings += u32::from((qw > pw) != (a > b));
-            } else if rel_eq(pu, x) && rel_eq(qu, x) {
+            } else if near(pu, x) && near(qu, x) {
                 return true; // on a vertical edge
             }
         }

@@ -265,7 +265,7 @@ pub fn face_setup(o: &Object, warn: bool) -> Result<Face> {
 
 /// Is `p` (on the polygon's plane) inside the polygon (`inface`)?
 pub fn in_face(p: Vec3, f: &Face) -> bool {
-    crate::geometry::polygon::inside_polygon_abs(&f.verts, f.ax, p)
+    crate::geometry::polygon::inside_polygon(&f.verts, f.ax, p)
 }
 
 /// Polygon against the cube.

@@ -499,9 +499,11 @@ fn prefer_hit(rs: &RenderScene, cand: ObjIndex, rod_new: f64, best: ObjIndex, ro
     } else if rod_old <= 0.0 {
         return true;
     }
-    // The later modifier definition wins.
+    // The later modifier definition wins; with the same modifier, the
+    // later object: Radiance tests a leaf's set from its last member down
+    // and keeps the first of equal hits.
     let omod = |o: ObjIndex| rs.scene.objects[o].modifier.map_or(-1, |m| m as i64);
-    omod(best) < omod(cand)
+    (omod(best), best) < (omod(cand), cand)
 }
 
 impl Tracer<'_> {
