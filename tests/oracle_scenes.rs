@@ -81,6 +81,11 @@ fn ashik_has_ashik2_tiles_with_a_pattern_and_a_texture() {
 }
 
 #[test]
+fn meshes_has_meshes_with_their_own_materials_and_under_modifiers() {
+    check("meshes", &["mesh", "polygon", "plastic", "glass", "light"]);
+}
+
+#[test]
 fn every_scene_directory_is_checked() {
     let mut dirs: Vec<String> =
         std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/radiance-scenes"))
@@ -96,6 +101,7 @@ fn every_scene_directory_is_checked() {
             "ashik",
             "curved_backfaces",
             "glow_illum",
+            "meshes",
             "mirror_seam",
             "outdoor",
             "room"
