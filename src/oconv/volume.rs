@@ -136,9 +136,20 @@ fn read_bounds(name: &str, mesh: bool) -> Result<(Vec3, f64)> {
         )));
     };
     if mesh {
-        let data = std::fs::read(&path)
-            .map_err(|e| Error::io(&format!("cannot open mesh file \"{path}\""), &e))?;
-        read_mesh_bounds(&data, &path)
+        // The cube is at the front: read the whole file (a million-triangle
+        // mesh is tens of megabytes) only if its header is that long.
+        use std::io::Read;
+        const PREFIX: u64 = 1 << 16;
+        let open_err = |e: std::io::Error| Error::io(&format!("cannot open mesh file \"{path}\""), &e);
+        let mut data = Vec::new();
+        std::fs::File::open(&path).and_then(|f| f.take(PREFIX).read_to_end(&mut data)).map_err(open_err)?;
+        match read_mesh_bounds(&data, &path) {
+            Err(_) if data.len() as u64 == PREFIX => {
+                let data = std::fs::read(&path).map_err(open_err)?;
+                read_mesh_bounds(&data, &path)
+            }
+            result => result,
+        }
     } else {
         let cube = read_octree_bounds(&path)?;
         Ok((cube.origin, cube.size))

@@ -28,9 +28,10 @@ struct Loaded {
     reading: Vec<String>,
 }
 
-/// An error reading what object `o` names, as one line naming the object.
+/// An error reading what object `o` names, as one line naming the object
+/// (of the error's own kind: a missing file is a system error).
 fn about(o: &Object, e: Error) -> Error {
-    Error { kind: e.kind, message: format!("{}: {} for {}", o.loc, e.message, o.describe()) }
+    Error { kind: e.kind, ..o.error(e.message) }
 }
 
 /// The shapes of objects `range` of `scene` (surfaces and volumes), loading
