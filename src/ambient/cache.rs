@@ -156,7 +156,7 @@ impl AmbientCache {
     fn store(&self, rec: AmbientRecord) {
         let b = bright(rec.value);
         if b > FTINY {
-            let mut ls = self.log_sum.lock().unwrap();
+            let mut ls = self.log_sum.lock().unwrap_or_else(|p| p.into_inner());
             ls.sum += b.ln();
             ls.count += 1;
         }
@@ -197,7 +197,7 @@ impl AmbientCache {
 
     /// ln-brightness sum and count of the stored records (for `-aw`).
     pub fn log_brightness_sum(&self) -> (f64, u32) {
-        let ls = *self.log_sum.lock().unwrap();
+        let ls = *self.log_sum.lock().unwrap_or_else(|p| p.into_inner());
         (ls.sum, ls.count)
     }
 

@@ -147,10 +147,11 @@ pub fn is_built(t: ObjType) -> bool {
 
 impl Patterns {
     pub(crate) fn calc(&mut self) -> Result<&mut Calc> {
-        if self.calc.is_none() {
-            self.calc = Some(Calc::for_renderer()?);
-        }
-        Ok(self.calc.as_mut().expect("set above"))
+        let calc = match self.calc.take() {
+            Some(c) => c,
+            None => Calc::for_renderer()?,
+        };
+        Ok(self.calc.insert(calc))
     }
 
     pub(crate) fn table(&mut self, name: &str) -> Result<usize> {
