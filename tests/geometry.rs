@@ -4,7 +4,6 @@
 //! 1e-6 relative and its geometric normal within 1e-6; misses must miss.
 
 use std::path::Path;
-use std::sync::Arc;
 
 use radiance::Vec3;
 use radiance::accel::Bvh;
@@ -21,11 +20,11 @@ fn parse_object(line: &str) -> Object {
     assert_eq!(rargs.len(), n);
     Object {
         otype: ObjType::from_name(w[1]).unwrap(),
-        name: w[2].to_string(),
+        name: w[2].into(),
         modifier: None,
-        sargs: vec![],
+        sargs: Box::default(),
         rargs,
-        loc: Location { file: Arc::from("shapes.rad"), line: 0 },
+        loc: Location::new("shapes.rad", 0),
     }
 }
 

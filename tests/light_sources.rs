@@ -75,22 +75,19 @@ fn parse(text: &str) -> Scene {
         let otype = ObjType::from_name(w.next().unwrap()).unwrap();
         let name = w.next().unwrap().to_string();
         let ns: usize = w.next().unwrap().parse().unwrap();
-        let sargs = (0..ns).map(|_| w.next().unwrap().to_string()).collect();
+        let sargs: Vec<String> = (0..ns).map(|_| w.next().unwrap().to_string()).collect();
         assert_eq!(w.next(), Some("0"));
         let nr: usize = w.next().unwrap().parse().unwrap();
         let rargs = (0..nr)
             .map(|_| w.next().unwrap().parse().unwrap())
             .collect();
         let modifier = scene.objects.iter().rposition(|o| o.name == modifier);
-        let loc = Location {
-            file: "test.rad".into(),
-            line: 1,
-        };
+        let loc = Location::new("test.rad", 1);
         scene.objects.push(Object {
             otype,
-            name,
+            name: name.into(),
             modifier,
-            sargs,
+            sargs: sargs.into(),
             rargs,
             loc,
         });

@@ -35,11 +35,11 @@ fn objects_arguments_and_locations() {
     assert_eq!((m.otype, m.name.as_str(), m.modifier), (ObjType::Plastic, "red", None));
     assert_eq!(m.rargs, [0.5, 0.1, 0.1, 0.0, 0.0]);
     assert_eq!(m.loc.line, 2);
-    assert_eq!(&*m.loc.file, "t.rad");
+    assert_eq!(&*m.loc.file.name(), "t.rad");
     assert_eq!((sph.modifier, sph.loc.line), (Some(0), 6));
     assert_eq!(sph.rargs, [1.0, 2.0, 3.0, 0.5]);
     assert_eq!(poly.name, "a b");
-    assert_eq!(poly.sargs, ["sx yz"]);
+    assert_eq!(*poly.sargs, ["sx yz"]);
     assert_eq!(poly.loc.line, 9);
     assert_eq!(poly.loc.to_string(), "t.rad:9");
 }
@@ -47,7 +47,7 @@ fn objects_arguments_and_locations() {
 #[test]
 fn hash_and_bang_inside_an_object_are_words() {
     let s = read("void brightfunc p 2 #x !y 0 0\n");
-    assert_eq!(s.objects[0].sargs, ["#x", "!y"]);
+    assert_eq!(*s.objects[0].sargs, ["#x", "!y"]);
     assert!(fail("void plastic red # c\n0 0 5 .5 .5 .5 0 0\n").contains("bad string argument count \"#\""));
 }
 
@@ -89,14 +89,14 @@ fn alias_storage() {
     );
     let o = &s.objects;
     // void differs from gray's modifier (pat): a copy with a new modifier.
-    assert_eq!((o[2].modifier, o[2].sargs.clone()), (None, vec!["gray".to_string()]));
+    assert_eq!((o[2].modifier, o[2].sargs.to_vec()), (None, vec!["gray".to_string()]));
     // Same modifier as the target, or inherit: pure synonyms.
     assert_eq!((o[3].modifier, o[3].sargs.len()), (Some(1), 0));
     assert_eq!((o[4].modifier, o[4].sargs.len()), (Some(1), 0));
     // g1 is not a pure synonym, so g4 aliases g1 itself: g1's modifier is void.
     assert_eq!((o[5].modifier, o[5].sargs.len()), (Some(2), 0));
     // g4 is a pure synonym of g1: skipped; g1 has modifier void != gray.
-    assert_eq!((o[6].modifier, o[6].sargs.clone()), (Some(1), vec!["g4".to_string()]));
+    assert_eq!((o[6].modifier, o[6].sargs.to_vec()), (Some(1), vec!["g4".to_string()]));
     assert!(o[2..7].iter().all(|a| a.otype == ObjType::Alias && a.rargs.is_empty()));
     assert_eq!(o[7].modifier, Some(6));
 }
@@ -190,11 +190,11 @@ fn commands_are_run_and_parsed_in_place() {
     );
     let names: Vec<_> = s.objects.iter().map(|o| o.name.as_str()).collect();
     assert_eq!(names, ["m", "a", "b", "c", "d"]);
-    assert_eq!(&*s.objects[1].loc.file, "!echo m sphere a 0 0 4 0 0 0 1");
+    assert_eq!(&*s.objects[1].loc.file.name(), "!echo m sphere a 0 0 4 0 0 0 1");
     assert_eq!(s.objects[1].loc.line, 1);
     assert_eq!(s.objects[2].loc.line, 3);
     assert_eq!(s.objects[3].rargs[3], 3.0);
-    assert_eq!(&*s.objects[4].loc.file, "!echo m sphere d 0 0 4 0 0 0 4");
+    assert_eq!(&*s.objects[4].loc.file.name(), "!echo m sphere d 0 0 4 0 0 0 4");
     assert_eq!(s.objects[1].modifier, Some(0));
 }
 
@@ -224,7 +224,7 @@ fn files_and_scene_continuation() {
     let s = read_scene(&inputs).unwrap();
     assert_eq!(s.len(), 2);
     assert_eq!(s.objects[1].modifier, Some(0));
-    assert_eq!(&*s.objects[1].loc.file, inputs[2].as_str());
+    assert_eq!(&*s.objects[1].loc.file.name(), inputs[2].as_str());
 
     // oconv -i: names defined before are still known.
     let mut r = SceneReader::with_scene(read_scene(&inputs[..1]).unwrap());

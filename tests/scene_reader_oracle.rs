@@ -130,7 +130,7 @@ fn compare(label: &str, ours: &Scene, theirs: &[Record]) {
         assert!(same_type(o.otype, &r.otype), "{at}: type {}", r.otype);
         assert_eq!(o.modifier, r.modifier, "{at}: modifier");
         assert_eq!(o.name, r.name, "{at}: name");
-        assert_eq!(o.sargs, r.sargs, "{at}: strings");
+        assert_eq!(*o.sargs, *r.sargs, "{at}: strings");
         if o.otype.is_geometry() && r.otype != o.otype.name() {
             continue; // normalised: reals changed on purpose
         }

@@ -56,7 +56,7 @@ pub enum Visit {
 /// working memory (some 200 bytes a leaf) then no longer dominates the peak
 /// memory of scenes of millions of surfaces, for a few more exact tests.
 const GROUP_ABOVE: usize = 250_000;
-const GROUP: usize = 4;
+const GROUP: usize = 8;
 
 /// Boxes of primitives in a wide BVH, with the frame their f32 copies use.
 pub struct BoxTree {

@@ -61,21 +61,57 @@ pub const PLAIN: HitRules<'static> = HitRules { skip: &|_| false, prefer: &|_, _
 pub struct Bvh {
     /// Shapes in the tree's primitive order.
     shapes: Vec<Shape>,
-    objs: Vec<ObjIndex>,
+    /// Their scene objects (32 bits: a scene of 4 billion objects would
+    /// not fit in memory anyway).
+    objs: Vec<u32>,
     /// Object index -> position in `shapes` (`u32::MAX`: none).
     slot: Vec<u32>,
     tree: BoxTree,
 }
 
+/// Shapes with their scene objects, as two lists (the renderer's million
+/// triangles are not held twice when the tree reorders them).
+#[derive(Default)]
+pub struct ShapeList {
+    pub objs: Vec<ObjIndex>,
+    pub shapes: Vec<Shape>,
+}
+
+impl ShapeList {
+    pub fn with_capacity(n: usize) -> ShapeList {
+        ShapeList { objs: Vec::with_capacity(n), shapes: Vec::with_capacity(n) }
+    }
+
+    pub fn push(&mut self, obj: ObjIndex, shape: Shape) {
+        self.objs.push(obj);
+        self.shapes.push(shape);
+    }
+
+    pub fn len(&self) -> usize {
+        self.shapes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.shapes.is_empty()
+    }
+}
+
 impl Bvh {
     /// Build over shapes, each tagged with its scene object index.
     pub fn build(shapes: Vec<(ObjIndex, Shape)>) -> Bvh {
-        let slot_len = shapes.iter().map(|(o, _)| o + 1).max().unwrap_or(0);
-        let (tree, order) = BoxTree::build(shapes.len(), |i| shapes[i].1.bounds());
+        let (objs, shapes) = shapes.into_iter().unzip();
+        Bvh::from_list(ShapeList { objs, shapes })
+    }
+
+    /// Build over a shape list, reordering it in place.
+    pub fn from_list(list: ShapeList) -> Bvh {
+        let ShapeList { objs, mut shapes } = list;
+        let slot_len = objs.iter().map(|o| o + 1).max().unwrap_or(0);
+        let (tree, order) = BoxTree::build(shapes.len(), |i| shapes[i].bounds());
+        let mut objs: Vec<u32> = objs.into_iter().map(|o| o as u32).collect();
         // Put the shapes in tree order in place: each primitive appears
         // once (the builder does no spatial splits), so `order` is a
         // permutation, applied cycle by cycle.
-        let mut shapes = shapes;
         let mut done = vec![false; order.len()];
         for start in 0..order.len() {
             let mut pos = start;
@@ -86,16 +122,15 @@ impl Bvh {
                     break;
                 }
                 shapes.swap(pos, from);
+                objs.swap(pos, from);
                 pos = from;
             }
         }
         let mut slot = vec![u32::MAX; slot_len];
-        let objs: Vec<ObjIndex> = shapes.iter().map(|(o, _)| *o).collect();
         for (pos, &o) in objs.iter().enumerate() {
-            slot[o] = pos as u32;
+            slot[o as usize] = pos as u32;
         }
-        let ordered = shapes.into_iter().map(|(_, s)| s).collect();
-        Bvh { shapes: ordered, objs, slot, tree }
+        Bvh { shapes, objs, slot, tree }
     }
 
     /// The shape of a scene object, if it is in the tree.
@@ -124,7 +159,7 @@ impl Bvh {
         self.tree.memory_bytes()
             + shapes
             + self.shapes.capacity() * size_of::<Shape>()
-            + self.objs.capacity() * size_of::<ObjIndex>()
+            + self.objs.capacity() * size_of::<u32>()
             + self.slot.capacity() * 4
     }
 
@@ -151,7 +186,7 @@ impl Bvh {
         let rod = |pos: usize, t: f64| -dir.dot(self.shapes[pos].normal_at(org + dir * t));
         let mut best_pos = usize::MAX;
         self.tree.traverse(org, dir, tmax, |pos| {
-            let obj = self.objs[pos];
+            let obj = self.objs[pos] as ObjIndex;
             if (rules.skip)(obj) {
                 return Visit::Keep;
             }

@@ -122,7 +122,7 @@ impl Tracer<'_> {
                 return false;
             }
             let Target::Surface(obj) = ray.target else { return false };
-            if let Some(m) = self.rs.surface_material[obj] {
+            if let Some(m) = self.rs.surface_material(obj) {
                 if !self.rs.scene.objects[m].otype.is_transparent() {
                     return true;
                 }

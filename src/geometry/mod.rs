@@ -11,12 +11,14 @@ pub mod cone;
 pub mod polygon;
 pub mod ring;
 pub mod sphere;
+pub mod triangle;
 pub mod volume;
 
 pub use cone::{Cone, ConeKind};
 pub use polygon::Polygon;
 pub use ring::Ring;
 pub use sphere::Sphere;
+pub use triangle::Triangle;
 pub use volume::{InstanceShape, MeshShape, VolumeHit};
 
 use crate::scene::{ObjType, Object};
@@ -28,6 +30,8 @@ use crate::{Error, FTINY, Result, Vec3};
 pub enum Shape {
     Sphere(Sphere),
     Polygon(Polygon),
+    /// A three-vertex polygon, held inline.
+    Triangle(Triangle),
     /// Boxed: the largest shape, and rare beside polygons.
     Cone(Box<Cone>),
     Ring(Ring),
@@ -44,7 +48,10 @@ impl Shape {
     pub fn from_object(obj: &Object) -> Result<Option<Shape>> {
         match obj.otype {
             ObjType::Sphere | ObjType::Bubble => Ok(Sphere::from_object(obj)?.map(Shape::Sphere)),
-            ObjType::Polygon => Ok(Polygon::from_object(obj)?.map(Shape::Polygon)),
+            ObjType::Polygon => Ok(Polygon::from_object(obj)?.map(|p| match Triangle::of(&p) {
+                Some(t) => Shape::Triangle(t),
+                None => Shape::Polygon(p),
+            })),
             ObjType::Cone | ObjType::Cup | ObjType::Cylinder | ObjType::Tube => {
                 Ok(Cone::from_object(obj)?.map(|c| Shape::Cone(Box::new(c))))
             }
@@ -59,6 +66,7 @@ impl Shape {
         match self {
             Shape::Sphere(s) => s.intersect(org, dir, tmax),
             Shape::Polygon(p) => p.intersect(org, dir, tmax),
+            Shape::Triangle(t) => t.intersect(org, dir, tmax),
             Shape::Cone(c) => c.intersect(org, dir, tmax),
             Shape::Ring(r) => r.intersect(org, dir, tmax),
             Shape::Instance(_) | Shape::Mesh(_) => {
@@ -106,6 +114,7 @@ impl Shape {
         match self {
             Shape::Sphere(s) => s.normal_at(point),
             Shape::Polygon(p) => p.normal,
+            Shape::Triangle(t) => t.normal,
             Shape::Cone(c) => c.normal_at(point),
             Shape::Ring(r) => r.normal,
             // A volume has no normal of its own: its hits carry their
@@ -119,6 +128,7 @@ impl Shape {
         match self {
             Shape::Sphere(s) => s.bounds(),
             Shape::Polygon(p) => p.bounds(),
+            Shape::Triangle(t) => t.bounds(),
             Shape::Cone(c) => c.bounds(),
             Shape::Ring(r) => r.bounds(),
             Shape::Instance(i) => i.bounds(),
@@ -128,7 +138,7 @@ impl Shape {
 
     /// Flat shapes (polygon, ring): materials widen highlights on flat sources.
     pub fn is_flat(&self) -> bool {
-        matches!(self, Shape::Polygon(_) | Shape::Ring(_))
+        matches!(self, Shape::Polygon(_) | Shape::Triangle(_) | Shape::Ring(_))
     }
 }
 
@@ -187,18 +197,17 @@ pub(crate) fn quadratic(a: f64, b: f64, c: f64) -> ([f64; 2], usize) {
 
 #[cfg(test)]
 pub(crate) mod testutil {
-    use std::sync::Arc;
 
     use crate::scene::{Location, ObjType, Object};
 
     pub fn obj(otype: ObjType, name: &str, rargs: &[f64]) -> Object {
         Object {
             otype,
-            name: name.to_string(),
+            name: name.into(),
             modifier: None,
-            sargs: vec![],
+            sargs: Box::default(),
             rargs: rargs.to_vec(),
-            loc: Location { file: Arc::from("test"), line: 1 },
+            loc: Location::new("test", 1),
         }
     }
 }

@@ -77,6 +77,27 @@ fn inside_projected(
     crossings & 1 == 1
 }
 
+/// Where a ray meets a face's plane (unit `normal`, `offset`): the
+/// distance `t` with `FTINY < t < tmax`, or None.
+#[inline]
+pub(crate) fn plane_distance(normal: Vec3, offset: f64, org: Vec3, dir: Vec3, tmax: f64) -> Option<f64> {
+    let rdot = -dir.dot(normal);
+    if rdot.abs() <= FTINY {
+        return None; // parallel to the plane
+    }
+    let num = org.dot(normal) - offset;
+    // t = num / rdot is at most 0 when the signs differ or num is 0 (the
+    // ray's own surface, a plane behind it): no division needed.
+    if num == 0.0 || (num < 0.0) != (rdot < 0.0) {
+        return None;
+    }
+    let t = num / rdot;
+    if t <= FTINY || t >= tmax {
+        return None;
+    }
+    Some(t)
+}
+
 impl Polygon {
     /// Normalisation of §2.1: a closing vertex equal to the first is dropped
     /// (n > 3); zero area drops the polygon with a warning; vertices off the
@@ -123,21 +144,13 @@ impl Polygon {
 
     /// Distance to the plane, then the inside test on the plane point.
     pub fn intersect(&self, org: Vec3, dir: Vec3, tmax: f64) -> Option<f64> {
-        let rdot = -dir.dot(self.normal);
-        if rdot.abs() <= FTINY {
-            return None; // parallel to the plane
-        }
-        let num = org.dot(self.normal) - self.offset;
-        // t = num / rdot is at most 0 when the signs differ or num is 0 (the
-        // ray's own surface, a plane behind it): no division needed.
-        if num == 0.0 || (num < 0.0) != (rdot < 0.0) {
-            return None;
-        }
-        let t = num / rdot;
-        if t <= FTINY || t >= tmax {
-            return None;
-        }
+        let t = plane_distance(self.normal, self.offset, org, dir, tmax)?;
         self.contains(org + dir * t).then_some(t)
+    }
+
+    /// The dominant axis of the normal, along which the inside test projects.
+    pub fn axis(&self) -> usize {
+        self.ax as usize
     }
 
     /// Radiance's inside test (`inface`), counting points on an edge as

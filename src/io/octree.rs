@@ -456,7 +456,7 @@ impl<'a> Decoder<'a> {
             }
             table.push(ot);
         }
-        let loc = Location { file: Arc::from(self.name), line: 0 };
+        let loc = Location::new(self.name, 0);
         let mut scene = Scene::default();
         loop {
             let code = self.int(1)?;
@@ -485,7 +485,7 @@ impl<'a> Decoder<'a> {
             for _ in 0..nr.max(0) {
                 rargs.push(self.r.real().ok_or_else(|| self.err("truncated octree"))?);
             }
-            scene.objects.push(Object { otype, name, modifier, sargs, rargs, loc: loc.clone() });
+            scene.objects.push(Object { otype, name: name.into(), modifier, sargs: sargs.into(), rargs, loc });
         }
         Ok(scene)
     }

@@ -56,12 +56,9 @@ pub(crate) fn test_object(
         otype,
         name: name.into(),
         modifier,
-        sargs: vec![],
+        sargs: Box::default(),
         rargs: rargs.to_vec(),
-        loc: crate::scene::Location {
-            file: "test".into(),
-            line: 1,
-        },
+        loc: crate::scene::Location::new("test", 1),
     }
 }
 

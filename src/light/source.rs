@@ -807,7 +807,7 @@ mod tests {
         let illum = obj(ObjType::Illum, "i", None, &[1., 1., 1.]);
         assert!(one(illum, sph(0)).unwrap()[0].transparent_illum);
         let mut alt = obj(ObjType::Illum, "i", None, &[1., 1., 1.]);
-        alt.sargs = vec!["glass".into()];
+        alt.sargs = vec!["glass".into()].into();
         assert!(!one(alt, sph(0)).unwrap()[0].transparent_illum);
     }
 

@@ -10,7 +10,6 @@ pub mod patches;
 pub mod write;
 
 use std::cell::OnceCell;
-use std::sync::Arc;
 
 use crate::error::{warning, Error, Result};
 use crate::io::octree::{Cube, OctNode};
@@ -239,8 +238,7 @@ impl Reader<'_> {
         let p = c.map(|x| verts.pos(x));
         let uvs = vt.map(|t| t.map(|i| verts.vt[i as usize]));
         let obj = self.scene.len() + self.mesh.tris.len();
-        self.scratch.name.clear();
-        self.scratch.name.push_str(&format!("t{obj}"));
+        self.scratch.name = format!("t{obj}").into();
         self.scratch.rargs.clear();
         for q in &p {
             self.scratch.rargs.extend_from_slice(&q.to_array());
@@ -287,11 +285,11 @@ fn read_obj(text: &[u8], name: &str, scene: &Scene) -> Result<Mesh> {
         },
         scratch: Object {
             otype: ObjType::Polygon,
-            name: String::new(),
+            name: Default::default(),
             modifier: None,
-            sargs: Vec::new(),
+            sargs: Box::default(),
             rargs: Vec::with_capacity(9),
-            loc: Location { file: Arc::from(name), line: 0 },
+            loc: Location::new(name, 0),
         },
     };
     let mut st = Statements::new(text, OBJ2MESH_LIMITS);
@@ -469,7 +467,7 @@ fn build(
     let ntri = mesh.tris.len();
     let mut cells: Vec<OnceCell<Geom>> = (0..first).map(|_| OnceCell::from(Geom::None)).collect();
     cells.extend(std::mem::take(&mut mesh.faces).into_iter().map(|f| OnceCell::from(Geom::Face(f))));
-    let names = |i: ObjIndex| if i < first { scene.objects[i].name.clone() } else { format!("t{i}") };
+    let names = |i: ObjIndex| if i < first { scene.objects[i].name.to_string() } else { format!("t{i}") };
     // A mesh holds triangles only: no volumes.
     let volumes = vec![false; cells.len()];
     let builder = TreeBuilder {

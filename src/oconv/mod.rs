@@ -125,7 +125,7 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
         Ok(g)
     };
     let volumes: Vec<bool> = old.iter().map(|o| matches!(o.otype, ObjType::Instance | ObjType::Mesh)).collect();
-    let names = |i: ObjIndex| old[i].name.clone();
+    let names = |i: ObjIndex| old[i].name.to_string();
     let builder = TreeBuilder {
         geoms: &cells,
         late_setup: &late,

@@ -447,16 +447,15 @@ pub fn cone_overlap(co: &Cone, org: Vec3, size: f64, mincusize: f64) -> Overlap 
 mod tests {
     use super::*;
     use crate::scene::Location;
-    use std::sync::Arc;
 
     fn obj(t: ObjType, r: &[f64]) -> Object {
         Object {
             otype: t,
             name: "x".into(),
             modifier: None,
-            sargs: vec![],
+            sargs: Box::default(),
             rargs: r.to_vec(),
-            loc: Location { file: Arc::from("t"), line: 1 },
+            loc: Location::new("t", 1),
         }
     }
 

@@ -28,7 +28,9 @@ pub struct RenderScene {
     /// Per object: how it shades as a modifier (None if never used as one).
     pub shaders: Vec<Option<Shader>>,
     /// Per object: the material that shades it as a surface (`findmaterial`).
-    pub surface_material: Vec<Option<ObjIndex>>,
+    /// (Read through [`RenderScene::surface_material`]; 32 bits an
+    /// object, `u32::MAX` for none.)
+    surface_materials: Vec<u32>,
     pub options: RenderOptions,
     /// Header lines of the octree the scene came from (without FORMAT=).
     pub header: Vec<String>,
@@ -135,7 +137,24 @@ impl RenderScene {
         check_options(&options)?;
         let mut scene = scene;
         let top_len = scene.len();
-        let shapes = crate::render::volumes::scene_shapes(&mut scene)?;
+        // Only polygons whose material emits can be light sources: the
+        // others' arguments go as their shapes are made.
+        let may_emit: Vec<bool> = {
+            let names = ModifierNames::new(&scene);
+            (0..top_len)
+                .map(|i| {
+                    scene.objects[i].otype == ObjType::Polygon
+                        && find_material_with(&scene, &names, i).is_some_and(|m| scene.objects[m].otype.is_emitter())
+                })
+                .collect()
+        };
+        let shapes = crate::render::volumes::scene_shapes(&mut scene, &|i| may_emit.get(i).copied().unwrap_or(false))?;
+        drop(may_emit);
+        release_freed_memory();
+        // The hierarchy before the per-object tables: its builder's working
+        // memory is the peak of a big scene.
+        scene.objects.shrink_to_fit();
+        let bvh = Bvh::from_list(shapes);
         let names = ModifierNames::new(&scene);
         let mut prep = Preparer {
             scene: &scene,
@@ -145,17 +164,18 @@ impl RenderScene {
             options: &options,
             patterns: crate::pattern::Patterns::default(),
         };
-        let mut surface_material = vec![None; scene.len()];
+        let mut surface_materials = vec![u32::MAX; scene.len()];
         for (i, o) in scene.objects.iter().enumerate() {
             if matches!(o.otype.class(), Class::Surface | Class::Volume) {
                 prep.prepare_chain(o.modifier)?;
-                surface_material[i] = find_material_with(&scene, &names, i);
+                surface_materials[i] = find_material_with(&scene, &names, i).map_or(u32::MAX, |m| m as u32);
             }
         }
         let Preparer { materials, shaders, patterns, .. } = prep;
         // Sources are the scene's own surfaces: Radiance never sees those
         // inside instances and meshes when it looks for sources.
-        let material_of = |obj: ObjIndex| if obj < top_len { surface_material[obj] } else { None };
+        let material_at = |obj: ObjIndex| Some(surface_materials[obj]).filter(|&m| m != u32::MAX).map(|m| m as ObjIndex);
+        let material_of = |obj: ObjIndex| if obj < top_len { material_at(obj) } else { None };
         let sources = collect_sources(&scene, &material_of)?;
         // A polygon's vertices live on in its shape; only sources keep
         // their arguments (a million triangles would hold them twice).
@@ -169,7 +189,6 @@ impl RenderScene {
             }
         }
         scene.objects.shrink_to_fit();
-        let bvh = Bvh::build(shapes);
         let ambient = crate::ambient::compute::cache_for(cube.0, cube.1, &options);
         let ambient_set = crate::ambient::compute::AmbientSet::new(&scene, &options.ambient_modifiers);
         let mut rs = RenderScene {
@@ -178,7 +197,7 @@ impl RenderScene {
             sources,
             materials,
             shaders,
-            surface_material,
+            surface_materials,
             options,
             header,
             blocks_shadows: Vec::new(),
@@ -244,9 +263,28 @@ impl RenderScene {
         }
     }
 
+    /// The material of a surface object (Radiance's `findmaterial`, found
+    /// at setup).
+    #[inline]
+    pub fn surface_material(&self, obj: ObjIndex) -> Option<ObjIndex> {
+        let m = self.surface_materials[obj];
+        (m != u32::MAX).then_some(m as ObjIndex)
+    }
+
     /// The material shading a surface, decoded.
     pub fn surface_shader(&self, obj: ObjIndex) -> Option<&Material> {
         self.scene.objects[obj].modifier.and_then(|m| self.material_of_modifier(m))
+    }
+}
+
+/// Return to the system the heap pages freed since loading began (the
+/// dropped argument lists of a million polygons lie between live objects,
+/// where `free` alone keeps them): peak memory is what big scenes run out of.
+pub(crate) fn release_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: malloc_trim only releases free pages of glibc's own heap.
+    unsafe {
+        libc::malloc_trim(0);
     }
 }
 

@@ -305,7 +305,7 @@ pub fn reliable_blocker(rs: &RenderScene, src: &LightSource, obj: ObjIndex) -> b
     obj != src.obj
         && obj < rs.top_len
         && rs.scene.objects[obj].otype.class() != crate::scene::Class::Volume
-        && rs.surface_material[obj].is_some_and(|m| is_opaque(&rs.scene.objects[m]))
+        && rs.surface_material(obj).is_some_and(|m| is_opaque(&rs.scene.objects[m]))
 }
 
 /// Radiance's `isopaque`: materials that stop every shadow ray. Illum is

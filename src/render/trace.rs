@@ -476,8 +476,8 @@ pub(crate) fn nearest_hit(rs: &RenderScene, org: Vec3, dir: Vec3, tmax: f64) -> 
 /// candidate replace the current best? Both are shading objects, with the
 /// −D·N of their hits.
 fn prefer_hit(rs: &RenderScene, cand: ObjIndex, rod_new: f64, best: ObjIndex, rod_old: f64) -> bool {
-    let mnew = rs.surface_material[cand];
-    let mold = rs.surface_material[best];
+    let mnew = rs.surface_material(cand);
+    let mold = rs.surface_material(best);
     let transp = |m: ObjIndex| rs.scene.objects[m].otype.is_transparent();
     match (mnew, mold) {
         (None, Some(_)) => return false,
@@ -532,7 +532,7 @@ impl Tracer<'_> {
         rec.surface = obj;
         if let Some(o) = obj {
             rec.modifier = self.rs.scene.objects[o].modifier;
-            rec.material = self.rs.surface_material[o];
+            rec.material = self.rs.surface_material(o);
             rec.normal = r.perturbed_normal().0;
             rec.geometric_normal = r.geometric_normal();
         }

@@ -12,7 +12,7 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use crate::accel::Bvh;
+use crate::accel::bvh::{Bvh, ShapeList};
 use crate::error::{Error, Result};
 use crate::geometry::volume::{InstanceShape, InstancedOctree, MeshGeometry, MeshShape, Placement};
 use crate::geometry::Shape;
@@ -35,9 +35,17 @@ fn about(o: &Object, e: Error) -> Error {
 }
 
 /// The shapes of objects `range` of `scene` (surfaces and volumes), loading
-/// and appending what the volumes place.
-fn shapes_of(scene: &mut Scene, range: std::ops::Range<usize>, loaded: &mut Loaded) -> Result<Vec<(ObjIndex, Shape)>> {
-    let mut shapes = Vec::new();
+/// and appending what the volumes place. A polygon's arguments are dropped
+/// once its shape holds its vertices, unless `keep_args` says it may be a
+/// light source (a million triangles would otherwise hold them twice).
+fn shapes_of(
+    scene: &mut Scene,
+    range: std::ops::Range<usize>,
+    loaded: &mut Loaded,
+    keep_args: &dyn Fn(ObjIndex) -> bool,
+) -> Result<ShapeList> {
+    let geometry = scene.objects[range.clone()].iter().filter(|o| o.otype.is_geometry()).count();
+    let mut shapes = ShapeList::with_capacity(geometry);
     for i in range {
         let o = &scene.objects[i];
         match o.otype {
@@ -45,17 +53,25 @@ fn shapes_of(scene: &mut Scene, range: std::ops::Range<usize>, loaded: &mut Load
                 let o = o.clone();
                 let place = Placement::of(&o)?;
                 let octree = instanced_octree(scene, &o, loaded)?;
-                shapes.push((i, Shape::Instance(Box::new(InstanceShape::new(i, o.modifier.is_some(), place, octree)))));
+                shapes.push(i, Shape::Instance(Box::new(InstanceShape::new(i, o.modifier.is_some(), place, octree))));
             }
             ObjType::Mesh => {
                 let o = o.clone();
                 let place = Placement::of(&o)?;
                 let geometry = mesh_geometry(scene, &o, loaded)?;
-                shapes.push((i, Shape::Mesh(Box::new(MeshShape::new(&o, i, place, geometry)))));
+                shapes.push(i, Shape::Mesh(Box::new(MeshShape::new(&o, i, place, geometry))));
             }
             t if t.is_geometry() => {
                 if let Some(s) = Shape::from_object(o)? {
-                    shapes.push((i, s));
+                    shapes.push(i, s);
+                }
+                if t == ObjType::Polygon && !keep_args(i) {
+                    scene.objects[i].rargs = Vec::new();
+                    // Return the freed lists as they go, not only at the
+                    // end: they would add to the peak with the shapes.
+                    if i % 65536 == 0 {
+                        crate::render::scene::release_freed_memory();
+                    }
                 }
             }
             _ => {}
@@ -89,9 +105,9 @@ fn instanced_octree(scene: &mut Scene, o: &Object, loaded: &mut Loaded) -> Resul
     // directory, as real rtrace reads them (frozen ones are recommended).
     loaded.reading.push(name.clone());
     let range = append(scene, oct.scene.objects);
-    let shapes = shapes_of(scene, range, loaded);
+    let shapes = shapes_of(scene, range, loaded, &|_| false);
     loaded.reading.pop();
-    let octree = Arc::new(InstancedOctree { name: name.clone(), bvh: Bvh::build(shapes?) });
+    let octree = Arc::new(InstancedOctree { name: name.clone(), bvh: Bvh::from_list(shapes?) });
     loaded.octrees.insert(name.clone(), octree.clone());
     Ok(octree)
 }
@@ -109,12 +125,12 @@ fn mesh_geometry(scene: &mut Scene, o: &Object, loaded: &mut Loaded) -> Result<A
     // triangle of that material when the mesh's own modifier is void.
     let pseudo0 = scene.len();
     for m in materials {
-        let loc = scene.objects[m].loc.clone();
+        let loc = scene.objects[m].loc;
         scene.objects.push(Object {
             otype: ObjType::Polygon,
             name: "M-Tri".into(),
             modifier: Some(m),
-            sargs: vec![],
+            sargs: Box::default(),
             rargs: vec![],
             loc,
         });
@@ -125,11 +141,12 @@ fn mesh_geometry(scene: &mut Scene, o: &Object, loaded: &mut Loaded) -> Result<A
 }
 
 /// The shapes of the scene's own objects, after appending to the scene
-/// everything its instances and meshes place.
-pub fn scene_shapes(scene: &mut Scene) -> Result<Vec<(ObjIndex, Shape)>> {
+/// everything its instances and meshes place. `keep_args(i)`: may the
+/// scene's polygon `i` be a light source (its arguments are then kept)?
+pub fn scene_shapes(scene: &mut Scene, keep_args: &dyn Fn(ObjIndex) -> bool) -> Result<ShapeList> {
     let mut loaded = Loaded::default();
     let n = scene.len();
-    shapes_of(scene, 0..n, &mut loaded)
+    shapes_of(scene, 0..n, &mut loaded, keep_args)
 }
 
 #[cfg(test)]
@@ -153,11 +170,11 @@ mod tests {
         let mut reader = SceneReader::new();
         reader.read_str(&text, "test.rad").unwrap();
         let mut scene = reader.finish();
-        let shapes = scene_shapes(&mut scene).unwrap();
+        let shapes = scene_shapes(&mut scene, &|_| true).unwrap();
         assert_eq!(shapes.len(), 4);
-        let (Shape::Mesh(a), Shape::Mesh(b)) = (&shapes[0].1, &shapes[1].1) else { panic!("meshes expected") };
+        let (Shape::Mesh(a), Shape::Mesh(b)) = (&shapes.shapes[0], &shapes.shapes[1]) else { panic!("meshes expected") };
         assert!(Arc::ptr_eq(&a.geometry, &b.geometry));
-        let (Shape::Instance(c), Shape::Instance(d)) = (&shapes[2].1, &shapes[3].1) else { panic!("instances expected") };
+        let (Shape::Instance(c), Shape::Instance(d)) = (&shapes.shapes[2], &shapes.shapes[3]) else { panic!("instances expected") };
         assert!(Arc::ptr_eq(&c.octree, &d.octree));
         // blob.rtm: 3 materials (red, chk, blue) and their 3 stand-ins;
         // thing.oct: its 10 objects.

@@ -222,7 +222,7 @@ impl RecordWriter {
             return false;
         }
         let in_list = |names: &Vec<String>| {
-            rec.modifier.and_then(|m| scene.objects.get(m)).is_some_and(|o| names.contains(&o.name))
+            rec.modifier.and_then(|m| scene.objects.get(m)).is_some_and(|o| names.iter().any(|n| *n == o.name))
         };
         match (&self.trace_filter, rec.surface) {
             (ModifierList::None, _) => true,

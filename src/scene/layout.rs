@@ -143,9 +143,9 @@ mod tests {
             otype,
             name: "o".into(),
             modifier: None,
-            sargs: vec!["s".into(); ns],
+            sargs: vec!["s".into(); ns].into(),
             rargs: vec![0.0; nr],
-            loc: Location { file: "t".into(), line: 1 },
+            loc: Location::new("t", 1),
         }
     }
 

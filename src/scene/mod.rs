@@ -2,12 +2,14 @@
 
 pub mod layout;
 pub mod modifiers;
+pub mod name;
 pub mod object;
 pub mod reader;
 pub mod transform;
 pub mod types;
 pub mod words;
 
+pub use name::Name;
 pub use object::{Location, ObjIndex, Object, Scene};
 pub use types::{Class, ObjType};
 pub use reader::{read_scene, SceneReader};

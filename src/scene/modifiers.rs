@@ -46,7 +46,7 @@ impl ModifierTable {
         if self.equal(objects, Some(obj), current) {
             return;
         }
-        self.by_name.insert(o.name.clone(), obj);
+        self.by_name.insert(o.name.to_string(), obj);
     }
 
     /// The latest modifier named `name` defined before object `obj`
@@ -123,7 +123,7 @@ mod tests {
             modifier,
             sargs: sargs.iter().map(|s| s.to_string()).collect(),
             rargs: rargs.to_vec(),
-            loc: Location { file: "t".into(), line: 1 },
+            loc: Location::new("t", 1),
         }
     }
 

@@ -41,6 +41,18 @@ struct At<'s> {
     line: u32,
 }
 
+/// The input being parsed: its name for messages, its number for locations.
+struct Input {
+    name: Arc<str>,
+    id: super::object::SourceId,
+}
+
+impl Input {
+    fn new(name: &str) -> Input {
+        Input { name: Arc::from(name), id: super::object::SourceId::of(name) }
+    }
+}
+
 impl At<'_> {
     fn error(&self, message: impl std::fmt::Display) -> Error {
         Error::user(format!("{}:{}: {message}", self.file, self.line))
@@ -69,19 +81,73 @@ impl SceneReader {
     /// scene text; nested `!` lines too).
     pub fn read_input(&mut self, name: &str) -> Result<()> {
         if name == "-" {
-            let mut buf = Vec::new();
-            std::io::stdin()
-                .read_to_end(&mut buf)
-                .map_err(|e| Error::system(format!("(standard input): error reading scene: {}", crate::error::strerror(&e))))?;
-            self.read_bytes(&buf, "standard input")
+            self.read_stream(std::io::stdin().lock(), "standard input", true)
         } else if name.starts_with('!') {
             self.run_command(name.as_bytes())
         } else {
-            let buf = std::fs::read(name).map_err(|e| {
+            let file = std::fs::File::open(name).map_err(|e| {
                 Error::system(format!("cannot open scene file \"{name}\": {}", crate::error::strerror(&e)))
             })?;
-            self.read_bytes(&buf, name)
+            self.read_stream(file, name, false)
         }
+    }
+
+    /// Read an input piece by piece (a 1 GB scene is never held whole):
+    /// each piece ends at a newline, and a statement that reaches the end of
+    /// a piece is read again with the next one.
+    fn read_stream(&mut self, src: impl Read, source: &str, is_stdin: bool) -> Result<()> {
+        self.read_pieces(src, source, is_stdin, 1 << 22)
+    }
+
+    /// [`read_stream`](Self::read_stream) with pieces of at least `piece`
+    /// bytes.
+    fn read_pieces(&mut self, mut src: impl Read, source: &str, is_stdin: bool, piece: usize) -> Result<()> {
+        let before = self.scene.len();
+        let input = Input::new(source);
+        let mut buf: Vec<u8> = Vec::with_capacity(piece);
+        let mut line = 1;
+        let mut eof = false;
+        loop {
+            let want = buf.len() + piece;
+            while !eof && buf.len() < want {
+                let start = buf.len();
+                buf.resize(want, 0);
+                match src.read(&mut buf[start..]) {
+                    Ok(0) => {
+                        buf.truncate(start);
+                        eof = true;
+                    }
+                    Ok(n) => buf.truncate(start + n),
+                    Err(e) if e.kind() == std::io::ErrorKind::Interrupted => buf.truncate(start),
+                    Err(e) => {
+                        let why = crate::error::strerror(&e);
+                        return Err(Error::system(if is_stdin {
+                            format!("(standard input): error reading scene: {why}")
+                        } else {
+                            format!("cannot open scene file \"{source}\": {why}")
+                        }));
+                    }
+                }
+            }
+            let end = if eof {
+                buf.len()
+            } else {
+                match buf.iter().rposition(|&c| c == b'\n') {
+                    Some(i) => i + 1,
+                    None => continue, // one long line: read on
+                }
+            };
+            let (used, next_line) = self.parse_part(&buf[..end], line, &input, eof)?;
+            if eof {
+                break;
+            }
+            buf.drain(..used);
+            line = next_line;
+        }
+        if self.scene.len() == before {
+            warning(format!("({source}): empty file"));
+        }
+        Ok(())
     }
 
     /// Parse scene text; `source` names it in messages.
@@ -128,24 +194,53 @@ impl SceneReader {
 
     /// The statement loop: white space, `#` comments, `!` commands, objects.
     fn parse(&mut self, text: &[u8], file: &Arc<str>) -> Result<()> {
-        let mut cur = Cursor::new(text);
-        while cur.skip_space() {
-            match cur.peek() {
-                Some(b'#') => cur.skip_comment(),
-                Some(b'!') => {
-                    let line = cur.command_line();
-                    self.run_command(&line)?;
-                }
-                _ => self.read_object(&mut cur, file)?,
-            }
-        }
-        Ok(())
+        self.parse_part(text, 1, &Input::new(file), true).map(|_| ())
     }
 
-    /// One primitive: `modifier type identifier` and its arguments.
-    fn read_object(&mut self, cur: &mut Cursor, file: &Arc<str>) -> Result<()> {
+    /// The statement loop over `text`, whose first byte is on `line`. When
+    /// `last` is false the text is a piece of a longer input ending at a
+    /// newline: a statement that runs to its end may go on in the next
+    /// piece, so it is left unread. Gives how many bytes were read and the
+    /// line the rest starts on.
+    fn parse_part(&mut self, text: &[u8], line: u32, input: &Input, last: bool) -> Result<(usize, u32)> {
+        let mut cur = Cursor::at_line(text, line);
+        while cur.skip_space() {
+            let mark = (cur.pos(), cur.line());
+            let cut = |c: &Cursor| !last && c.remaining() == 0;
+            match cur.peek() {
+                Some(b'#') => {
+                    cur.skip_comment();
+                    if cut(&cur) {
+                        return Ok(mark);
+                    }
+                }
+                Some(b'!') => {
+                    let command = cur.command_line();
+                    if cut(&cur) {
+                        return Ok(mark);
+                    }
+                    self.run_command(&command)?;
+                }
+                _ => match self.read_object(&mut cur, input) {
+                    _ if cut(&cur) => return Ok(mark),
+                    Ok(None) => {}
+                    Ok(Some(obj)) => {
+                        self.scene.objects.push(obj);
+                        self.mods.insert(&self.scene.objects, self.scene.objects.len() - 1);
+                    }
+                    Err(e) => return Err(e),
+                },
+            }
+        }
+        Ok((cur.pos(), cur.line()))
+    }
+
+    /// One primitive: `modifier type identifier` and its arguments (not
+    /// yet added to the scene).
+    fn read_object(&self, cur: &mut Cursor, input: &Input) -> Result<Option<Object>> {
+        let file = &input.name;
         let start = At { file, line: cur.line() };
-        let Some((mword, mline)) = cur.word_ref() else { return Ok(()) };
+        let Some((mword, mline)) = cur.word_ref() else { return Ok(None) };
         let mname = String::from_utf8_lossy(&mword);
         let tword = cur.word_ref();
         let iword = cur.word_ref();
@@ -184,7 +279,7 @@ impl SceneReader {
             return Err(at.error(format!("illegal tab in identifier \"{name}\"")));
         }
         let what = || format!("{tname} \"{name}\"");
-        let loc = Location { file: file.clone(), line: start.line };
+        let loc = Location { file: input.id, line: start.line };
         let obj = if otype == ObjType::Alias {
             self.alias(cur, &start, modifier, name, loc)?
         } else {
@@ -192,15 +287,13 @@ impl SceneReader {
             let Modifier::Given(modifier) = modifier else {
                 return Err(start.error(format!("inappropriate use of '{INHERIT}' modifier ({})", what())));
             };
-            let obj = Object { otype, name, modifier, sargs, rargs, loc };
+            let obj = Object { otype, name: name.into(), modifier, sargs: sargs.into(), rargs, loc };
             if otype.is_geometry() {
                 layout::check(&obj).map_err(|e| e.context(format!("{file}:{}", start.line)))?;
             }
             obj
         };
-        self.scene.objects.push(obj);
-        self.mods.insert(&self.scene.objects, self.scene.objects.len() - 1);
-        Ok(())
+        Ok(Some(obj))
     }
 
     /// `modifier alias name target`, stored as octree-file.md §4 says.
@@ -227,7 +320,7 @@ impl SceneReader {
             Modifier::Given(m) if m == target_mod => (Some(target), Vec::new()),
             Modifier::Given(m) => (m, vec![tname]),
         };
-        Ok(Object { otype: ObjType::Alias, name, modifier, sargs, rargs: Vec::new(), loc })
+        Ok(Object { otype: ObjType::Alias, name: name.into(), modifier, sargs: sargs.into(), rargs: Vec::new(), loc })
     }
 }
 
@@ -291,4 +384,50 @@ pub fn read_scene(inputs: &[String]) -> Result<Scene> {
         reader.read_input(input)?;
     }
     Ok(reader.finish())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scene with what may straddle a piece's end: quoted words holding
+    /// newlines, long comments, commands continued over lines, CR-LF.
+    const TEXT: &str = "# a comment\nvoid plastic red 0 0 5 .5 0 0 0 0\r\n\
+        red polygon p1 0 0 9\n0 0 0\n1 0 0\n0 1 0\n\
+        !echo void glow g 0 0 4 1 1 1 0 \\\n   ; echo void light l 0 0 3 1 1 1\n\
+        red  texfunc  t 4 \"a b\nc\" x.cal  'y z' . 0 0\n\
+        # another comment that is quite a bit longer than the others\n\
+        g sphere s 0 0 4 1 2 3 0.5\n\n\n";
+
+    fn whole(text: &str) -> Result<Scene> {
+        let mut r = SceneReader::new();
+        r.read_str(text, "t.rad")?;
+        Ok(r.finish())
+    }
+
+    fn pieces(text: &str, piece: usize) -> Result<Scene> {
+        let mut r = SceneReader::new();
+        r.read_pieces(text.as_bytes(), "t.rad", false, piece)?;
+        Ok(r.finish())
+    }
+
+    #[test]
+    fn pieces_of_any_size_read_as_the_whole() {
+        let want = whole(TEXT).unwrap();
+        assert_eq!(want.len(), 6);
+        for piece in 1..TEXT.len() + 2 {
+            assert_eq!(pieces(TEXT, piece).unwrap(), want, "piece {piece}");
+        }
+    }
+
+    #[test]
+    fn errors_name_the_same_line_in_pieces() {
+        for bad in ["red polygon p2 0 0 9 0 0 0 1 0 x 0 1 0\n", "nope sphere q 0 0 4 0 0 0 1\n", "red polygon p3 0 0 9 0 0\n"] {
+            let text = format!("{TEXT}{bad}void plastic after 0 0 5 1 1 1 0 0\n");
+            let want = whole(&text).unwrap_err().message;
+            for piece in [1, 7, 40, 100, 1 << 20] {
+                assert_eq!(pieces(&text, piece).unwrap_err().message, want, "piece {piece}");
+            }
+        }
+    }
 }

@@ -41,6 +41,16 @@ impl<'a> Cursor<'a> {
         Cursor { text, pos: 0, line: 1 }
     }
 
+    /// A cursor on a piece of a longer text whose first byte is on `line`.
+    pub fn at_line(text: &'a [u8], line: u32) -> Cursor<'a> {
+        Cursor { text, pos: 0, line }
+    }
+
+    /// Bytes read so far.
+    pub fn pos(&self) -> usize {
+        self.pos
+    }
+
     /// Bytes not read yet.
     pub fn remaining(&self) -> usize {
         self.text.len() - self.pos

@@ -1,0 +1,172 @@
+//! A three-vertex `polygon` held inline: the commonest surface of big
+//! scenes (CAD exports are all triangles), so it avoids the boxed vertex
+//! list of [`Polygon`] (an allocation and a pointer chase per test) and has
+//! an inside test that settles most points with three edge functions.
+
+use super::polygon::{inside_polygon, plane_distance, Polygon};
+use crate::{FTINY, Vec3};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Triangle {
+    pub vertices: [Vec3; 3],
+    /// Unit normal (right-hand rule).
+    pub normal: Vec3,
+    /// Plane offset, as [`Polygon::offset`].
+    pub offset: f64,
+}
+
+impl Triangle {
+    /// The polygon's triangle, if it has three vertices.
+    pub fn of(p: &Polygon) -> Option<Triangle> {
+        let [a, b, c] = *p.vertices else { return None };
+        Some(Triangle { vertices: [a, b, c], normal: p.normal, offset: p.offset })
+    }
+
+    /// The dominant axis of the normal, along which the inside test
+    /// projects (as [`Polygon::axis`]; found again rather than stored, which
+    /// would make every shape 8 bytes larger).
+    #[inline]
+    fn axis(&self) -> usize {
+        let n = self.normal;
+        let mut ax = usize::from(n.y.abs() > n.x.abs());
+        if n.z.abs() > n[ax].abs() {
+            ax = 2;
+        }
+        ax
+    }
+
+    /// As [`Polygon::intersect`].
+    #[inline]
+    pub fn intersect(&self, org: Vec3, dir: Vec3, tmax: f64) -> Option<f64> {
+        let t = plane_distance(self.normal, self.offset, org, dir, tmax)?;
+        self.contains(org + dir * t).then_some(t)
+    }
+
+    /// Radiance's inside test (`inface`), exactly: [`inside_polygon`] on the
+    /// vertices, settled without it when the point is clearly outside the
+    /// projected triangle's box or clearly off all three edge lines.
+    ///
+    /// Why the shortcut gives inface's answer: inface's "on an edge"
+    /// acceptances (|a − b| ≤ FTINY on a slanted edge, both ends within
+    /// FTINY on a horizontal or vertical one) all need the point within
+    /// FTINY of that edge's box, and there the edge function
+    /// E = (p − x) × (q − x) is at most FTINY·S (S: the box's extent), while
+    /// inface's crossing decisions are E's sign up to rounding (6εS²).
+    /// Outside the box grown by 2·FTINY the crossings along +u pair up
+    /// (or there are none), so the answer is outside. When every |E| is
+    /// above both bounds, inface counts the crossings exactly, and the point
+    /// is inside iff the three E have one sign.
+    #[inline]
+    pub fn contains(&self, p: Vec3) -> bool {
+        let ax = self.axis();
+        let u = (ax + 1) % 3;
+        let w = (u + 1) % 3;
+        let [a, b, c] = self.vertices;
+        let (x, y) = (p[u], p[w]);
+        let (au, bu, cu) = (a[u] - x, b[u] - x, c[u] - x);
+        let (aw, bw, cw) = (a[w] - y, b[w] - y, c[w] - y);
+        let grow = 2.0 * FTINY;
+        let (umin, umax) = (au.min(bu).min(cu), au.max(bu).max(cu));
+        let (wmin, wmax) = (aw.min(bw).min(cw), aw.max(bw).max(cw));
+        if umin > grow || umax < -grow || wmin > grow || wmax < -grow {
+            return false;
+        }
+        let s = (umax - umin).max(wmax - wmin) + grow;
+        let margin = 2.0 * FTINY * (s + 1.0) + 16.0 * f64::EPSILON * s * s;
+        let e0 = au * bw - aw * bu;
+        let e1 = bu * cw - bw * cu;
+        let e2 = cu * aw - cw * au;
+        if e0.abs() > margin && e1.abs() > margin && e2.abs() > margin {
+            return (e0 > 0.0) == (e1 > 0.0) && (e1 > 0.0) == (e2 > 0.0);
+        }
+        inside_polygon(&self.vertices, ax, p)
+    }
+
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let [a, b, c] = self.vertices;
+        (a.min(b).min(c), a.max(b).max(c))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::testutil::obj;
+    use crate::scene::ObjType;
+    use proptest::prelude::*;
+
+    fn tri(v: &[f64]) -> (Polygon, Triangle) {
+        let p = Polygon::from_object(&obj(ObjType::Polygon, "t", v)).unwrap().unwrap();
+        let t = Triangle::of(&p).unwrap();
+        (p, t)
+    }
+
+    #[test]
+    fn only_three_vertices_make_a_triangle() {
+        let quad = Polygon::from_object(&obj(ObjType::Polygon, "q", &[0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0.]))
+            .unwrap()
+            .unwrap();
+        assert!(Triangle::of(&quad).is_none());
+        // A closing vertex equal to the first is dropped: a triangle.
+        let (_, t) = tri(&[0., 0., 0., 1., 0., 0., 0., 1., 0., 0., 0., 0.]);
+        assert_eq!(t.bounds(), (Vec3::ZERO, Vec3::new(1., 1., 0.)));
+        assert_eq!(t.axis(), 2);
+        let (p, t) = tri(&[0., 0., 0., 0., 1., 0., 0., 0., 1.]);
+        assert_eq!((t.axis(), p.axis()), (0, 0));
+        let (p, t) = tri(&[0., 0., 0., 1., 0., 0.2, 0., 0.3, 1.]);
+        assert_eq!(t.axis(), p.axis());
+    }
+
+    #[test]
+    fn edges_and_vertices_are_inside_as_inface_says() {
+        let (p, t) = tri(&[0., 0., 0., 1., 0., 0., 0., 1., 0.]);
+        for q in [
+            Vec3::new(0.25, 0.25, 0.),
+            Vec3::new(0.5, 0.5, 0.),
+            Vec3::new(0.5, 0.5 + 1e-7, 0.),
+            Vec3::new(0.5, 0.5 + 1e-5, 0.),
+            Vec3::ZERO,
+            Vec3::new(1., 0., 0.),
+            Vec3::new(-1e-7, 0.5, 0.),
+            Vec3::new(0.5, -3e-7, 0.),
+            Vec3::new(2., 2., 0.),
+        ] {
+            assert_eq!(t.contains(q), p.contains(q), "{q}");
+        }
+        assert_eq!(t.intersect(Vec3::new(0.2, 0.2, 1.), -Vec3::Z, 1e10), Some(1.0));
+        assert_eq!(t.intersect(Vec3::new(0.8, 0.8, 1.), -Vec3::Z, 1e10), None);
+    }
+
+    /// Points near the edges, vertices and lines of random triangles
+    /// (slivers and far-from-origin ones too): the shortcut never disagrees
+    /// with inface.
+    fn near_point() -> impl Strategy<Value = (Vec<f64>, f64, f64, usize, f64)> {
+        let coord = prop_oneof![-2.0..2.0f64, -1e3..1e3f64, (-2.0..2.0f64).prop_map(|x| x + 5e4)];
+        (
+            proptest::collection::vec(coord, 9),
+            0.0..1.0f64,
+            -0.5..1.5f64,
+            0usize..3,
+            prop_oneof![Just(0.0), -1e-5..1e-5f64, -3e-6..3e-6f64, -1e-3..1e-3f64, -1.0..1.0f64],
+        )
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(20000))]
+        #[test]
+        fn shortcut_agrees_with_inface((v, _s, along, edge, off) in near_point()) {
+            let Some(p) = Polygon::from_object(&obj(ObjType::Polygon, "t", &v)).ok().flatten() else { return Ok(()) };
+            let t = Triangle::of(&p).unwrap();
+            let [a, b, c] = t.vertices;
+            let (p0, p1) = [(a, b), (b, c), (c, a)][edge];
+            // A point on the edge's line (beyond its ends too), moved off
+            // it in the plane by `off`, then put back in the plane.
+            let d = p1 - p0;
+            let side = t.normal.cross(d).normalize_or_zero();
+            let q = p0 + d * along + side * off;
+            let q = q - t.normal * (t.normal.dot(q) - t.offset);
+            prop_assert_eq!(t.contains(q), p.contains(q), "{:?} {}", v, q);
+            prop_assert_eq!(t.contains(p0), p.contains(p0));
+        }
+    }
+}
