@@ -51,12 +51,19 @@ pub enum Visit {
     Stop,
 }
 
-/// Above this many primitives the tree's leaves are runs of [`GROUP`]
-/// primitives neighbouring in Morton order, not single ones: the builder's
-/// working memory (some 200 bytes a leaf) then no longer dominates the peak
-/// memory of scenes of millions of surfaces, for a few more exact tests.
-const GROUP_ABOVE: usize = 250_000;
-const GROUP: usize = 8;
+/// Leaves of big trees are runs of primitives neighbouring in Morton order,
+/// not single ones: the builder's working memory (some 250 bytes a leaf
+/// through the wide-tree conversion) would otherwise be the peak memory of
+/// scenes of millions of surfaces. Runs of 4 above 250k primitives, of 8
+/// above 500k (a 1M-triangle scene: 39 MB of builder instead of 78, for
+/// some 30% more exact tests a ray).
+fn leaf_run(n: usize) -> usize {
+    match n {
+        0..=250_000 => 1,
+        250_001..=500_000 => 4,
+        _ => 8,
+    }
+}
 
 /// Boxes of primitives in a wide BVH, with the frame their f32 copies use.
 pub struct BoxTree {
@@ -134,7 +141,7 @@ impl BoxTree {
     /// positions. (Bounds are asked for twice rather than held: a million
     /// of them are 48 MB.)
     pub fn build(n: usize, bound: impl Fn(usize) -> (Vec3, Vec3)) -> (BoxTree, Vec<u32>) {
-        Self::build_grouped(n, bound, if n > GROUP_ABOVE { GROUP } else { 1 })
+        Self::build_grouped(n, bound, leaf_run(n))
     }
 
     /// [`build`](Self::build) with leaves of `group` primitives.

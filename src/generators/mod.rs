@@ -15,6 +15,7 @@ pub mod genbox;
 pub mod genprism;
 pub mod gendaylit;
 pub mod gensky;
+pub mod inline;
 pub mod sun;
 pub mod xform;
 

@@ -605,17 +605,23 @@ impl<'o> Session<'o> {
             return self.emit(&out);
         }
         self.out.flush().map_err(|e| Error::io("write error", &e))?;
-        use std::os::unix::ffi::OsStrExt;
-        let output = Command::new("/bin/sh")
-            .arg("-c")
-            .arg(std::ffi::OsStr::from_bytes(&line[1..]))
-            .stdin(Stdio::inherit())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .output()
-            .map_err(|_| raw_error(format!("{prog}: ({fname}): cannot execute \"{shown}\"\n")))?;
-        self.transform_text(run, &shown, &output.stdout)?;
-        if !output.status.success() {
+        let (stdout, success) = match super::inline::run(line) {
+            Some(ran) => (ran.stdout, ran.success),
+            None => {
+                use std::os::unix::ffi::OsStrExt;
+                let output = Command::new("/bin/sh")
+                    .arg("-c")
+                    .arg(std::ffi::OsStr::from_bytes(&line[1..]))
+                    .stdin(Stdio::inherit())
+                    .stdout(Stdio::piped())
+                    .stderr(Stdio::inherit())
+                    .output()
+                    .map_err(|_| raw_error(format!("{prog}: ({fname}): cannot execute \"{shown}\"\n")))?;
+                (output.stdout, output.status.success())
+            }
+        };
+        self.transform_text(run, &shown, &stdout)?;
+        if !success {
             eprintln!("{prog}: ({fname}): warning - bad status from \"{shown}\"");
         }
         Ok(())
@@ -822,7 +828,13 @@ fn split_arg_line(line: &[u8]) -> Vec<String> {
 
 /// Run xform with `argv`, writing the scene to `out`.
 pub fn run(argv: &[String], out: &mut dyn Write) -> Result<()> {
+    run_on(argv, out, None)
+}
+
+/// [`run`] with `stdin` as its standard input (None: the process's own).
+pub fn run_on(argv: &[String], out: &mut dyn Write, stdin: Option<Vec<u8>>) -> Result<()> {
     let mut s = Session::new(out);
+    s.stdin_copy = stdin;
     let r = s.main(argv);
     let flushed = s.out.flush().map_err(|e| Error::io("write error", &e));
     r.and(flushed)

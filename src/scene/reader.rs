@@ -172,18 +172,24 @@ impl SceneReader {
     /// Run a `!command` line (given with its `!`) and read its output.
     fn run_command(&mut self, line: &[u8]) -> Result<()> {
         let name = text(line);
-        let shell_text = std::ffi::OsStr::from_bytes(line.get(1..).unwrap_or_default());
-        let output = Command::new("/bin/sh")
-            .arg("-c")
-            .arg(shell_text)
-            .stdin(Stdio::inherit())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .output()
-            .map_err(|e| Error::system(format!("cannot execute \"{name}\": {}", crate::error::strerror(&e))))?;
+        let (stdout, success) = match crate::generators::inline::run(line) {
+            Some(ran) => (ran.stdout, ran.success),
+            None => {
+                let shell_text = std::ffi::OsStr::from_bytes(line.get(1..).unwrap_or_default());
+                let output = Command::new("/bin/sh")
+                    .arg("-c")
+                    .arg(shell_text)
+                    .stdin(Stdio::inherit())
+                    .stdout(Stdio::piped())
+                    .stderr(Stdio::inherit())
+                    .output()
+                    .map_err(|e| Error::system(format!("cannot execute \"{name}\": {}", crate::error::strerror(&e))))?;
+                (output.stdout, output.status.success())
+            }
+        };
         let before = self.scene.len();
-        self.parse(&output.stdout, &Arc::from(name.as_str()))?;
-        if !output.status.success() {
+        self.parse(&stdout, &Arc::from(name.as_str()))?;
+        if !success {
             warning(format!("bad status from \"{name}\""));
         }
         if self.scene.len() == before {
