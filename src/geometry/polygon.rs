@@ -22,6 +22,9 @@ pub struct Polygon {
     pub offset: f64,
     /// Dominant axis of the normal: the inside test projects along it.
     ax: u8,
+    /// A quadrilateral whose corners certainly all turn one way in that
+    /// projection: the edge functions then settle most inside tests.
+    convex: bool,
 }
 
 /// Radiance's point-in-polygon test (`inface`; `octree-file.md` §6.4.2):
@@ -98,6 +101,28 @@ pub(crate) fn plane_distance(normal: Vec3, offset: f64, org: Vec3, dir: Vec3, tm
     Some(t)
 }
 
+/// Are these four vertices, projected along `ax`, a convex quadrilateral
+/// whose corners all turn one way by more than rounding could fake? (Four
+/// turns of one sign, each less than π, can only add up to one full turn:
+/// the quadrilateral is simple and convex.)
+fn convex_quad(v: &[Vec3], ax: usize) -> bool {
+    let [a, b, c, d] = v else { return false };
+    let (u, w) = plane_axes(ax);
+    let pts = [a, b, c, d].map(|p| (p[u], p[w]));
+    let (mut lo, mut hi) = ((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY));
+    for p in pts {
+        lo = (lo.0.min(p.0), lo.1.min(p.1));
+        hi = (hi.0.max(p.0), hi.1.max(p.1));
+    }
+    let l = (hi.0 - lo.0).max(hi.1 - lo.1);
+    let sure = 64.0 * f64::EPSILON * l * l;
+    let turns: [f64; 4] = std::array::from_fn(|i| {
+        let (p, q, r) = (pts[i], pts[(i + 1) % 4], pts[(i + 2) % 4]);
+        (q.0 - p.0) * (r.1 - q.1) - (q.1 - p.1) * (r.0 - q.0)
+    });
+    turns.iter().all(|&t| t > sure) || turns.iter().all(|&t| t < -sure)
+}
+
 impl Polygon {
     /// Normalisation of §2.1: a closing vertex equal to the first is dropped
     /// (n > 3); zero area drops the polygon with a warning; vertices off the
@@ -139,7 +164,8 @@ impl Polygon {
         if normal.z.abs() > normal[ax].abs() {
             ax = 2;
         }
-        Ok(Some(Polygon { vertices: vertices.into_boxed_slice(), normal, offset, ax: ax as u8 }))
+        let convex = convex_quad(&vertices, ax);
+        Ok(Some(Polygon { vertices: vertices.into_boxed_slice(), normal, offset, ax: ax as u8, convex }))
     }
 
     /// Distance to the plane, then the inside test on the plane point.
@@ -156,7 +182,13 @@ impl Polygon {
     /// Radiance's inside test (`inface`), counting points on an edge as
     /// inside (so seam edges of a hole leave no crack).
     pub fn contains(&self, p: Vec3) -> bool {
-        inside_polygon(&self.vertices, self.ax as usize, p)
+        let ax = self.ax as usize;
+        if self.convex {
+            if let Some(inside) = super::triangle::edge_test(&self.vertices, ax, p) {
+                return inside;
+            }
+        }
+        inside_polygon(&self.vertices, ax, p)
     }
 
     /// The area (half the length of the summed edge cross products).
@@ -185,6 +217,11 @@ mod tests {
     fn normal_area_offset_and_closing_vertex() {
         let p = poly(&[0., 0., 1., 2., 0., 1., 2., 2., 1., 0., 2., 1., 0., 0., 1.]);
         assert_eq!(p.vertices.len(), 4);
+        assert!(p.convex, "a square is convex");
+        let dart = poly(&[0., 0., 0., 2., 0., 0., 1., 0.5, 0., 1., 2., 0.]);
+        assert!(!dart.convex);
+        let bowtie = poly(&[0., 0., 0., 2., 0., 0., 0., 2., 0., 3., 3., 0.]);
+        assert!(!bowtie.convex);
         assert_eq!(p.normal, Vec3::Z);
         assert_eq!(p.area(), 4.0);
         assert_eq!(p.offset, 1.0);
@@ -222,5 +259,46 @@ mod tests {
         assert_eq!(p.intersect(Vec3::new(0.5, 0.5, 0.), Vec3::Z, 1e10), None);
         // Parallel rays never hit.
         assert_eq!(p.intersect(Vec3::new(-1., 0.5, 0.), Vec3::X, 1e10), None);
+    }
+
+    /// Quadrilaterals, convex or not (bow-ties, darts, slivers, far from
+    /// the origin), at points near their edges and corners: the
+    /// edge-function shortcut never disagrees with inface.
+    mod convex_quads {
+        use super::*;
+        use proptest::prelude::*;
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(20000))]
+            #[test]
+            fn shortcut_agrees_with_inface(
+                v in proptest::collection::vec(prop_oneof![-2.0..2.0f64, -1e3..1e3f64, (-2.0..2.0f64).prop_map(|x| x + 5e4)], 12),
+                flat in 0usize..4,
+                along in -0.5..1.5f64,
+                edge in 0usize..4,
+                off in prop_oneof![Just(0.0), -1e-5..1e-5f64, -3e-6..3e-6f64, -1e-3..1e-3f64, -1.0..1.0f64],
+            ) {
+                // Mostly planar: one coordinate shared (the others are
+                // non-planar and only warn, as in Radiance).
+                let mut v = v;
+                if flat < 3 {
+                    for k in 0..4 {
+                        v[3 * k + flat] = v[flat];
+                    }
+                }
+                let Some(p) = Polygon::from_object(&obj(ObjType::Polygon, "q", &v)).ok().flatten() else { return Ok(()) };
+                if p.vertices.len() != 4 {
+                    return Ok(());
+                }
+                let n = p.vertices.len();
+                let (p0, p1) = (p.vertices[edge % n], p.vertices[(edge + 1) % n]);
+                let d = p1 - p0;
+                let side = p.normal.cross(d).normalize_or_zero();
+                let q = p0 + d * along + side * off;
+                let exact = |q: Vec3| inside_polygon(&p.vertices, p.ax as usize, q);
+                prop_assert_eq!(p.contains(q), exact(q), "{:?} {}", v, q);
+                prop_assert_eq!(p.contains(p0), exact(p0));
+            }
+        }
     }
 }

@@ -42,50 +42,64 @@ impl Triangle {
         self.contains(org + dir * t).then_some(t)
     }
 
-    /// Radiance's inside test (`inface`), exactly: [`inside_polygon`] on the
-    /// vertices, settled without it when the point is clearly outside the
-    /// projected triangle's box or clearly off all three edge lines.
-    ///
-    /// Why the shortcut gives inface's answer: inface's "on an edge"
-    /// acceptances (|a − b| ≤ FTINY on a slanted edge, both ends within
-    /// FTINY on a horizontal or vertical one) all need the point within
-    /// FTINY of that edge's box, and there the edge function
-    /// E = (p − x) × (q − x) is at most FTINY·S (S: the box's extent), while
-    /// inface's crossing decisions are E's sign up to rounding (6εS²).
-    /// Outside the box grown by 2·FTINY the crossings along +u pair up
-    /// (or there are none), so the answer is outside. When every |E| is
-    /// above both bounds, inface counts the crossings exactly, and the point
-    /// is inside iff the three E have one sign.
+    /// Radiance's inside test (`inface`), exactly: [`edge_test`], and
+    /// [`inside_polygon`] where that cannot tell.
     #[inline]
     pub fn contains(&self, p: Vec3) -> bool {
         let ax = self.axis();
-        let u = (ax + 1) % 3;
-        let w = (u + 1) % 3;
-        let [a, b, c] = self.vertices;
-        let (x, y) = (p[u], p[w]);
-        let (au, bu, cu) = (a[u] - x, b[u] - x, c[u] - x);
-        let (aw, bw, cw) = (a[w] - y, b[w] - y, c[w] - y);
-        let grow = 2.0 * FTINY;
-        let (umin, umax) = (au.min(bu).min(cu), au.max(bu).max(cu));
-        let (wmin, wmax) = (aw.min(bw).min(cw), aw.max(bw).max(cw));
-        if umin > grow || umax < -grow || wmin > grow || wmax < -grow {
-            return false;
-        }
-        let s = (umax - umin).max(wmax - wmin) + grow;
-        let margin = 2.0 * FTINY * (s + 1.0) + 16.0 * f64::EPSILON * s * s;
-        let e0 = au * bw - aw * bu;
-        let e1 = bu * cw - bw * cu;
-        let e2 = cu * aw - cw * au;
-        if e0.abs() > margin && e1.abs() > margin && e2.abs() > margin {
-            return (e0 > 0.0) == (e1 > 0.0) && (e1 > 0.0) == (e2 > 0.0);
-        }
-        inside_polygon(&self.vertices, ax, p)
+        edge_test(&self.vertices, ax, p).unwrap_or_else(|| inside_polygon(&self.vertices, ax, p))
     }
 
     pub fn bounds(&self) -> (Vec3, Vec3) {
         let [a, b, c] = self.vertices;
         (a.min(b).min(c), a.max(b).max(c))
     }
+}
+
+/// inface's answer for a convex polygon (a triangle, or a quadrilateral
+/// whose corners all turn one way) settled by its edge functions, or None
+/// when only inface itself can tell.
+///
+/// Why this gives inface's answer: inface's "on an edge" acceptances
+/// (|a − b| ≤ FTINY on a slanted edge, both ends within FTINY on a
+/// horizontal or vertical one) all need the point within FTINY of that
+/// edge's box, and there the edge function E = (p − x) × (q − x) is at
+/// most FTINY·S (S: the polygon's extent), while inface's crossing
+/// decisions are E's sign up to rounding (6εS²). Outside the box grown by
+/// 2·FTINY the crossings along +u pair up (or there are none), so the
+/// answer is outside. When every |E| is above both bounds, inface counts
+/// the crossings exactly, and a point is inside a convex polygon iff its
+/// E all have one sign.
+#[inline]
+pub(crate) fn edge_test(vertices: &[Vec3], ax: usize, p: Vec3) -> Option<bool> {
+    let u = (ax + 1) % 3;
+    let w = (u + 1) % 3;
+    let (x, y) = (p[u], p[w]);
+    let grow = 2.0 * FTINY;
+    let (mut umin, mut umax, mut wmin, mut wmax) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for v in vertices {
+        let (du, dw) = (v[u] - x, v[w] - y);
+        (umin, umax, wmin, wmax) = (umin.min(du), umax.max(du), wmin.min(dw), wmax.max(dw));
+    }
+    if umin > grow || umax < -grow || wmin > grow || wmax < -grow {
+        return Some(false);
+    }
+    let s = (umax - umin).max(wmax - wmin) + grow;
+    let margin = 2.0 * FTINY * (s + 1.0) + 16.0 * f64::EPSILON * s * s;
+    let (mut pos, mut neg) = (false, false);
+    let last = vertices.last()?;
+    let mut prev = (last[u] - x, last[w] - y);
+    for v in vertices {
+        let cur = (v[u] - x, v[w] - y);
+        let e = prev.0 * cur.1 - prev.1 * cur.0;
+        if e.abs() <= margin {
+            return None;
+        }
+        pos |= e > 0.0;
+        neg |= e < 0.0;
+        prev = cur;
+    }
+    Some(pos != neg)
 }
 
 #[cfg(test)]
