@@ -189,7 +189,19 @@ impl InstanceShape {
 pub struct MeshGeometry {
     pub mesh: Mesh,
     tree: BoxTree,
+    /// The triangles as the ray test reads them, in the same order.
+    hits: Vec<HitTriangle>,
     pub pseudo0: ObjIndex,
+}
+
+/// A triangle's quantised corner positions and [`triangle::edge_flips`],
+/// held beside each other in tree order: the ray test then reads one
+/// record instead of a triangle and three scattered vertices (memory
+/// latency was most of its time on big meshes).
+#[derive(Clone, Copy, Debug)]
+struct HitTriangle {
+    q: [[u32; 3]; 3],
+    flips: u8,
 }
 
 impl MeshGeometry {
@@ -199,7 +211,12 @@ impl MeshGeometry {
             (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2]))
         });
         mesh.triangles = order.iter().map(|&i| mesh.triangles[i as usize]).collect();
-        MeshGeometry { mesh, tree, pseudo0 }
+        let hits = mesh
+            .triangles
+            .iter()
+            .map(|t| HitTriangle { q: t.v.map(|i| mesh.xyz[i as usize]), flips: triangle::edge_flips(t.v) })
+            .collect();
+        MeshGeometry { mesh, tree, hits, pseudo0 }
     }
 
     /// The nearest triangle strictly closer than `tmax` (mesh coordinates):
@@ -208,7 +225,8 @@ impl MeshGeometry {
         let mut best: Option<(f64, usize, Vec3)> = None;
         let mut limit = tmax;
         self.tree.traverse(org, dir, tmax, |pos| {
-            match triangle::intersect(&self.mesh, &self.mesh.triangles[pos], org, dir, limit) {
+            let h = &self.hits[pos];
+            match triangle::intersect_vertices(h.q.map(|q| self.mesh.decode(q)), h.flips, org, dir, limit) {
                 Some((d, n)) => {
                     best = Some((d, pos, n));
                     limit = d;
@@ -226,7 +244,7 @@ impl MeshGeometry {
     }
 
     pub fn memory_bytes(&self) -> usize {
-        self.mesh.memory_bytes() + self.tree.memory_bytes()
+        self.mesh.memory_bytes() + self.tree.memory_bytes() + self.hits.capacity() * size_of::<HitTriangle>()
     }
 }
 

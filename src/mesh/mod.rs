@@ -77,7 +77,12 @@ impl Mesh {
     /// quantised coordinate's centre scaled by size/2³².
     #[inline]
     pub fn position(&self, vertex: u32) -> Vec3 {
-        let q = self.xyz[vertex as usize];
+        self.decode(self.xyz[vertex as usize])
+    }
+
+    /// The position of quantised coordinates `q` (see [`position`](Self::position)).
+    #[inline]
+    pub fn decode(&self, q: [u32; 3]) -> Vec3 {
         let vres = (1.0 / 4294967296.0) * self.size;
         Vec3::new(
             self.origin.x + (q[0] as f64 + 0.5) * vres,

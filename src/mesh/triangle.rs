@@ -10,15 +10,21 @@ use super::{Mesh, Triangle};
 use crate::{Vec3, FTINY};
 
 /// Sign of the signed volume of the tetrahedron the ray's origin, its
-/// direction and the edge (a, b) span, taken with the lower-numbered vertex
-/// first; never 0.
-#[inline]
-fn edge_side(mesh: &Mesh, a: u32, b: u32, org: Vec3, dir: Vec3) -> i8 {
-    let (lo, hi, flip) = if a > b { (b, a, -1) } else { (a, b, 1) };
-    let p = mesh.position(lo) - org;
-    let q = mesh.position(hi) - org;
+/// direction and the edge from `a` to `b` (positions relative to the
+/// origin) span, with the edge taken from `b` to `a` when `flip` (its
+/// lower-numbered vertex first); never 0.
+#[inline(always)]
+fn edge_side(a: Vec3, b: Vec3, flip: bool, dir: Vec3) -> bool {
+    let (p, q) = if flip { (b, a) } else { (a, b) };
     let vol = p.x * (q.y * dir.z - q.z * dir.y) + p.y * (q.z * dir.x - q.x * dir.z) + p.z * (q.x * dir.y - q.y * dir.x);
-    if vol > 0.0 { flip } else { -flip }
+    (vol > 0.0) != flip
+}
+
+/// Which of a triangle's edges (v0 v1, v1 v2, v2 v0) run from a higher to
+/// a lower vertex number: bit k for edge k.
+#[inline]
+pub fn edge_flips(v: [u32; 3]) -> u8 {
+    (v[0] > v[1]) as u8 | ((v[1] > v[2]) as u8) << 1 | ((v[2] > v[0]) as u8) << 2
 }
 
 /// The distance to triangle `t` along the ray (mesh coordinates, unit
@@ -26,19 +32,31 @@ fn edge_side(mesh: &Mesh, a: u32, b: u32, org: Vec3, dir: Vec3) -> i8 {
 /// unnormalised geometric normal (v0 − v2) × (v1 − v0).
 #[inline]
 pub fn intersect(mesh: &Mesh, t: &Triangle, org: Vec3, dir: Vec3, tmax: f64) -> Option<(f64, Vec3)> {
-    let [i0, i1, i2] = t.v;
-    let s1 = edge_side(mesh, i0, i1, org, dir);
-    if s1 != edge_side(mesh, i1, i2, org, dir) || s1 != edge_side(mesh, i2, i0, org, dir) {
-        return None;
-    }
-    let (v0, v1, v2) = (mesh.position(i0), mesh.position(i1), mesh.position(i2));
+    intersect_vertices(t.v.map(|i| mesh.position(i)), edge_flips(t.v), org, dir, tmax)
+}
+
+/// [`intersect`] on the triangle's vertex positions and [`edge_flips`]:
+/// each edge's volume is computed from its lower-numbered vertex, so that
+/// neighbouring triangles agree on their shared edge.
+#[inline]
+pub fn intersect_vertices(v: [Vec3; 3], flips: u8, org: Vec3, dir: Vec3, tmax: f64) -> Option<(f64, Vec3)> {
+    let [v0, v1, v2] = v;
+    // The plane first: it turns away most triangles a ray is offered
+    // (behind the ray's origin, or beyond its nearest hit so far). The
+    // result is the same in either order: both tests must pass.
     let normal = (v0 - v2).cross(v1 - v0);
     let along = dir.dot(normal);
     if along == 0.0 {
         return None; // the ray runs in the triangle's plane
     }
-    let d = (v0 - org).dot(normal) / along;
+    let p0 = v0 - org;
+    let d = p0.dot(normal) / along;
     if d <= FTINY || d >= tmax {
+        return None;
+    }
+    let (p1, p2) = (v1 - org, v2 - org);
+    let s1 = edge_side(p0, p1, flips & 1 != 0, dir);
+    if s1 != edge_side(p1, p2, flips & 2 != 0, dir) || s1 != edge_side(p2, p0, flips & 4 != 0, dir) {
         return None;
     }
     Some((d, normal))

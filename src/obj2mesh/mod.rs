@@ -7,19 +7,17 @@
 
 pub mod faces;
 pub mod patches;
+mod read;
 pub mod write;
 
 use std::cell::OnceCell;
-use std::sync::Arc;
 
 use crate::error::{warning, Error, Result};
 use crate::io::octree::{Cube, OctNode};
-use crate::oconv::overlap::{face_setup, Face};
+use crate::oconv::overlap::Face;
 use crate::oconv::tree::{combine, Geom, TreeBuilder};
-use crate::scene::modifiers::ModifierTable;
-use crate::scene::object::Location;
-use crate::scene::{ObjIndex, ObjType, Object, Scene, SceneReader};
-use crate::wavefront::{flat_tri, floats, normalize_as_built, Corner, Flatness, Statements, Vertices, OBJ2MESH_LIMITS};
+use crate::scene::{ObjIndex, Scene, SceneReader};
+use crate::wavefront::Vertices;
 use crate::{Vec3, FTINY};
 
 use patches::{MeshVert, Patches, MT_N, MT_UV, MT_V};
@@ -73,239 +71,6 @@ struct Mesh {
     leftover: bool,
 }
 
-/// The reading state of wfconv.
-struct Reader<'a> {
-    name: &'a str,
-    scene: &'a Scene,
-    mods: ModifierTable,
-    havemats: bool,
-    material: Vec<u8>,
-    group: Vec<u8>,
-    mesh: Mesh,
-    /// A polygon object reused for each triangle's face setup.
-    scratch: Object,
-}
-
-impl Reader<'_> {
-    fn syntax(&self, st: &Statements, what: &str) -> Error {
-        Error::user(format!("{}: Wavefront syntax error near line {}: {what}", self.name, st.lineno))
-    }
-
-    /// `getmod`: the material of the next triangle.
-    fn material(&self) -> Result<i32> {
-        if !self.havemats || self.material == b"void" {
-            return Ok(-1);
-        }
-        let name = if !self.material.is_empty() {
-            &self.material
-        } else if !self.group.is_empty() {
-            &self.group
-        } else {
-            return Ok(-1);
-        };
-        let name = String::from_utf8_lossy(name);
-        match self.mods.lookup(&name) {
-            Some(m) => Ok(m as i32),
-            None => Err(Error::user(format!("{}: undefined modifier \"{name}\"", self.name))),
-        }
-    }
-
-    fn statement(&mut self, st: &Statements, unknown: &mut usize) -> Result<()> {
-        let w0 = st.word(0);
-        let n = st.len();
-        match w0 {
-            b"v" => {
-                let p = floats::<3>(st).ok_or_else(|| self.syntax(st, "bad vertex"))?;
-                self.mesh.verts.v.push(p);
-            }
-            b"vn" => {
-                let n = floats::<3>(st).ok_or_else(|| self.syntax(st, "bad normal"))?;
-                let mut nv = Vec3::from_array(n);
-                if normalize_as_built(&mut nv) == 0.0 {
-                    return Err(self.syntax(st, "zero normal"));
-                }
-                self.mesh.verts.vn.push(nv.to_array());
-            }
-            b"vt" => {
-                if let Some(uv) = floats::<2>(st) {
-                    self.mesh.verts.vt.push(uv);
-                } else {
-                    *unknown += 1;
-                }
-            }
-            b"f" => match n - 1 {
-                0..=2 => return Err(self.syntax(st, "too few vertices")),
-                3 => {
-                    let c = [1, 2, 3].map(|i| self.mesh.verts.corner(st.word(i)));
-                    match c {
-                        [Some(a), Some(b), Some(c)] => self.triangle([a, b, c])?,
-                        _ => {
-                            warning("bad vertex reference");
-                            return Err(self.syntax(st, "bad triangle"));
-                        }
-                    }
-                }
-                k => {
-                    if !self.face(st, k)? {
-                        return Err(self.syntax(st, "bad face"));
-                    }
-                }
-            },
-            b"usemap" => {}
-            b"usemtl" => {
-                self.material.clear();
-                self.material.extend_from_slice(st.word(1));
-            }
-            b"o" => {}
-            b"g" => {
-                self.group.clear();
-                self.group.extend_from_slice(st.word(1));
-            }
-            _ if w0[0] == b'#' => {}
-            _ => *unknown += 1,
-        }
-        Ok(())
-    }
-
-    /// `putface`: a face of `k` corners (words 1..=k). False for a bad
-    /// vertex reference (the "bad face" error).
-    fn face(&mut self, st: &Statements, k: usize) -> Result<bool> {
-        let verts = &self.mesh.verts;
-        let mut ax = None;
-        for i in (0..=k - 3).rev() {
-            let c = [i, i + 1, i + 2].map(|j| verts.corner(st.word(j + 1)));
-            if let [Some(a), Some(b), Some(c)] = c {
-                ax = faces::dominant_axis([a, b, c].map(|x| verts.pos(x)));
-                if ax.is_some() {
-                    break;
-                }
-            }
-        }
-        let Some(ax) = ax else {
-            return Ok(true); // a degenerate face is ignored
-        };
-        let ax = (ax + 1) % 3;
-        let ay = (ax + 1) % 3;
-        let mut corners = Vec::with_capacity(k);
-        let mut flat = Vec::with_capacity(k);
-        for i in 0..k {
-            let Some(c) = verts.corner(st.word(i + 1)) else {
-                warning("bad vertex reference");
-                return Ok(false);
-            };
-            let p = verts.pos(c);
-            corners.push(c);
-            flat.push([p[ax], p[ay]]);
-        }
-        let reverse = faces::area(&flat) < 0.0;
-        let simple = faces::triangulate(&flat, |a, b, c| {
-            if reverse {
-                self.triangle([corners[c], corners[b], corners[a]])
-            } else {
-                self.triangle([corners[a], corners[b], corners[c]])
-            }
-        })?;
-        if !simple {
-            warning(format!("self-intersecting face with {k} vertices"));
-        }
-        Ok(true)
-    }
-
-    /// `puttri` and `cvtri`: one triangle, kept unless degenerate.
-    fn triangle(&mut self, mut c: [Corner; 3]) -> Result<()> {
-        let mat = self.material()?;
-        let verts = &self.mesh.verts;
-        let mut vn = None;
-        if let [Some(a), Some(b), Some(cc)] = c.map(|x| x.vn) {
-            let n = [a, b, cc].map(|i| Vec3::from_array(verts.vn[i as usize]));
-            let p = c.map(|x| verts.pos(x));
-            let fl = flat_tri(p, n);
-            match fl {
-                Flatness::Degenerate => {
-                    warning("degenerate triangle");
-                    return Ok(());
-                }
-                Flatness::Flat | Flatness::Bent => {}
-                Flatness::ReversedFlat | Flatness::ReversedBent => c.swap(0, 2),
-            }
-            if matches!(fl, Flatness::Bent | Flatness::ReversedBent) {
-                vn = Some([c[0].vn, c[1].vn, c[2].vn].map(|x| x.unwrap_or(0)));
-            }
-        }
-        let vt = match c.map(|x| x.vt) {
-            [Some(a), Some(b), Some(cc)] => Some([a, b, cc]),
-            _ => None,
-        };
-        let p = c.map(|x| verts.pos(x));
-        let uvs = vt.map(|t| t.map(|i| verts.vt[i as usize]));
-        let obj = self.scene.len() + self.mesh.tris.len();
-        self.scratch.name.clear();
-        self.scratch.name.push_str(&format!("t{obj}"));
-        self.scratch.rargs.clear();
-        for q in &p {
-            self.scratch.rargs.extend_from_slice(&q.to_array());
-        }
-        let f = face_setup(&self.scratch, true)?;
-        let m = &mut self.mesh;
-        m.leftover = f.area == 0.0;
-        if m.leftover {
-            return Ok(());
-        }
-        for q in &p {
-            m.lo = m.lo.min(*q);
-            m.hi = m.hi.max(*q);
-        }
-        for uv in uvs.iter().flatten() {
-            for j in 0..2 {
-                m.uvlim[0][j] = m.uvlim[0][j].min(uv[j]);
-                m.uvlim[1][j] = m.uvlim[1][j].max(uv[j]);
-            }
-        }
-        m.tris.push(Tri { v: c.map(|x| x.v), vn, vt, mat });
-        m.faces.push(f);
-        Ok(())
-    }
-}
-
-/// Read the OBJ text into triangles (`wfreadobj`).
-fn read_obj(text: &[u8], name: &str, scene: &Scene) -> Result<Mesh> {
-    let mut r = Reader {
-        name,
-        scene,
-        mods: ModifierTable::from_objects(&scene.objects),
-        havemats: !scene.is_empty(),
-        material: Vec::new(),
-        group: Vec::new(),
-        mesh: Mesh {
-            verts: Vertices::default(),
-            tris: Vec::new(),
-            faces: Vec::new(),
-            lo: Vec3::splat(f64::MAX),
-            hi: Vec3::splat(-f64::MAX),
-            uvlim: [[f64::MAX; 2], [-f64::MAX; 2]],
-            leftover: false,
-        },
-        scratch: Object {
-            otype: ObjType::Polygon,
-            name: String::new(),
-            modifier: None,
-            sargs: Vec::new(),
-            rargs: Vec::with_capacity(9),
-            loc: Location { file: Arc::from(name), line: 0 },
-        },
-    };
-    let mut st = Statements::new(text, OBJ2MESH_LIMITS);
-    let (mut nstats, mut unknown) = (0usize, 0usize);
-    while st.next_statement() {
-        r.statement(&st, &mut unknown)?;
-        nstats += 1;
-    }
-    if unknown > 0 {
-        warning(format!("{unknown} of {nstats} statements unrecognized"));
-    }
-    Ok(r.mesh)
-}
-
 /// The mesh cube (`cvmeshbounds`) and the widened uv limits.
 fn mesh_bounds(m: &Mesh) -> Result<(Vec3, f64, [[f64; 2]; 2])> {
     let mut size = 0.0f64;
@@ -338,57 +103,94 @@ fn mesh_bounds(m: &Mesh) -> Result<(Vec3, f64, [[f64; 2]; 2])> {
     Ok((org, size, uv))
 }
 
+/// Mesh vertex IDs already found, by OBJ vertex: the normal and texture
+/// indices the corner had (`u32::MAX`: none) and the ID. A corner with the
+/// same three indices makes the same vertex, so its ID is taken from here
+/// rather than looked up by its encoding again (a miss just looks it up).
+struct CornerIds(Vec<(u32, u32, u32)>);
+
+const NO_ID: (u32, u32, u32) = (u32::MAX, u32::MAX, u32::MAX);
+
+/// What [`convert_leaves`] works with.
+struct Convert<'a> {
+    first: ObjIndex,
+    mesh: &'a Mesh,
+    patches: Patches,
+    /// Triangle IDs by triangle, `u32::MAX` until it is met.
+    ids: Vec<u32>,
+    corners: CornerIds,
+    /// The set being converted, reused.
+    out: Vec<ObjIndex>,
+}
+
+impl Convert<'_> {
+    /// The mesh triangle ID of triangle `t` (added on first meeting).
+    fn triangle(&mut self, t: usize) -> Result<u32> {
+        if self.ids[t] != u32::MAX {
+            return Ok(self.ids[t]);
+        }
+        let tri = &self.mesh.tris[t];
+        let mut vid = [0u32; 3];
+        for (i, id) in vid.iter_mut().enumerate() {
+            let vn = tri.vn.map_or(u32::MAX, |n| n[i]);
+            let vt = tri.vt.map_or(u32::MAX, |n| n[i]);
+            let slot = &mut self.corners.0[tri.v[i] as usize];
+            if slot.0 == vn && slot.1 == vt && slot.2 != u32::MAX {
+                *id = slot.2;
+                continue;
+            }
+            *id = self.patches.vertex_id(&mesh_vert(self.mesh, tri, i))?;
+            self.corners.0[tri.v[i] as usize] = (vn, vt, *id);
+        }
+        let id = self.patches.add_triangle_ids(vid, tri.mat)?;
+        self.ids[t] = id;
+        Ok(id)
+    }
+}
+
 /// Turn the leaves' object numbers into triangle IDs (`cvmeshoct`): the
 /// tree is walked from child 7 down, each leaf's triangles from the
 /// highest number, so triangles meet the patches in Radiance's order.
-fn convert_leaves(
-    node: &mut OctNode,
-    first: ObjIndex,
-    mesh: &Mesh,
-    patches: &mut Patches,
-    ids: &mut [u32],
-) -> Result<()> {
+fn convert_leaves(node: &mut OctNode, cv: &mut Convert) -> Result<()> {
     match node {
         OctNode::Empty => Ok(()),
         OctNode::Tree(kids) => {
             for k in kids.iter_mut().rev() {
-                convert_leaves(k, first, mesh, patches, ids)?;
+                convert_leaves(k, cv)?;
             }
             Ok(())
         }
         OctNode::Full(set) => {
-            let mut out: Vec<ObjIndex> = Vec::with_capacity(set.len());
+            let mut out = std::mem::take(&mut cv.out);
+            out.clear();
             for &o in set.iter().rev() {
-                let t = o.checked_sub(first).ok_or_else(|| Error::user("non-face in mesh"))?;
-                if ids[t] == u32::MAX {
-                    ids[t] = patches.add_triangle(&mesh_verts(mesh, &mesh.tris[t]), mesh.tris[t].mat)?;
-                }
-                out.push(ids[t] as ObjIndex);
+                let t = o.checked_sub(cv.first).ok_or_else(|| Error::user("non-face in mesh"))?;
+                out.push(cv.triangle(t)? as ObjIndex);
             }
             out.sort_unstable();
             out.dedup();
-            *node = OctNode::Full(out.into());
+            *node = OctNode::Full(out[..].into());
+            cv.out = out;
             Ok(())
         }
     }
 }
 
-fn mesh_verts(mesh: &Mesh, t: &Tri) -> [MeshVert; 3] {
+/// Corner `i` of triangle `t` as a mesh vertex.
+fn mesh_vert(mesh: &Mesh, t: &Tri, i: usize) -> MeshVert {
     let vs = &mesh.verts;
-    std::array::from_fn(|i| {
-        let mut flags = MT_V;
-        let mut mv = MeshVert { flags, pos: Vec3::from_array(vs.v[t.v[i] as usize]), norm: Vec3::ZERO, uv: [0.0; 2] };
-        if let Some(n) = t.vn {
-            flags |= MT_N;
-            mv.norm = Vec3::from_array(vs.vn[n[i] as usize]);
-        }
-        if let Some(uv) = t.vt {
-            flags |= MT_UV;
-            mv.uv = vs.vt[uv[i] as usize];
-        }
-        mv.flags = flags;
-        mv
-    })
+    let mut flags = MT_V;
+    let mut mv = MeshVert { flags, pos: Vec3::from_array(vs.v[t.v[i] as usize]), norm: Vec3::ZERO, uv: [0.0; 2] };
+    if let Some(n) = t.vn {
+        flags |= MT_N;
+        mv.norm = Vec3::from_array(vs.vn[n[i] as usize]);
+    }
+    if let Some(uv) = t.vt {
+        flags |= MT_UV;
+        mv.uv = vs.vt[uv[i] as usize];
+    }
+    mv.flags = flags;
+    mv
 }
 
 /// A failure once the output was started: obj2mesh has written the header
@@ -447,7 +249,7 @@ pub fn compile(
         // Radiance recurses without end here; refuse instead.
         return Err(Error::user(format!("bad resolution {} (must not be negative)", opts.resolu)).into());
     }
-    let mesh = read_obj(text, name, scene)?;
+    let mesh = read::read_obj(text, name, scene)?;
     let (org, size, uvlim) = mesh_bounds(&mesh)?;
     let header = write::header(command);
     build(header, scene, mesh, org, size, uvlim, opts)
@@ -494,9 +296,16 @@ fn build(
     if tree == OctNode::Empty {
         warning("mesh is empty");
     }
-    let mut patches = Patches::new(org, size, uvlim);
-    let mut ids = vec![u32::MAX; ntri];
-    convert_leaves(&mut tree, first, &mesh, &mut patches, &mut ids).map_err(fail)?;
+    let mut cv = Convert {
+        first,
+        mesh: &mesh,
+        patches: Patches::new(org, size, uvlim),
+        ids: vec![u32::MAX; ntri],
+        corners: CornerIds(vec![NO_ID; mesh.verts.v.len()]),
+        out: Vec::new(),
+    };
+    convert_leaves(&mut tree, &mut cv).map_err(fail)?;
+    let patches = cv.patches;
 
     let nmats = patches.nmats.max(0) as usize;
     if let Some(o) = scene.objects[..nmats].iter().rev().find(|o| !o.otype.is_modifier()) {

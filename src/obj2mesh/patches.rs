@@ -176,14 +176,23 @@ impl Patches {
     /// Add a triangle with material `mat` (−1 void); gives its triangle ID
     /// (patch·1024 + local index, 0x200 + single joiner, 0x300 + double).
     pub fn add_triangle(&mut self, tv: &[MeshVert; 3], mat: i32) -> Result<u32> {
-        let failed = || Error::user("addmeshtri failed");
         if tv[0].flags & tv[1].flags & tv[2].flags & MT_V == 0 {
-            return Err(failed());
+            return Err(Error::user("addmeshtri failed"));
         }
         let mut vid = [0u32; 3];
         for i in 0..3 {
-            vid[i] = self.vertex(&tv[i])?.ok_or_else(failed)?;
+            vid[i] = self.vertex_id(&tv[i])?;
         }
+        self.add_triangle_ids(vid, mat)
+    }
+
+    /// Find or add a vertex (with a position) as [`add_triangle`] does.
+    pub fn vertex_id(&mut self, v: &MeshVert) -> Result<u32> {
+        self.vertex(v)?.ok_or_else(|| Error::user("addmeshtri failed"))
+    }
+
+    /// [`add_triangle`] with its vertices found already.
+    pub fn add_triangle_ids(&mut self, mut vid: [u32; 3], mat: i32) -> Result<u32> {
         if mat >= 0 && mat >= self.nmats {
             self.nmats = mat + 1;
         }

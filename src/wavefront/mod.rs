@@ -53,6 +53,8 @@ static ENDS_WORD: [bool; 256] = {
 pub struct Statements<'a> {
     data: &'a [u8],
     pos: usize,
+    /// No line is begun at or after this position (the end of a chunk).
+    limit: usize,
     limits: Limits,
     line: Vec<u8>,
     words: Vec<(usize, usize)>,
@@ -64,7 +66,19 @@ pub struct Statements<'a> {
 
 impl<'a> Statements<'a> {
     pub fn new(data: &'a [u8], limits: Limits) -> Statements<'a> {
-        Statements { data, pos: 0, limits, line: Vec::new(), words: Vec::new(), lineno: 0, truncated: false }
+        Statements::span(data, 0, data.len(), limits)
+    }
+
+    /// Statements whose first line begins in `start..limit` (counting
+    /// lines from 0 at `start`); a statement begun there is read to its
+    /// end even past `limit`.
+    pub fn span(data: &'a [u8], start: usize, limit: usize, limits: Limits) -> Statements<'a> {
+        Statements { data, pos: start, limit, limits, line: Vec::new(), words: Vec::new(), lineno: 0, truncated: false }
+    }
+
+    /// Where the next line would begin.
+    pub fn pos(&self) -> usize {
+        self.pos
     }
 
     /// Read one physical line as `fgetline` does: `\r\n` and a lone `\r`
@@ -73,6 +87,9 @@ impl<'a> Statements<'a> {
     /// of input.
     fn read_line(&mut self) -> bool {
         self.line.clear();
+        if self.pos >= self.limit {
+            return false;
+        }
         let room = self.limits.bufsize.saturating_sub(1);
         // Fast path: a plain line ending in a newline within the room.
         let chunk = &self.data[self.pos..self.data.len().min(self.pos + room)];
@@ -336,7 +353,12 @@ fn resolve(i: i32, n: usize) -> Result<Option<u32>, ()> {
 /// `cvtndx`: a corner word `v`, `v/vt`, `v/vt/vn` or `v//vn` against the
 /// list sizes; `None` when an index is out of range (or the vertex is 0).
 pub fn corner(word: &[u8], nv: usize, nvt: usize, nvn: usize) -> Option<Corner> {
-    let v = resolve(c_atoi(word), nv).ok()??;
+    resolve_corner(corner_numbers(word), nv, nvt, nvn)
+}
+
+/// The vertex, texture and normal numbers of a corner word as written
+/// (`atoi` of each part; 0 for a missing part).
+pub fn corner_numbers(word: &[u8]) -> [i32; 3] {
     let after_slash = |s: &[u8]| -> usize {
         match s.iter().position(|&c| c == b'/') {
             Some(k) => k + 1,
@@ -344,9 +366,15 @@ pub fn corner(word: &[u8], nv: usize, nvt: usize, nvn: usize) -> Option<Corner> 
         }
     };
     let rest = &word[after_slash(word)..];
-    let vt = resolve(c_atoi(rest), nvt).ok()?;
-    let rest = &rest[after_slash(rest)..];
-    let vn = resolve(c_atoi(rest), nvn).ok()?;
+    let rest2 = &rest[after_slash(rest)..];
+    [c_atoi(word), c_atoi(rest), c_atoi(rest2)]
+}
+
+/// [`corner`] on the numbers [`corner_numbers`] gives.
+pub fn resolve_corner(n: [i32; 3], nv: usize, nvt: usize, nvn: usize) -> Option<Corner> {
+    let v = resolve(n[0], nv).ok()??;
+    let vt = resolve(n[1], nvt).ok()?;
+    let vn = resolve(n[2], nvn).ok()?;
     Some(Corner { v, vt, vn })
 }
 
