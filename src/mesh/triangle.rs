@@ -158,6 +158,76 @@ mod tests {
         assert!(intersect(&m, &m.triangles[0], Vec3::new(0.7, 0.3, 1.0), down, 0.4).is_none());
     }
 
+    /// The test as first written: each edge's volume from freshly decoded
+    /// vertices, the edges before the plane.
+    fn reference(mesh: &Mesh, t: &Triangle, org: Vec3, dir: Vec3, tmax: f64) -> Option<(f64, Vec3)> {
+        let side = |a: u32, b: u32| {
+            let (lo, hi, flip) = if a > b { (b, a, -1) } else { (a, b, 1) };
+            let p = mesh.position(lo) - org;
+            let q = mesh.position(hi) - org;
+            let vol = p.x * (q.y * dir.z - q.z * dir.y) + p.y * (q.z * dir.x - q.x * dir.z) + p.z * (q.x * dir.y - q.y * dir.x);
+            if vol > 0.0 { flip } else { -flip }
+        };
+        let [i0, i1, i2] = t.v;
+        let s1 = side(i0, i1);
+        if s1 != side(i1, i2) || s1 != side(i2, i0) {
+            return None;
+        }
+        let (v0, v1, v2) = (mesh.position(i0), mesh.position(i1), mesh.position(i2));
+        let normal = (v0 - v2).cross(v1 - v0);
+        let along = dir.dot(normal);
+        if along == 0.0 {
+            return None;
+        }
+        let d = (v0 - org).dot(normal) / along;
+        if d <= FTINY || d >= tmax {
+            return None;
+        }
+        Some((d, normal))
+    }
+
+    #[test]
+    fn plane_first_gives_the_edge_first_results_bit_for_bit() {
+        let mut seed = 7u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        // A bumpy 6 × 6 grid of vertices, two triangles a cell, with both
+        // windings and vertex numbers out of order.
+        let n = 6u32;
+        let verts: Vec<Vec3> =
+            (0..n * n).map(|k| Vec3::new(0.1 + 0.15 * (k % n) as f64, 0.1 + 0.15 * (k / n) as f64, 0.3 + 0.2 * rnd())).collect();
+        let mut tris = Vec::new();
+        for y in 0..n - 1 {
+            for x in 0..n - 1 {
+                let (a, b, c, d) = (y * n + x, y * n + x + 1, (y + 1) * n + x + 1, (y + 1) * n + x);
+                tris.push(if (x + y) % 2 == 0 { [a, b, c] } else { [c, b, a] });
+                tris.push([a, c, d]);
+            }
+        }
+        let m = mesh(&verts, &tris);
+        let mut hits = 0;
+        for k in 0..20000 {
+            let org = Vec3::new(rnd(), rnd(), 1.0 + rnd());
+            // Aim at vertices and edge midpoints too, where ties are.
+            let target = match k % 3 {
+                0 => m.position((rnd() * (n * n) as f64) as u32 % (n * n)),
+                1 => (m.position(tris[k % tris.len()][0]) + m.position(tris[k % tris.len()][1])) * 0.5,
+                _ => Vec3::new(rnd(), rnd(), 0.4),
+            };
+            let dir = (target - org).normalize();
+            let tmax = if k % 5 == 0 { 1.0 + rnd() } else { 1e30 };
+            for t in &m.triangles {
+                let got = intersect(&m, t, org, dir, tmax);
+                let want = reference(&m, t, org, dir, tmax);
+                assert_eq!(got.map(|(d, n)| (d.to_bits(), n.to_array().map(f64::to_bits))), want.map(|(d, n)| (d.to_bits(), n.to_array().map(f64::to_bits))));
+                hits += got.is_some() as usize;
+            }
+        }
+        assert!(hits > 5000, "{hits} hits");
+    }
+
     #[test]
     fn barycentric_weights_reproduce_the_point() {
         let v = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(2.0, 0.0, 0.3), Vec3::new(0.0, 1.0, -0.2)];
