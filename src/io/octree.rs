@@ -507,22 +507,41 @@ pub struct OctreeOut<'a> {
 
 /// The bytes of an octree file, as oconv writes them.
 pub fn encode_octree(o: &OctreeOut) -> Vec<u8> {
+    let frozen = o.frozen.then_some(o.scene);
+    encode_parts(o.header, o.cube, o.files, o.scene.len(), o.tree, frozen)
+}
+
+/// The bytes of a non-frozen octree of `nobjects` objects (whose scene
+/// need not be at hand).
+pub fn encode_octree_unfrozen(header: &[String], cube: &Cube, files: &[String], nobjects: usize, tree: &OctNode) -> Vec<u8> {
+    encode_parts(header, cube, files, nobjects, tree, None)
+}
+
+fn encode_parts(
+    header: &[String],
+    cube: &Cube,
+    files: &[String],
+    nobjects: usize,
+    tree: &OctNode,
+    frozen: Option<&Scene>,
+) -> Vec<u8> {
     let mut out = Vec::new();
-    write_header(&mut out, o.header, OCTREE_FORMAT);
+    write_header(&mut out, header, OCTREE_FORMAT);
     put_int(&mut out, OCTMAGIC + WRITE_WIDTH as i64, 2);
-    for s in &o.cube.strings {
+    for s in &cube.strings {
         put_str(&mut out, s);
     }
-    if !o.frozen {
-        for f in o.files {
+    if frozen.is_none() {
+        for f in files {
             put_str(&mut out, f);
         }
     }
     put_str(&mut out, "");
-    put_int(&mut out, o.scene.len() as i64, WRITE_WIDTH);
-    put_tree(&mut out, o.tree);
-    if o.frozen {
-        put_scene(&mut out, o.scene);
+    put_int(&mut out, nobjects as i64, WRITE_WIDTH);
+    out.reserve_exact(tree_bytes(tree));
+    put_tree(&mut out, tree);
+    if let Some(scene) = frozen {
+        put_scene(&mut out, scene);
     }
     out
 }
@@ -532,10 +551,11 @@ pub fn put_tree(out: &mut Vec<u8>, node: &OctNode) {
     match node {
         OctNode::Empty => out.push(OT_EMPTY),
         OctNode::Full(set) => {
+            out.reserve(1 + WRITE_WIDTH * (set.len() + 1));
             out.push(OT_FULL);
-            put_int(out, set.len() as i64, WRITE_WIDTH);
+            put_word(out, set.len() as u64);
             for &i in set.iter() {
-                put_int(out, i as i64, WRITE_WIDTH);
+                put_word(out, i as u64);
             }
         }
         OctNode::Tree(kids) => {
@@ -545,6 +565,21 @@ pub fn put_tree(out: &mut Vec<u8>, node: &OctNode) {
             }
         }
     }
+}
+
+/// How many bytes `put_tree` writes for `node`.
+fn tree_bytes(node: &OctNode) -> usize {
+    match node {
+        OctNode::Empty => 1,
+        OctNode::Full(set) => 1 + WRITE_WIDTH * (set.len() + 1),
+        OctNode::Tree(kids) => 1 + kids.iter().map(tree_bytes).sum::<usize>(),
+    }
+}
+
+/// `put_int(out, v, WRITE_WIDTH)` as one slice: its low bytes, most
+/// significant first.
+fn put_word(out: &mut Vec<u8>, v: u64) {
+    out.extend_from_slice(&v.to_be_bytes()[8 - WRITE_WIDTH..]);
 }
 
 /// The frozen scene section with the 6.0a type table.

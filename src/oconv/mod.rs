@@ -9,14 +9,15 @@ mod volume;
 
 use crate::error::{warning, Error, Result};
 use crate::io::header::{command_line, RADIANCE_ID};
-use crate::io::octree::{encode_octree, read_octree, Cube, OctNode, OctreeOut};
+use crate::io::octree::{encode_octree, encode_octree_unfrozen, read_octree, Cube, OctNode, OctreeOut};
 use std::cell::{OnceCell, RefCell};
 
 use crate::scene::{ObjIndex, ObjType, Object, Scene, SceneReader};
 use crate::{Vec3, FTINY};
 
 use bounds::{BBox, OMARGIN};
-use overlap::{cone_setup, face_setup, sphere_args, sphere_setup};
+use overlap::{cone_setup, face_prepare, face_setup, sphere_args, sphere_setup};
+use rayon::prelude::*;
 use tree::{combine, Geom, TreeBuilder};
 use volume::VolumeFiles;
 
@@ -94,11 +95,26 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
         freeze = true;
     }
 
-    let mut geoms: Vec<Geom> = Vec::with_capacity(scene.len());
+    // Polygons (most of a big scene) are set up in parallel, their
+    // warnings given after in order; the rest in order.
+    let (mut cells, mut notes) = (Vec::new(), Vec::new());
+    scene.objects[start..].par_iter().map(prepare_polygon).unzip_into_vecs(&mut cells, &mut notes);
+    if start > 0 {
+        let new = std::mem::take(&mut cells);
+        cells = (0..start).map(|_| OnceCell::new()).chain(new).collect();
+    }
     let mut bbox = BBox::default();
     let mut files_read = VolumeFiles::default();
-    for o in &mut scene.objects[start..] {
-        geoms.push(bound_object(o, &mut bbox, &mut files_read)?);
+    for ((o, cell), note) in scene.objects[start..].iter_mut().zip(&mut cells[start..]).zip(notes) {
+        match (cell.get(), note) {
+            (Some(Geom::Face(f)), FaceNote::Ready(warning)) => {
+                if let Some(w) = warning {
+                    overlap::warn_obj(o, w, true);
+                }
+                bbox.add_face(f);
+            }
+            _ => *cell = OnceCell::from(bound_object(o, &mut bbox, &mut files_read)?),
+        }
     }
     if size == 0.0 {
         (org, size) = bbox.cube();
@@ -106,9 +122,24 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
         return Err(Error::user("boundary does not encompass scene"));
     }
     let mincusize = size / opts.resolu as f64 - FTINY;
-    let mut cells: Vec<OnceCell<Geom>> = (0..start).map(|_| OnceCell::new()).collect();
-    for (o, g) in scene.objects[start..].iter_mut().zip(geoms) {
-        cells.push(OnceCell::from(first_test_setup(o, g)?));
+    for (o, cell) in scene.objects[start..].iter_mut().zip(&mut cells[start..]) {
+        if !matches!(cell.get(), Some(Geom::Face(_))) {
+            let g = cell.take().unwrap_or(Geom::None);
+            *cell = OnceCell::from(first_test_setup(o, g)?);
+        }
+    }
+
+    let volumes: Vec<bool> =
+        scene.objects.iter().map(|o| matches!(o.otype, ObjType::Instance | ObjType::Mesh)).collect();
+    let nobjects = scene.len();
+    // Unless the octree carries its scene or old objects may yet be set
+    // up, the objects are needed after this only for the names in a set
+    // overflow message: keep those, and free the rest beside the build.
+    let mut kept_names = None;
+    if !freeze && start == 0 {
+        kept_names = Some(Names::of(&scene.objects));
+        let objects = std::mem::take(&mut scene.objects);
+        let _ = std::thread::Builder::new().spawn(move || drop(objects));
     }
 
     // Old objects set up late keep oconv's normalisations (type swaps) in
@@ -117,15 +148,17 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
     let changed: RefCell<Vec<(ObjIndex, Object)>> = RefCell::new(Vec::new());
     let files_read = RefCell::new(files_read);
     let late = |i: ObjIndex| {
-        let mut o = old[i].clone();
+        let mut o = old.get(i).ok_or_else(|| Error::internal("object set up twice"))?.clone();
         let g = old_object_setup(&mut o, &mut files_read.borrow_mut())?;
         if o != old[i] {
             changed.borrow_mut().push((i, o));
         }
         Ok(g)
     };
-    let volumes: Vec<bool> = old.iter().map(|o| matches!(o.otype, ObjType::Instance | ObjType::Mesh)).collect();
-    let names = |i: ObjIndex| old[i].name.clone();
+    let names = |i: ObjIndex| match &kept_names {
+        Some(n) => n.get(i).to_string(),
+        None => old.get(i).map_or_else(String::new, |o| o.name.clone()),
+    };
     let builder = TreeBuilder {
         geoms: &cells,
         late_setup: &late,
@@ -135,16 +168,65 @@ pub fn oconv(argv: &[String], opts: &Options, inputs: &[String]) -> Result<Vec<u
         mincusize,
         sets: Default::default(),
     };
-    for i in start..scene.len() {
-        builder.add(&mut root, org, size, i)?;
-    }
+    builder.add_all(&mut root, org, size, start..nobjects)?;
     drop(builder);
+    drop(cells);
     for (i, o) in changed.into_inner() {
         scene.objects[i] = o;
     }
     let tree = combine(root);
     let cube = Cube::new(org, size);
-    Ok(encode_octree(&OctreeOut { header: &header, cube: &cube, files: &files, scene: &scene, tree: &tree, frozen: freeze }))
+    let bytes = if freeze {
+        encode_octree(&OctreeOut { header: &header, cube: &cube, files: &files, scene: &scene, tree: &tree, frozen: true })
+    } else {
+        encode_octree_unfrozen(&header, &cube, &files, nobjects, &tree)
+    };
+    // A big tree is millions of small allocations, which take a while to
+    // free: free them beside the caller's writing (inline if no thread).
+    let _ = std::thread::Builder::new().spawn(move || drop((tree, scene)));
+    Ok(bytes)
+}
+
+/// Objects' names in one string: all that a set-overflow message needs.
+struct Names {
+    text: String,
+    ends: Vec<usize>,
+}
+
+impl Names {
+    fn of(objects: &[Object]) -> Names {
+        let mut n = Names { text: String::new(), ends: Vec::with_capacity(objects.len()) };
+        for o in objects {
+            n.text.push_str(&o.name);
+            n.ends.push(n.text.len());
+        }
+        n
+    }
+
+    fn get(&self, i: ObjIndex) -> &str {
+        let start = if i == 0 { 0 } else { self.ends.get(i - 1).copied().unwrap_or(0) };
+        let end = self.ends.get(i).copied().unwrap_or(start);
+        self.text.get(start..end).unwrap_or("")
+    }
+}
+
+/// What the parallel set-up of a polygon left to do in order.
+enum FaceNote {
+    /// Set up, with this warning to give.
+    Ready(Option<&'static str>),
+    /// Not a polygon, or one in error: set up in order.
+    Later,
+}
+
+/// A polygon's face (without its warning, which is returned), or nothing
+/// for other objects and polygons in error.
+fn prepare_polygon(o: &Object) -> (OnceCell<Geom>, FaceNote) {
+    if o.otype == ObjType::Polygon {
+        if let Ok((f, warning)) = face_prepare(o) {
+            return (OnceCell::from(Geom::Face(f)), FaceNote::Ready(warning));
+        }
+    }
+    (OnceCell::new(), FaceNote::Later)
 }
 
 /// Geometry of an object of an `-i` octree, set up (with its warnings)
@@ -210,4 +292,26 @@ fn first_test_setup(o: &mut Object, g: Geom) -> Result<Geom> {
         }
         (_, g) => g,
     })
+}
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Location;
+    use std::sync::Arc;
+
+    #[test]
+    fn names_are_kept_by_index() {
+        let obj = |name: &str| Object {
+            otype: ObjType::Polygon,
+            name: name.into(),
+            modifier: None,
+            sargs: vec![],
+            rargs: vec![],
+            loc: Location { file: Arc::from("t"), line: 1 },
+        };
+        let n = Names::of(&[obj("grey"), obj(""), obj("t1")]);
+        assert_eq!([n.get(0), n.get(1), n.get(2), n.get(3)], ["grey", "", "t1", ""]);
+    }
 }

@@ -128,7 +128,7 @@ pub fn clip(p: Vec3, q: Vec3, lo: Vec3, hi: Vec3) -> bool {
     }
 }
 
-fn warn_obj(o: &Object, what: &str, warn: bool) {
+pub(crate) fn warn_obj(o: &Object, what: &str, warn: bool) {
     if warn {
         warning(format!("{what} for {}", o.describe()));
     }
@@ -199,10 +199,41 @@ pub fn sphere_overlap(c: Vec3, r: f64, org: Vec3, size: f64) -> Overlap {
 /// Radiance allows vertices this far off the polygon's plane.
 const VERTEPS: f64 = 1e-5;
 
+/// A polygon's vertices, up to four kept in place (most polygons of big
+/// scenes are triangles or quads: one fewer allocation and pointer to
+/// follow in every overlap test).
+#[derive(Clone, Debug)]
+pub enum Verts {
+    Few(u8, [Vec3; 4]),
+    Many(Vec<Vec3>),
+}
+
+impl From<Vec<Vec3>> for Verts {
+    fn from(v: Vec<Vec3>) -> Verts {
+        if v.len() <= 4 {
+            let mut few = [Vec3::ZERO; 4];
+            few[..v.len()].copy_from_slice(&v);
+            Verts::Few(v.len() as u8, few)
+        } else {
+            Verts::Many(v)
+        }
+    }
+}
+
+impl std::ops::Deref for Verts {
+    type Target = [Vec3];
+    fn deref(&self) -> &[Vec3] {
+        match self {
+            Verts::Few(n, v) => &v[..*n as usize],
+            Verts::Many(v) => v,
+        }
+    }
+}
+
 /// A polygon as `getface` prepares it.
 #[derive(Clone, Debug)]
 pub struct Face {
-    pub verts: Vec<Vec3>,
+    pub verts: Verts,
     pub norm: Vec3,
     pub offset: f64,
     /// Half the length of the un-normalised normal sum; 0 for degenerate.
@@ -214,6 +245,15 @@ pub struct Face {
 /// Set up a polygon: drop a repeated last vertex, normal, offset, axis;
 /// warns "zero area" and "non-planar vertex" as oconv does.
 pub fn face_setup(o: &Object, warn: bool) -> Result<Face> {
+    let (f, warning) = face_prepare(o)?;
+    if let Some(w) = warning {
+        warn_obj(o, w, warn);
+    }
+    Ok(f)
+}
+
+/// `face_setup` without giving its warning: the face and the warning due.
+pub fn face_prepare(o: &Object) -> Result<(Face, Option<&'static str>)> {
     let n = o.rargs.len();
     if n < 9 || n % 3 != 0 {
         return Err(o.error("bad # arguments"));
@@ -236,8 +276,7 @@ pub fn face_setup(o: &Object, warn: bool) -> Result<Face> {
     }
     let area = normalize(&mut norm);
     if area == 0.0 {
-        warn_obj(o, "zero area", warn);
-        return Ok(Face { verts, norm, offset: 0.0, area: 0.0, ax: 0 });
+        return Ok((Face { verts: verts.into(), norm, offset: 0.0, area: 0.0, ax: 0 }, Some("zero area")));
     }
     let mut offset = dot(norm, verts[0]);
     let smalloff = offset.abs() <= VERTEPS;
@@ -253,14 +292,12 @@ pub fn face_setup(o: &Object, warn: bool) -> Result<Face> {
         offset += d1;
     }
     offset /= nv as f64;
-    if nv > 3 && badvert {
-        warn_obj(o, "non-planar vertex", warn);
-    }
+    let warning = (nv > 3 && badvert).then_some("non-planar vertex");
     let mut ax = (norm.y.abs() > norm.x.abs()) as usize;
     if norm.z.abs() > norm[ax].abs() {
         ax = 2;
     }
-    Ok(Face { verts, norm, offset, area: area * 0.5, ax })
+    Ok((Face { verts: verts.into(), norm, offset, area: area * 0.5, ax }, warning))
 }
 
 /// Is `p` (on the polygon's plane) inside the polygon (`inface`)?
@@ -276,7 +313,7 @@ pub fn face_overlap(f: &Face, org: Vec3, size: f64) -> Overlap {
     let lo = Vec3::new(org.x - FTINY, org.y - FTINY, org.z - FTINY);
     let hi = Vec3::new(lo.x + size + 2.0 * FTINY, lo.y + size + 2.0 * FTINY, lo.z + size + 2.0 * FTINY);
     let mut vloc = 0x3f;
-    for &v in &f.verts {
+    for &v in f.verts.iter() {
         let l = locate(v, lo, hi);
         if l == 0 {
             return Overlap::Hit;
@@ -316,6 +353,48 @@ pub fn face_overlap(f: &Face, org: Vec3, size: f64) -> Overlap {
         q[j] = (a[j] * d2 - b[j] * d1) / (d2 - d1);
     }
     if in_face(q, f) { Overlap::Hit } else { Overlap::Miss }
+}
+
+/// Which of the eight children of the cube (`org`, `size`) the polygon may
+/// touch: bit `i` is clear only when `face_overlap` of child `i` misses by
+/// its first check (every vertex beyond one face of the child's box), found
+/// here for all children with one pass over the vertices.
+pub fn face_kid_mask(f: &Face, org: Vec3, size: f64) -> u8 {
+    let v = &*f.verts;
+    let (mut min, mut max) = (v[0], v[0]);
+    let mut sum = 0.0;
+    for p in v {
+        for j in 0..3 {
+            min[j] = if p[j] < min[j] { p[j] } else { min[j] };
+            max[j] = if p[j] > max[j] { p[j] } else { max[j] };
+            sum += p[j];
+        }
+    }
+    if !sum.is_finite() {
+        // A NaN compares false with every bound: leave it to the exact test.
+        return 0xff;
+    }
+    let h = size * 0.5;
+    // The children allowed by each axis's lower and upper half.
+    const HALVES: [[u8; 2]; 3] = [[0x55, 0xaa], [0x33, 0xcc], [0x0f, 0xf0]];
+    let mut mask = 0xff;
+    for j in 0..3 {
+        let mut allowed = 0;
+        for (side, o) in [org[j], org[j] + h].into_iter().enumerate() {
+            // The bounds `locate` applies in `face_overlap` of that child:
+            // every vertex below, or every vertex above, misses.
+            let lo = o - FTINY;
+            let hi = lo + h + 2.0 * FTINY;
+            let (below, above) = (lo - FTINY, hi + FTINY);
+            let all_below = max[j] < below;
+            let all_above = min[j] >= below && min[j] > above;
+            if !(all_below || all_above) {
+                allowed |= HALVES[j][side];
+            }
+        }
+        mask &= allowed;
+    }
+    mask
 }
 
 // ---------------------------------------------------------------- cones
