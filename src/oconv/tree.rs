@@ -52,9 +52,13 @@ pub struct SetTable {
     slots: Vec<Option<(u64, Arc<[ObjIndex]>)>>,
 }
 
+/// Slots of a set table (a power of two): few enough that the table stays
+/// in the processor's cache, and the set it drops is still there.
+const SET_SLOTS: usize = 1 << 10;
+
 impl Default for SetTable {
     fn default() -> SetTable {
-        SetTable { slots: vec![None; 1 << 12] }
+        SetTable { slots: vec![None; SET_SLOTS] }
     }
 }
 
@@ -155,8 +159,7 @@ impl<G: Geoms> Inserter<'_, G> {
             h.write_usize(m);
         }
         let hash = h.finish();
-        let n = self.sets.slots.len();
-        let slot = &mut self.sets.slots[(hash >> 20) as usize % n];
+        let slot = &mut self.sets.slots[(hash >> 20) as usize & (SET_SLOTS - 1)];
         match slot {
             Some((sh, s)) if *sh == hash && **s == *members => s.clone(),
             _ => {
