@@ -538,8 +538,7 @@ fn encode_parts(
     }
     put_str(&mut out, "");
     put_int(&mut out, nobjects as i64, WRITE_WIDTH);
-    out.reserve_exact(tree_bytes(tree));
-    put_tree(&mut out, tree);
+    put_tree_parallel(&mut out, tree);
     if let Some(scene) = frozen {
         put_scene(&mut out, scene);
     }
@@ -563,6 +562,34 @@ pub fn put_tree(out: &mut Vec<u8>, node: &OctNode) {
             for k in kids.iter() {
                 put_tree(out, k);
             }
+        }
+    }
+}
+
+/// `put_tree`, the root's children written on separate threads when the
+/// tree is big.
+fn put_tree_parallel(out: &mut Vec<u8>, node: &OctNode) {
+    use rayon::prelude::*;
+    let bytes = tree_bytes(node);
+    match node {
+        OctNode::Tree(kids) if bytes > 1 << 20 => {
+            out.reserve_exact(bytes);
+            out.push(OT_TREE);
+            let parts: Vec<Vec<u8>> = kids
+                .par_iter()
+                .map(|k| {
+                    let mut part = Vec::with_capacity(tree_bytes(k));
+                    put_tree(&mut part, k);
+                    part
+                })
+                .collect();
+            for p in parts {
+                out.extend_from_slice(&p);
+            }
+        }
+        _ => {
+            out.reserve_exact(bytes);
+            put_tree(out, node);
         }
     }
 }
@@ -622,6 +649,22 @@ mod tests {
         assert_eq!(atof("1e"), 1.0);
         assert_eq!(atof("abc"), 0.0);
         assert_eq!(atof(".5"), 0.5);
+    }
+
+    #[test]
+    fn big_trees_are_written_as_in_order() {
+        // Over 1 MB: the children are written on separate threads.
+        let leaf = |n: usize| OctNode::Full((0..n).map(|i| i * 3 + n).collect::<Vec<_>>().into());
+        let mut kids: [OctNode; 8] = std::array::from_fn(|i| leaf(20_000 + i));
+        kids[3] = OctNode::Empty;
+        kids[5] = OctNode::Tree(Box::new(std::array::from_fn(|i| leaf(9_000 * i))));
+        let tree = OctNode::Tree(Box::new(kids));
+        let mut serial = Vec::new();
+        put_tree(&mut serial, &tree);
+        assert!(serial.len() > 1 << 20 && serial.len() == tree_bytes(&tree));
+        let mut parallel = Vec::new();
+        put_tree_parallel(&mut parallel, &tree);
+        assert!(parallel == serial);
     }
 
     #[test]
