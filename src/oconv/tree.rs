@@ -126,7 +126,7 @@ impl Geoms for Ready<'_> {
 static NO_GEOM: Geom = Geom::None;
 
 /// The depth whose cubes a parallel build fills on separate threads.
-const DEFER_DEPTH: u32 = 2;
+const DEFER_DEPTH: u32 = 3;
 
 /// Fewest objects for which a parallel build pays.
 const PARALLEL_MIN: usize = 4096;
@@ -675,8 +675,10 @@ mod tests {
                 let mut all = OctNode::Empty;
                 b.add_all_from(&mut all, org, size, 1..geoms.len(), 0).unwrap();
                 assert!(all == serial);
-                let OctNode::Tree(kids) = &serial else { panic!("a tree") };
-                let deep = kids.iter().filter(|k| matches!(k, OctNode::Tree(_))).count();
+                let mut copy = serial.clone();
+                let deep = (0..1 << (3 * (DEFER_DEPTH - 1)))
+                    .filter(|&p| matches!(node_at(&mut copy, p, DEFER_DEPTH - 1), Some(OctNode::Tree(_))))
+                    .count();
                 assert!(deep > 0, "the scene reaches the parallel depth");
             }
         }
