@@ -144,8 +144,11 @@ struct Inserter<'c, G> {
     defer: Option<&'c mut Vec<Vec<ObjIndex>>>,
     /// The last set grown by one member: (old set, member, new set). An
     /// object added to sibling cubes that share a set grows it once.
-    grown: Option<(Arc<[ObjIndex]>, ObjIndex, Arc<[ObjIndex]>)>,
+    grown: Option<Grown>,
 }
+
+/// A set, a member added to it, and the set with that member.
+type Grown = (Arc<[ObjIndex]>, ObjIndex, Arc<[ObjIndex]>);
 
 type Step = std::result::Result<(), Stop>;
 
@@ -193,11 +196,11 @@ impl<G: Geoms> Inserter<'_, G> {
     #[allow(clippy::too_many_arguments)]
     fn add_kid(&mut self, kid: &mut OctNode, org: Vec3, size: f64, i: usize, obj: ObjIndex, depth: u32, path: usize) -> Step {
         let path = path * 8 + i;
-        if depth + 1 == DEFER_DEPTH {
-            if let Some(lists) = self.defer.as_deref_mut() {
-                lists[path].push(obj);
-                return Ok(());
-            }
+        if depth + 1 == DEFER_DEPTH
+            && let Some(lists) = self.defer.as_deref_mut()
+        {
+            lists[path].push(obj);
+            return Ok(());
         }
         let (ko, ks) = child_cube(org, size, i);
         self.add(kid, ko, ks, obj, depth + 1, path)
@@ -247,10 +250,11 @@ impl<G: Geoms> Inserter<'_, G> {
             if k >= MAXSET {
                 return Err(Stop::Overflow(obj));
             }
-            if let Some((old, m, new)) = &self.grown {
-                if *m == obj && Arc::ptr_eq(old, &set) {
-                    return Ok(OctNode::Full(new.clone()));
-                }
+            if let Some((old, m, new)) = &self.grown
+                && *m == obj
+                && Arc::ptr_eq(old, &set)
+            {
+                return Ok(OctNode::Full(new.clone()));
             }
             // The new set, on the stack when small (most are: -n is 6).
             let pos = match set.binary_search(&obj) {
@@ -423,12 +427,10 @@ impl TreeBuilder<'_> {
         let ready = objs.len() >= parallel_min
             && *root == OctNode::Empty
             && self.geoms[objs.clone()].iter().all(|c| c.get().is_some());
-        if ready {
-            if let Some(tree) = self.build_parallel(org, size, objs.clone()) {
-                *root = tree;
-                return Ok(());
-            }
-            // A failure: the serial build below finds the same one first.
+        // On a failure, the serial build below finds the same one first.
+        if ready && let Some(tree) = self.build_parallel(org, size, objs.clone()) {
+            *root = tree;
+            return Ok(());
         }
         for i in objs {
             self.add(root, org, size, i)?;
