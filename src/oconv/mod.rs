@@ -221,10 +221,10 @@ enum FaceNote {
 /// A polygon's face (without its warning, which is returned), or nothing
 /// for other objects and polygons in error.
 fn prepare_polygon(o: &Object) -> (OnceCell<Geom>, FaceNote) {
-    if o.otype == ObjType::Polygon {
-        if let Ok((f, warning)) = face_prepare(o) {
-            return (OnceCell::from(Geom::Face(f)), FaceNote::Ready(warning));
-        }
+    if o.otype == ObjType::Polygon
+        && let Ok((f, warning)) = face_prepare(o)
+    {
+        return (OnceCell::from(Geom::Face(f)), FaceNote::Ready(warning));
     }
     (OnceCell::new(), FaceNote::Later)
 }
