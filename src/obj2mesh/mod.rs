@@ -284,9 +284,7 @@ fn build(
         sets: Default::default(),
     };
     let mut root = OctNode::Empty;
-    for i in first..first + ntri {
-        builder.add(&mut root, org, size, i).map_err(fail)?;
-    }
+    builder.add_all(&mut root, org, size, first..first + ntri).map_err(fail)?;
     if mesh.leftover {
         warning(format!("zero area for polygon \"t{}\"", first + ntri));
     }
