@@ -299,7 +299,6 @@ fn first_test_setup(o: &mut Object, g: Geom) -> Result<Geom> {
 mod tests {
     use super::*;
     use crate::scene::Location;
-    use std::sync::Arc;
 
     #[test]
     fn names_are_kept_by_index() {
@@ -307,9 +306,9 @@ mod tests {
             otype: ObjType::Polygon,
             name: name.into(),
             modifier: None,
-            sargs: vec![],
+            sargs: Box::default(),
             rargs: vec![],
-            loc: Location { file: Arc::from("t"), line: 1 },
+            loc: Location::new("t", 1),
         };
         let n = Names::of(&[obj("grey"), obj(""), obj("t1")]);
         assert_eq!([n.get(0), n.get(1), n.get(2), n.get(3)], ["grey", "", "t1", ""]);

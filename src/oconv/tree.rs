@@ -594,9 +594,9 @@ mod tests {
             otype: ObjType::Polygon,
             name: "p".into(),
             modifier: None,
-            sargs: vec![],
+            sargs: Box::default(),
             rargs,
-            loc: Location { file: Arc::from("t"), line: 1 },
+            loc: Location::new("t", 1),
         };
         Geom::Face(super::super::overlap::face_setup(&o, false).unwrap())
     }
@@ -626,9 +626,9 @@ mod tests {
                     otype: c,
                     name: "c".into(),
                     modifier: None,
-                    sargs: vec![],
+                    sargs: Box::default(),
                     rargs: vec![p.x, p.y, p.z, q.x, q.y, q.z, 0.01 + 0.02 * r.next()],
-                    loc: crate::scene::Location { file: Arc::from("t"), line: 1 },
+                    loc: crate::scene::Location::new("t", 1),
                 };
                 super::super::overlap::cone_setup(&mut o.clone(), false).unwrap().map_or(Geom::None, Geom::Cone)
             } else {
