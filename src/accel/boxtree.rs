@@ -144,8 +144,9 @@ impl BoxTree {
         Self::build_grouped(n, bound, leaf_run(n))
     }
 
-    /// [`build`](Self::build) with leaves of `group` primitives.
-    fn build_grouped(n: usize, bound: impl Fn(usize) -> (Vec3, Vec3), group: usize) -> (BoxTree, Vec<u32>) {
+    /// [`build`](Self::build) with leaves of `group` primitives (runs
+    /// neighbouring in Morton order when more than 1).
+    pub fn build_grouped(n: usize, bound: impl Fn(usize) -> (Vec3, Vec3), group: usize) -> (BoxTree, Vec<u32>) {
         if n == 0 {
             let empty = BoxTree {
                 tree: Tree::Empty,

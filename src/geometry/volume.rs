@@ -206,10 +206,15 @@ struct HitTriangle {
 
 impl MeshGeometry {
     pub fn new(mut mesh: Mesh, pseudo0: ObjIndex) -> MeshGeometry {
-        let (tree, order) = BoxTree::build(mesh.triangles.len(), |k| {
+        // A mesh triangle is a small record (40 bytes, not a 112-byte
+        // shape and its object), so the builder's working memory is not
+        // its peak: single-triangle leaves up to 500k, pairs above (each
+        // leaf tested is a triangle the ray's box reached).
+        let n = mesh.triangles.len();
+        let (tree, order) = BoxTree::build_grouped(n, |k| {
             let v = mesh.triangles[k].v.map(|i| mesh.position(i));
             (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2]))
-        });
+        }, if n > 500_000 { 2 } else { 1 });
         mesh.triangles = order.iter().map(|&i| mesh.triangles[i as usize]).collect();
         let hits = mesh
             .triangles
