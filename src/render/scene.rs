@@ -216,12 +216,6 @@ impl RenderScene {
         rs.plain_emitters = rs.sources.iter().map(|src| rs.plain_emitter(src.obj)).collect();
         rs.has_refractors = (0..rs.scene.len())
             .any(|o| rs.surface_shader(o).is_some_and(|m| matches!(m.model, Model::Dielectric(_))));
-        // Cast now, with every core (its sources cast at once), not on the
-        // first direct calculation, where the other render threads would
-        // wait for one.
-        if !rs.sources.is_empty() {
-            rs.shadow_cache();
-        }
         Ok(rs)
     }
 

@@ -163,22 +163,11 @@ impl ShadowCache {
                 Some(cached)
             })
             .collect();
-        let mut initial = vec![NO_BLOCKER; offset];
-        // Each source's cells are its own: the sources cast at once, each in
-        // Radiance's order within its cells.
-        let mut cells: Vec<(usize, &Cached, &mut [u32])> = Vec::new();
-        let mut rest: &mut [u32] = &mut initial;
-        for (sn, c) in sources.iter().enumerate().take(MAX2SHADE) {
-            let Some(c) = c else { continue };
-            let (mine, others) = std::mem::take(&mut rest).split_at_mut(c.layout.cells());
-            cells.push((sn, c, mine));
-            rest = others;
+        let mut cache = ShadowCache { sources, initial: vec![NO_BLOCKER; offset] };
+        for sn in 0..rs.sources.len().min(MAX2SHADE) {
+            cache.cast_from(rs, sn);
         }
-        {
-            use rayon::prelude::*;
-            cells.into_par_iter().for_each(|(sn, c, mine)| cast_from(rs, sn, &c.layout, mine));
-        }
-        ShadowCache { sources, initial }
+        cache
     }
 
     /// The table a thread starts from.
@@ -192,88 +181,88 @@ impl ShadowCache {
         let c = self.sources.get(sn)?.as_ref()?;
         Some(c.offset + c.layout.cell(org, dir)?)
     }
-}
 
-/// Cast source `sn`'s setup rays, one through every cell of `layout`,
-/// in Radiance's order (a later ray's blocker replaces an earlier one's
-/// in a shared cell), into the source's `cells`.
-fn cast_from(rs: &RenderScene, sn: usize, layout: &Layout, cells: &mut [u32]) {
-    let src = &rs.sources[sn];
-    let at = |k: usize| 2.0 / SHADCACHE as f64 * (k as f64 + 0.5) - 1.0;
-    let mut cast = |org: Vec3, dir: Vec3| cast_one(rs, sn, layout, cells, org, dir);
-    match *layout {
-        Layout::Distant { ax, origin, e1, e2, .. } => {
-            let (ax1, ax2) = ((ax + 1) % 3, (ax + 2) % 3);
-            let n = (2 * SHADCACHE) as f64;
-            for i in (0..2 * SHADCACHE).rev() {
-                for j in (0..2 * SHADCACHE).rev() {
-                    let mut org = origin;
-                    org[ax1] += (i as f64 + 0.5) / (n * e1);
-                    org[ax2] += (j as f64 + 0.5) / (n * e2);
-                    cast(org, -src.center);
-                }
-            }
-        }
-        Layout::Flat { u, v, n } => {
-            let org = src.center + n * (0.01 * src.radius);
-            for i in (0..SHADCACHE).rev() {
-                for j in (0..SHADCACHE).rev() {
-                    let dir = n + u * at(i) + v * at(j);
-                    cast(org, normalize(dir).0);
-                }
-            }
-            for k in (0..2).rev() {
-                for i in (0..SHADCACHE).rev() {
-                    for j in (0..SHADCACHE >> 1).rev() {
-                        let side = if k == 1 { u + v * at(i) } else { v + u * at(i) };
-                        let up = 1.0 - 2.0 / SHADCACHE as f64 * (j as f64 + 0.5);
-                        let dir = normalize(side + n * up).0;
-                        cast(org, dir);
-                        // The same direction mirrored through the normal.
-                        let d = 2.0 * dir.dot(n);
-                        cast(org, n * d - dir);
+    /// Cast source `sn`'s setup rays, one through every cell, in Radiance's
+    /// order (a later ray's blocker replaces an earlier one's in a shared
+    /// cell).
+    fn cast_from(&mut self, rs: &RenderScene, sn: usize) {
+        let Some(c) = self.sources[sn].clone() else { return };
+        let src = &rs.sources[sn];
+        let at = |k: usize| 2.0 / SHADCACHE as f64 * (k as f64 + 0.5) - 1.0;
+        match c.layout {
+            Layout::Distant { ax, origin, e1, e2, .. } => {
+                let (ax1, ax2) = ((ax + 1) % 3, (ax + 2) % 3);
+                let n = (2 * SHADCACHE) as f64;
+                for i in (0..2 * SHADCACHE).rev() {
+                    for j in (0..2 * SHADCACHE).rev() {
+                        let mut org = origin;
+                        org[ax1] += (i as f64 + 0.5) / (n * e1);
+                        org[ax2] += (j as f64 + 0.5) / (n * e2);
+                        self.cast(rs, sn, org, -src.center);
                     }
                 }
             }
-        }
-        Layout::Sphere => {
-            for k in (0..6).rev() {
-                let (ax, ax1, ax2) = (k % 3, (k + 1) % 3, (k + 2) % 3);
+            Layout::Flat { u, v, n } => {
+                let org = src.center + n * (0.01 * src.radius);
                 for i in (0..SHADCACHE).rev() {
                     for j in (0..SHADCACHE).rev() {
-                        let mut dir = Vec3::ZERO;
-                        dir[ax] = if k < 3 { 1.0 } else { -1.0 };
-                        dir[ax1] = at(i);
-                        dir[ax2] = at(j);
-                        let dir = normalize(dir).0;
-                        cast(src.center + dir * (1.05 * src.radius), dir);
+                        let dir = n + u * at(i) + v * at(j);
+                        self.cast(rs, sn, org, normalize(dir).0);
+                    }
+                }
+                for k in (0..2).rev() {
+                    for i in (0..SHADCACHE).rev() {
+                        for j in (0..SHADCACHE >> 1).rev() {
+                            let side = if k == 1 { u + v * at(i) } else { v + u * at(i) };
+                            let up = 1.0 - 2.0 / SHADCACHE as f64 * (j as f64 + 0.5);
+                            let dir = normalize(side + n * up).0;
+                            self.cast(rs, sn, org, dir);
+                            // The same direction mirrored through the normal.
+                            let d = 2.0 * dir.dot(n);
+                            self.cast(rs, sn, org, n * d - dir);
+                        }
+                    }
+                }
+            }
+            Layout::Sphere => {
+                for k in (0..6).rev() {
+                    let (ax, ax1, ax2) = (k % 3, (k + 1) % 3, (k + 2) % 3);
+                    for i in (0..SHADCACHE).rev() {
+                        for j in (0..SHADCACHE).rev() {
+                            let mut dir = Vec3::ZERO;
+                            dir[ax] = if k < 3 { 1.0 } else { -1.0 };
+                            dir[ax1] = at(i);
+                            dir[ax2] = at(j);
+                            let dir = normalize(dir).0;
+                            self.cast(rs, sn, src.center + dir * (1.05 * src.radius), dir);
+                        }
                     }
                 }
             }
         }
     }
-}
 
-/// One setup ray away from source `sn` (`castshadow`): past every
-/// surface that is no reliable blocker, up to the first that is, which
-/// is recorded in the cell of the ray that would come back along it.
-fn cast_one(rs: &RenderScene, sn: usize, layout: &Layout, cells: &mut [u32], org: Vec3, dir: Vec3) {
-    let src = &rs.sources[sn];
-    let mut org = org;
-    let mut cast = 1;
-    while let Some(h) = crate::render::trace::nearest_hit(rs, org, dir, FHUGE) {
-        let point = org + dir * h.t;
-        if reliable_blocker(rs, src, h.obj) {
-            // Aimed at the source from a unit length back along the ray.
-            if let Some(s) = layout.cell(point - dir, -dir) {
-                cells[s] = h.obj as u32;
+    /// One setup ray away from source `sn` (`castshadow`): past every
+    /// surface that is no reliable blocker, up to the first that is, which
+    /// is recorded in the cell of the ray that would come back along it.
+    fn cast(&mut self, rs: &RenderScene, sn: usize, org: Vec3, dir: Vec3) {
+        let src = &rs.sources[sn];
+        let mut org = org;
+        let mut cast = 1;
+        while let Some(h) = crate::render::trace::nearest_hit(rs, org, dir, FHUGE) {
+            let point = org + dir * h.t;
+            if reliable_blocker(rs, src, h.obj) {
+                // Aimed at the source from a unit length back along the ray.
+                if let Some(s) = self.slot(sn, point - dir, -dir) {
+                    self.initial[s] = h.obj as u32;
+                }
+                break;
             }
-            break;
+            org = point + dir * (10.0 * FTINY);
+            cast += 1;
         }
-        org = point + dir * (10.0 * FTINY);
-        cast += 1;
+        crate::render::ray_count::add(cast);
     }
-    crate::render::ray_count::add(cast);
 }
 
 /// A source's layout, or `None` for the sources Radiance does not cache.
