@@ -87,6 +87,26 @@ fn first_on_path(name: &str) -> Option<PathBuf> {
     })
 }
 
+/// Run a `!command` line (with its `!`) as the scene reader and xform do:
+/// here when [`run`] can, else through `sh -c` (standard input and error
+/// inherited, standard output captured). The error is the shell's failure
+/// to start.
+pub fn run_or_shell(line: &[u8]) -> std::io::Result<Ran> {
+    if let Some(ran) = run(line) {
+        return Ok(ran);
+    }
+    use std::os::unix::ffi::OsStrExt;
+    use std::process::{Command, Stdio};
+    let output = Command::new("/bin/sh")
+        .arg("-c")
+        .arg(std::ffi::OsStr::from_bytes(line.get(1..).unwrap_or_default()))
+        .stdin(Stdio::inherit())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .output()?;
+    Ok(Ran { stdout: output.stdout, success: output.status.success() })
+}
+
 /// Run `line` (a `!command`, with its `!`) here if it is a pipeline of our
 /// own generators; None when it must go to the shell. Messages go to
 /// standard error as the programs would print them.

@@ -10,7 +10,6 @@
 
 use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Stdio};
 
 use crate::error::{Error, Result};
 use crate::io::cformat::format_gw;
@@ -605,21 +604,8 @@ impl<'o> Session<'o> {
             return self.emit(&out);
         }
         self.out.flush().map_err(|e| Error::io("write error", &e))?;
-        let (stdout, success) = match super::inline::run(line) {
-            Some(ran) => (ran.stdout, ran.success),
-            None => {
-                use std::os::unix::ffi::OsStrExt;
-                let output = Command::new("/bin/sh")
-                    .arg("-c")
-                    .arg(std::ffi::OsStr::from_bytes(&line[1..]))
-                    .stdin(Stdio::inherit())
-                    .stdout(Stdio::piped())
-                    .stderr(Stdio::inherit())
-                    .output()
-                    .map_err(|_| raw_error(format!("{prog}: ({fname}): cannot execute \"{shown}\"\n")))?;
-                (output.stdout, output.status.success())
-            }
-        };
+        let super::inline::Ran { stdout, success } = super::inline::run_or_shell(line)
+            .map_err(|_| raw_error(format!("{prog}: ({fname}): cannot execute \"{shown}\"\n")))?;
         self.transform_text(run, &shown, &stdout)?;
         if !success {
             eprintln!("{prog}: ({fname}): warning - bad status from \"{shown}\"");

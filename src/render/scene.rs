@@ -188,7 +188,6 @@ impl RenderScene {
                 o.rargs = Vec::new();
             }
         }
-        scene.objects.shrink_to_fit();
         let ambient = crate::ambient::compute::cache_for(cube.0, cube.1, &options);
         let ambient_set = crate::ambient::compute::AmbientSet::new(&scene, &options.ambient_modifiers);
         let mut rs = RenderScene {

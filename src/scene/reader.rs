@@ -6,8 +6,6 @@
 //! (empty inputs, failed commands) go through [`warning`].
 
 use std::io::Read;
-use std::os::unix::ffi::OsStrExt;
-use std::process::{Command, Stdio};
 use std::sync::Arc;
 
 use crate::error::{warning, Error, Result};
@@ -172,21 +170,8 @@ impl SceneReader {
     /// Run a `!command` line (given with its `!`) and read its output.
     fn run_command(&mut self, line: &[u8]) -> Result<()> {
         let name = text(line);
-        let (stdout, success) = match crate::generators::inline::run(line) {
-            Some(ran) => (ran.stdout, ran.success),
-            None => {
-                let shell_text = std::ffi::OsStr::from_bytes(line.get(1..).unwrap_or_default());
-                let output = Command::new("/bin/sh")
-                    .arg("-c")
-                    .arg(shell_text)
-                    .stdin(Stdio::inherit())
-                    .stdout(Stdio::piped())
-                    .stderr(Stdio::inherit())
-                    .output()
-                    .map_err(|e| Error::system(format!("cannot execute \"{name}\": {}", crate::error::strerror(&e))))?;
-                (output.stdout, output.status.success())
-            }
-        };
+        let crate::generators::inline::Ran { stdout, success } = crate::generators::inline::run_or_shell(line)
+            .map_err(|e| Error::system(format!("cannot execute \"{name}\": {}", crate::error::strerror(&e))))?;
         let before = self.scene.len();
         self.parse(&stdout, &Arc::from(name.as_str()))?;
         if !success {
