@@ -72,14 +72,31 @@ impl Triangle {
 /// E all have one sign.
 #[inline]
 pub(crate) fn edge_test(vertices: &[Vec3], ax: usize, p: Vec3) -> Option<bool> {
-    let u = (ax + 1) % 3;
-    let w = (u + 1) % 3;
-    let (x, y) = (p[u], p[w]);
+    // Projected along `ax`: u = ax + 1, w = ax + 2 (mod 3), as constants so
+    // the coordinates are plain loads.
+    match ax {
+        0 => edge_test_in::<1, 2>(vertices, p),
+        1 => edge_test_in::<2, 0>(vertices, p),
+        _ => edge_test_in::<0, 1>(vertices, p),
+    }
+}
+
+#[inline(always)]
+fn edge_test_in<const U: usize, const W: usize>(vertices: &[Vec3], p: Vec3) -> Option<bool> {
+    let (x, y) = (p.to_array()[U], p.to_array()[W]);
+    let at = |v: &Vec3| {
+        let a = v.to_array();
+        (a[U] - x, a[W] - y)
+    };
     let grow = 2.0 * FTINY;
     let (mut umin, mut umax, mut wmin, mut wmax) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    // `a < b` picks as f64::min does here (no bound is ever NaN; a NaN
+    // coordinate is passed over by both), in one instruction.
+    let lower = |a: f64, b: f64| if a < b { a } else { b };
+    let upper = |a: f64, b: f64| if a > b { a } else { b };
     for v in vertices {
-        let (du, dw) = (v[u] - x, v[w] - y);
-        (umin, umax, wmin, wmax) = (umin.min(du), umax.max(du), wmin.min(dw), wmax.max(dw));
+        let (du, dw) = at(v);
+        (umin, umax, wmin, wmax) = (lower(du, umin), upper(du, umax), lower(dw, wmin), upper(dw, wmax));
     }
     if umin > grow || umax < -grow || wmin > grow || wmax < -grow {
         return Some(false);
@@ -87,10 +104,9 @@ pub(crate) fn edge_test(vertices: &[Vec3], ax: usize, p: Vec3) -> Option<bool> {
     let s = (umax - umin).max(wmax - wmin) + grow;
     let margin = 2.0 * FTINY * (s + 1.0) + 16.0 * f64::EPSILON * s * s;
     let (mut pos, mut neg) = (false, false);
-    let last = vertices.last()?;
-    let mut prev = (last[u] - x, last[w] - y);
+    let mut prev = at(vertices.last()?);
     for v in vertices {
-        let cur = (v[u] - x, v[w] - y);
+        let cur = at(v);
         let e = prev.0 * cur.1 - prev.1 * cur.0;
         if e.abs() <= margin {
             return None;

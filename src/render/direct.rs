@@ -53,6 +53,9 @@ pub struct DirectBuffers {
     cells: Vec<Cell>,
     /// The function evaluator's state between rays.
     pub(crate) eval_state: crate::cal::EvalState,
+    /// Scratch for sorting contributions.
+    order: Vec<u64>,
+    sorted: Vec<Contribution>,
     /// round(n^dc) for small n, and the `-dc` it was made for.
     checks: Vec<usize>,
     checks_for: f64,
@@ -79,6 +82,22 @@ impl DirectBuffers {
         self.scene = rs.id;
         self.stats = vec![HitStats::new(); rs.sources.len()];
         self.blockers = rs.shadow_cache().initial().to_vec();
+    }
+
+    /// Sort `contribs` brightest first, keeping the order of ties (a stable
+    /// sort by [`f32::total_cmp`], descending), by sorting 8-byte keys.
+    fn sort_brightest_first(&mut self, contribs: &mut Vec<Contribution>) {
+        // f32's total order as an unsigned key, then reversed.
+        let key = |b: f32| {
+            let bits = b.to_bits();
+            !(if bits >> 31 == 1 { !bits } else { bits | 1 << 31 })
+        };
+        self.order.clear();
+        self.order.extend(contribs.iter().enumerate().map(|(i, c)| u64::from(key(c.brightness)) << 32 | i as u64));
+        self.order.sort_unstable();
+        self.sorted.clear();
+        self.sorted.extend(self.order.iter().map(|&k| contribs[k as u32 as usize]));
+        std::mem::swap(contribs, &mut self.sorted);
     }
 
     /// Does the blocker cached in `slot` stop this sample before its source
@@ -182,7 +201,7 @@ impl Tracer<'_> {
             return;
         }
         // 2. Brightest first, then suffix sums.
-        contribs.sort_by(|a, b| b.brightness.total_cmp(&a.brightness));
+        self.buffers.sort_brightest_first(contribs);
         for k in (1..contribs.len()).rev() {
             contribs[k - 1].brightness += contribs[k].brightness;
         }
@@ -349,6 +368,38 @@ mod tests {
             .iter()
             .map(|&source| SourceSample { source, dir: crate::Vec3::Z, omega: 1.0, distance: 1.0, whole: true })
             .collect()
+    }
+
+    /// The key sort is the stable descending sort by `total_cmp`: ties
+    /// keep their order, signed zeros, infinities and NaNs included.
+    #[test]
+    fn contributions_sort_as_a_stable_sort_by_total_cmp() {
+        let of = |b: f32, i: usize| Contribution {
+            source: i,
+            sample: i,
+            dir: crate::Vec3::Z,
+            coef: Color::ZERO,
+            value: Color::ZERO,
+            brightness: b,
+            distance: 1.0,
+            slot: None,
+        };
+        let values = [1.0, 0.5, 1.0, f32::INFINITY, 0.0, -0.0, 2.5e-8, f32::NAN, -f32::NAN, 0.5, f32::MIN_POSITIVE, 3.0, 1.0];
+        let mut seed = 7u32;
+        let mut buffers = DirectBuffers::default();
+        for n in [0, 1, 2, 13, 40, 300] {
+            let mut contribs: Vec<Contribution> = (0..n)
+                .map(|i| {
+                    seed = seed.wrapping_mul(1664525).wrapping_add(1013904223);
+                    of(values[(seed >> 16) as usize % values.len()], i)
+                })
+                .collect();
+            let mut expected = contribs.clone();
+            expected.sort_by(|a, b| b.brightness.total_cmp(&a.brightness));
+            buffers.sort_brightest_first(&mut contribs);
+            let ids = |v: &[Contribution]| v.iter().map(|c| c.source).collect::<Vec<_>>();
+            assert_eq!(ids(&contribs), ids(&expected));
+        }
     }
 
     #[test]

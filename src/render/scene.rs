@@ -248,13 +248,16 @@ impl RenderScene {
     /// The colour of a surface's emitting material when that is all there
     /// is to shading a shadow ray aimed at it (Emitter::shade for a light
     /// or glow named directly, without patterns; spotlights test their
-    /// cone, illums may show their alternate).
+    /// cone). An illum counts too: a shadow ray aimed at it, as these are,
+    /// sees its light, never its alternate.
     fn plain_emitter(&self, obj: ObjIndex) -> Option<crate::Color> {
         let Some(Shader::Material(i)) = self.shaders[self.scene.objects[obj].modifier?] else { return None };
         let m = &self.materials[i];
         match &m.model {
             Model::Emitter(e)
-                if m.omod.is_none() && e.spot.is_none() && matches!(e.kind, EmitterKind::Light | EmitterKind::Glow) =>
+                if m.omod.is_none()
+                    && e.spot.is_none()
+                    && matches!(e.kind, EmitterKind::Light | EmitterKind::Glow | EmitterKind::Illum) =>
             {
                 Some(e.color)
             }

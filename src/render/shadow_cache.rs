@@ -132,6 +132,12 @@ fn major_axis(v: Vec3) -> usize {
     ax
 }
 
+/// What one source's setup rays found: its cells, and how many rays.
+struct Cast {
+    cells: Vec<u32>,
+    rays: u64,
+}
+
 /// One cached source: its layout and where its cells start in the table.
 #[derive(Clone, Debug)]
 struct Cached {
@@ -164,9 +170,40 @@ impl ShadowCache {
             })
             .collect();
         let mut cache = ShadowCache { sources, initial: vec![NO_BLOCKER; offset] };
-        for sn in 0..rs.sources.len().min(MAX2SHADE) {
-            cache.cast_from(rs, sn);
+        // Each source's rays fill only its own cells, so the sources are
+        // cast on threads of their own (not the render pool's: a waiting
+        // worker could otherwise take up a render task that asks for this
+        // very cache) and the table comes out as one thread would make it.
+        let cast = rs.sources.len().min(MAX2SHADE);
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let threads = rayon::current_num_threads().clamp(1, cast.max(1));
+        let found: Vec<(usize, Vec<u32>, u64)> = std::thread::scope(|scope| {
+            let workers: Vec<_> = (0..threads)
+                .map(|_| {
+                    scope.spawn(|| {
+                        let mut mine = Vec::new();
+                        loop {
+                            let sn = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                            if sn >= cast {
+                                return mine;
+                            }
+                            if let Some((cells, rays)) = cache.cast_from(rs, sn) {
+                                mine.push((sn, cells, rays));
+                            }
+                        }
+                    })
+                })
+                .collect();
+            workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
+        });
+        let mut rays = 0;
+        for (sn, cells, n) in found {
+            if let Some(c) = &cache.sources[sn] {
+                cache.initial[c.offset..c.offset + cells.len()].copy_from_slice(&cells);
+            }
+            rays += n;
         }
+        crate::render::ray_count::add(rays);
         cache
     }
 
@@ -184,9 +221,11 @@ impl ShadowCache {
 
     /// Cast source `sn`'s setup rays, one through every cell, in Radiance's
     /// order (a later ray's blocker replaces an earlier one's in a shared
-    /// cell).
-    fn cast_from(&mut self, rs: &RenderScene, sn: usize) {
-        let Some(c) = self.sources[sn].clone() else { return };
+    /// cell): the source's cells and the rays cast, or `None` when it has
+    /// no cache.
+    fn cast_from(&self, rs: &RenderScene, sn: usize) -> Option<(Vec<u32>, u64)> {
+        let c = self.sources[sn].as_ref()?;
+        let mut out = Cast { cells: vec![NO_BLOCKER; c.layout.cells()], rays: 0 };
         let src = &rs.sources[sn];
         let at = |k: usize| 2.0 / SHADCACHE as f64 * (k as f64 + 0.5) - 1.0;
         match c.layout {
@@ -198,7 +237,7 @@ impl ShadowCache {
                         let mut org = origin;
                         org[ax1] += (i as f64 + 0.5) / (n * e1);
                         org[ax2] += (j as f64 + 0.5) / (n * e2);
-                        self.cast(rs, sn, org, -src.center);
+                        self.cast(rs, sn, org, -src.center, &mut out);
                     }
                 }
             }
@@ -207,7 +246,7 @@ impl ShadowCache {
                 for i in (0..SHADCACHE).rev() {
                     for j in (0..SHADCACHE).rev() {
                         let dir = n + u * at(i) + v * at(j);
-                        self.cast(rs, sn, org, normalize(dir).0);
+                        self.cast(rs, sn, org, normalize(dir).0, &mut out);
                     }
                 }
                 for k in (0..2).rev() {
@@ -216,10 +255,10 @@ impl ShadowCache {
                             let side = if k == 1 { u + v * at(i) } else { v + u * at(i) };
                             let up = 1.0 - 2.0 / SHADCACHE as f64 * (j as f64 + 0.5);
                             let dir = normalize(side + n * up).0;
-                            self.cast(rs, sn, org, dir);
+                            self.cast(rs, sn, org, dir, &mut out);
                             // The same direction mirrored through the normal.
                             let d = 2.0 * dir.dot(n);
-                            self.cast(rs, sn, org, n * d - dir);
+                            self.cast(rs, sn, org, n * d - dir, &mut out);
                         }
                     }
                 }
@@ -234,18 +273,19 @@ impl ShadowCache {
                             dir[ax1] = at(i);
                             dir[ax2] = at(j);
                             let dir = normalize(dir).0;
-                            self.cast(rs, sn, src.center + dir * (1.05 * src.radius), dir);
+                            self.cast(rs, sn, src.center + dir * (1.05 * src.radius), dir, &mut out);
                         }
                     }
                 }
             }
         }
+        Some((out.cells, out.rays))
     }
 
     /// One setup ray away from source `sn` (`castshadow`): past every
     /// surface that is no reliable blocker, up to the first that is, which
     /// is recorded in the cell of the ray that would come back along it.
-    fn cast(&mut self, rs: &RenderScene, sn: usize, org: Vec3, dir: Vec3) {
+    fn cast(&self, rs: &RenderScene, sn: usize, org: Vec3, dir: Vec3, out: &mut Cast) {
         let src = &rs.sources[sn];
         let mut org = org;
         let mut cast = 1;
@@ -253,15 +293,15 @@ impl ShadowCache {
             let point = org + dir * h.t;
             if reliable_blocker(rs, src, h.obj) {
                 // Aimed at the source from a unit length back along the ray.
-                if let Some(s) = self.slot(sn, point - dir, -dir) {
-                    self.initial[s] = h.obj as u32;
+                if let Some(c) = self.sources[sn].as_ref().and_then(|c| c.layout.cell(point - dir, -dir)) {
+                    out.cells[c] = h.obj as u32;
                 }
                 break;
             }
             org = point + dir * (10.0 * FTINY);
             cast += 1;
         }
-        crate::render::ray_count::add(cast);
+        out.rays += cast;
     }
 }
 
@@ -408,5 +448,32 @@ mod tests {
         assert!(!is_opaque(&m(ObjType::Mixfunc, &[])));
         assert!(is_opaque(&m(ObjType::BRTDfunc, &["r", "g", "b", "0", "0", "0", "0", "0", "0", "0"])));
         assert!(!is_opaque(&m(ObjType::BRTDfunc, &["r", "g", "b", ".1", "0", "0", "0", "0", "0", "0"])));
+    }
+
+    /// The sources cast on threads of their own give the table one thread
+    /// gives: each source's rays fill only its own cells.
+    #[test]
+    fn setup_cast_on_many_threads_is_the_one_thread_table() {
+        let mut text = String::from("void light lamp 0 0 3 10 10 10\nvoid plastic grey 0 0 5 .5 .5 .5 0 0\n");
+        text += "void light sun 0 0 3 1e5 1e5 1e5\nsun source sky 0 0 4 .3 .4 1 0.5\n";
+        for k in 0..12 {
+            let (x, y) = ((k % 4) as f64 * 3.0, (k / 4) as f64 * 3.0);
+            text += &format!("lamp polygon p{k} 0 0 12 {x} {y} 3  {x} {y1} 3  {x1} {y1} 3  {x1} {y} 3\n", x1 = x + 0.5, y1 = y + 0.5);
+            text += &format!("lamp sphere s{k} 0 0 4 {x} {y} 2 0.1\n");
+            text += &format!("grey polygon b{k} 0 0 12 {x} {y} 1.5  {x1} {y} 1.5  {x1} {y1} 1.5  {x} {y1} 1.5\n", x1 = x + 1.0, y1 = y + 1.0);
+        }
+        text += "grey polygon floor 0 0 12 -2 -2 0  12 -2 0  12 12 0  -2 12 0\n";
+        let mut reader = crate::scene::reader::SceneReader::new();
+        reader.read_str(&text, "test.rad").unwrap();
+        let options = crate::render::RenderOptions::rtrace_defaults();
+        let rs = RenderScene::new(reader.finish(), options, vec![], (Vec3::new(-3.0, -3.0, -3.0), 18.0)).unwrap();
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| ShadowCache::new(&rs)).initial
+        };
+        let one = on(1);
+        assert!(one.iter().filter(|&&b| b != NO_BLOCKER).count() > 1000, "too few blockers cast to tell");
+        assert_eq!(one, on(3));
+        assert_eq!(one, on(8));
     }
 }
