@@ -233,6 +233,15 @@ impl BoxTree {
         matches!(self.tree, Tree::Empty)
     }
 
+    /// The wide tree, when the tree is one.
+    #[cfg(test)]
+    pub(crate) fn wide(&self) -> Option<&CwBvh> {
+        match &self.tree {
+            Tree::Wide(w) => Some(w),
+            _ => None,
+        }
+    }
+
     /// Approximate heap bytes held by the tree.
     pub fn memory_bytes(&self) -> usize {
         let tree = match &self.tree {
@@ -298,14 +307,11 @@ impl BoxTree {
             }
             limit
         };
-        let mut rh = RayHit::none();
         match &self.tree {
             Tree::Empty => {}
-            Tree::Wide(w) => {
-                w.ray_traverse(ray, &mut rh, &mut visit);
-            }
+            Tree::Wide(w) => super::wide_walk::ray_traverse(w, ray, &mut visit),
             Tree::Binary(b) => {
-                b.ray_traverse(ray, &mut rh, &mut visit);
+                b.ray_traverse(ray, &mut RayHit::none(), &mut visit);
             }
         }
     }

@@ -2,5 +2,6 @@
 
 pub mod boxtree;
 pub mod bvh;
+mod wide_walk;
 
 pub use bvh::{Bvh, Hit};
