@@ -23,12 +23,29 @@ const NODE_EPSILON: f32 = 0.0001;
 /// distance below the ray's limit becomes the new limit (as obvhs's
 /// `ray_traverse`).
 #[inline]
-pub fn ray_traverse(bvh: &CwBvh, ray: Ray, mut test: impl FnMut(&Ray, usize) -> f32) {
+pub fn ray_traverse(bvh: &CwBvh, ray: Ray, test: impl FnMut(&Ray, usize) -> f32) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2() {
+        // SAFETY: AVX2 was detected at run time.
+        return unsafe { ray_traverse_avx2(bvh, ray, test) };
+    }
+    walk(bvh, ray, test, |node, ray, oct_inv4| node.intersect_ray(ray, oct_inv4));
+}
+
+/// The walk compiled for AVX2, so that the node test is inlined in it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn ray_traverse_avx2(bvh: &CwBvh, ray: Ray, test: impl FnMut(&Ray, usize) -> f32) {
+    // SAFETY: this function is only called where AVX2 was detected.
+    walk(bvh, ray, test, |node, ray, oct_inv4| unsafe { children_hit_avx2(node, ray, oct_inv4) });
+}
+
+#[inline(always)]
+fn walk(bvh: &CwBvh, ray: Ray, mut test: impl FnMut(&Ray, usize) -> f32, children_hit: impl Fn(&CwBvhNode, &Ray, u32) -> u32) {
     let mut ray = ray;
     let mut state = bvh.new_traversal(ray.direction);
     let mut node: &CwBvhNode;
-    let wide = avx2();
-    obvhs::traverse!(bvh, node, state, children_hit(node, &ray, state.oct_inv4, wide), {
+    obvhs::traverse!(bvh, node, state, children_hit(node, &ray, state.oct_inv4), {
         let t = test(&ray, state.primitive_id as usize);
         if t < ray.tmax {
             ray.tmax = t;
@@ -49,20 +66,11 @@ fn avx2() -> bool {
     }
 }
 
-/// The node's hit mask as obvhs's `intersect_ray` makes it.
-#[inline(always)]
-fn children_hit(node: &CwBvhNode, ray: &Ray, oct_inv4: u32, wide: bool) -> u32 {
-    #[cfg(target_arch = "x86_64")]
-    if wide {
-        // SAFETY: AVX2 was detected at run time.
-        return unsafe { children_hit_avx2(node, ray, oct_inv4) };
-    }
-    let _ = wide;
-    node.intersect_ray(ray, oct_inv4)
-}
-
+/// The node's hit mask as obvhs's `intersect_ray` makes it, eight
+/// children at once.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
+#[inline]
 unsafe fn children_hit_avx2(node: &CwBvhNode, ray: &Ray, oct_inv4: u32) -> u32 {
     use std::arch::x86_64::*;
     let adj_dir_inv = node.compute_extent() * ray.inv_direction;
