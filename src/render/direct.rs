@@ -246,7 +246,10 @@ impl Tracer<'_> {
                     true if samples[c.sample].whole => c.slot,
                     true => cache.slot(c.source, sr.org, sr.dir),
                 };
-                let found = self.local_hit_or_blocked(&mut sr, early.then_some((src.obj, c.distance)), slot.is_none());
+                // Either way the nearest surface is no farther than the
+                // source, met at `c.distance` from the same origin: the
+                // search is cut there.
+                let found = self.local_hit_or_blocked(&mut sr, Some((src.obj, c.distance)), early && slot.is_none());
                 if let Hit::Blocked(_) = found {
                     hwt += self.buffers.stats[c.source].hit_ratio();
                     sn += 1;

@@ -160,9 +160,11 @@ impl<'a> Tracer<'a> {
     }
 
     /// As `local_hit`; with `shadow_until` = Some((source object, distance
-    /// to it)) the search is cut just past the source, and with `stop` it
-    /// also ends early at a surface that certainly blocks a shadow ray
-    /// before it reaches the source (`Hit::Blocked`, nothing set).
+    /// at which the ray meets it)) the search is cut just past the source
+    /// (which changes no answer: nothing beyond it can be the nearest), and
+    /// with `stop` it also ends early at a surface that certainly blocks a
+    /// shadow ray before it reaches the source (`Hit::Blocked`, nothing
+    /// set).
     pub fn local_hit_or_blocked(&self, r: &mut Ray, shadow_until: Option<(ObjIndex, f64)>, stop: bool) -> Hit {
         self.rays.set(self.rays.get() + 1);
         let tmax = if r.rmax > FTINY { r.rmax } else { crate::render::record::FHUGE };
