@@ -325,11 +325,7 @@ mod tests {
     /// the ray crosses is offered to the test, once.
     #[test]
     fn grouped_leaves_offer_every_crossed_primitive() {
-        let mut seed = 99u64;
-        let mut rnd = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::geometry::testutil::uniform_sequence(99);
         let boxes: Vec<(Vec3, Vec3)> = (0..3001)
             .map(|_| {
                 let c = Vec3::new(rnd(), rnd(), rnd()) * 10.0;

@@ -280,11 +280,7 @@ mod tests {
 
     #[test]
     fn matches_brute_force_on_random_scene() {
-        let mut seed = 12345u64;
-        let mut rnd = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::geometry::testutil::uniform_sequence(12345);
         let mut shapes = vec![];
         for i in 0..400 {
             let (x, y, z) = (rnd() * 10.0, rnd() * 10.0, rnd() * 10.0);

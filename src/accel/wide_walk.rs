@@ -122,11 +122,7 @@ mod tests {
             eprintln!("note: no AVX2 here; the eight-wide node test is not checked");
             return;
         }
-        let mut seed = 5u64;
-        let mut rnd = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::geometry::testutil::uniform_sequence(5);
         let boxes: Vec<(crate::Vec3, crate::Vec3)> = (0..5000)
             .map(|_| {
                 let c = crate::Vec3::new(rnd(), rnd(), rnd()) * 20.0;

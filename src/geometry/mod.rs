@@ -210,6 +210,15 @@ pub(crate) mod testutil {
             loc: Location::new("test", 1),
         }
     }
+
+    /// Uniform numbers in [0, 1), the same sequence for the same `seed` (a
+    /// 64-bit linear congruential generator, Knuth's MMIX constants).
+    pub fn uniform_sequence(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
 }
 
 #[cfg(test)]

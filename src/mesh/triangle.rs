@@ -188,11 +188,7 @@ mod tests {
 
     #[test]
     fn plane_first_gives_the_edge_first_results_bit_for_bit() {
-        let mut seed = 7u64;
-        let mut rnd = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::geometry::testutil::uniform_sequence(7);
         // A bumpy 6 × 6 grid of vertices, two triangles a cell, with both
         // windings and vertex numbers out of order.
         let n = 6u32;
