@@ -145,7 +145,6 @@ fn run_stage(words: &[String], input: Option<Vec<u8>>) -> (Vec<u8>, bool) {
         _ => {
             let mut bytes = Vec::new();
             let r = xform::run_on(words, &mut bytes, input);
-            eprint!("{err}");
             return finish(bytes, r);
         }
     };

@@ -41,6 +41,15 @@ pub fn inside_polygon(vertices: &[Vec3], ax: usize, p: Vec3) -> bool {
 }
 
 /// The two coordinates of the plane the inside test projects onto.
+/// The axis a face's unit normal is most along, the one its inside test
+/// projects out (Radiance's `ax`: y over x only when strictly larger, z over
+/// that only when strictly larger).
+#[inline]
+pub(crate) fn dominant_axis(n: Vec3) -> usize {
+    let ax = usize::from(n.y.abs() > n.x.abs());
+    if n.z.abs() > n[ax].abs() { 2 } else { ax }
+}
+
 fn plane_axes(ax: usize) -> (usize, usize) {
     let u = (ax + 1) % 3;
     (u, (u + 1) % 3)
@@ -160,10 +169,7 @@ impl Polygon {
         if vertices.len() > 3 && bad {
             warning(format!("non-planar vertex for {}", obj.describe()));
         }
-        let mut ax = usize::from(normal.y.abs() > normal.x.abs());
-        if normal.z.abs() > normal[ax].abs() {
-            ax = 2;
-        }
+        let ax = dominant_axis(normal);
         let convex = convex_quad(&vertices, ax);
         Ok(Some(Polygon { vertices: vertices.into_boxed_slice(), normal, offset, ax: ax as u8, convex }))
     }

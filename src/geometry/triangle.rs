@@ -3,7 +3,7 @@
 //! list of [`Polygon`] (an allocation and a pointer chase per test) and has
 //! an inside test that settles most points with three edge functions.
 
-use super::polygon::{inside_polygon, plane_distance, Polygon};
+use super::polygon::{dominant_axis, inside_polygon, plane_distance, Polygon};
 use crate::{FTINY, Vec3};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -27,12 +27,7 @@ impl Triangle {
     /// would make every shape 8 bytes larger).
     #[inline]
     fn axis(&self) -> usize {
-        let n = self.normal;
-        let mut ax = usize::from(n.y.abs() > n.x.abs());
-        if n.z.abs() > n[ax].abs() {
-            ax = 2;
-        }
-        ax
+        dominant_axis(self.normal)
     }
 
     /// As [`Polygon::intersect`].

@@ -570,15 +570,18 @@ pub fn put_tree(out: &mut Vec<u8>, node: &OctNode) {
 /// tree is big.
 fn put_tree_parallel(out: &mut Vec<u8>, node: &OctNode) {
     use rayon::prelude::*;
-    let bytes = tree_bytes(node);
-    match node {
-        OctNode::Tree(kids) if bytes > 1 << 20 => {
-            out.reserve_exact(bytes);
+    if let OctNode::Tree(kids) = node {
+        // Each child's size once: the walk that sizes them is the tree's.
+        let sizes: Vec<usize> = kids.iter().map(tree_bytes).collect();
+        let bytes = 1 + sizes.iter().sum::<usize>();
+        out.reserve_exact(bytes);
+        if bytes > 1 << 20 {
             out.push(OT_TREE);
             let parts: Vec<Vec<u8>> = kids
                 .par_iter()
-                .map(|k| {
-                    let mut part = Vec::with_capacity(tree_bytes(k));
+                .zip(sizes)
+                .map(|(k, size)| {
+                    let mut part = Vec::with_capacity(size);
                     put_tree(&mut part, k);
                     part
                 })
@@ -586,12 +589,12 @@ fn put_tree_parallel(out: &mut Vec<u8>, node: &OctNode) {
             for p in parts {
                 out.extend_from_slice(&p);
             }
+            return;
         }
-        _ => {
-            out.reserve_exact(bytes);
-            put_tree(out, node);
-        }
+    } else {
+        out.reserve_exact(tree_bytes(node));
     }
+    put_tree(out, node);
 }
 
 /// How many bytes `put_tree` writes for `node`.

@@ -419,10 +419,7 @@ impl Face {
             v1 = v2;
         }
         let (normal, len) = normalize(sum);
-        let mut ax = usize::from(normal.y.abs() > normal.x.abs());
-        if normal.z.abs() > normal[ax].abs() {
-            ax = 2;
-        }
+        let ax = crate::geometry::polygon::dominant_axis(normal);
         Ok(Face {
             verts,
             normal,

@@ -293,10 +293,7 @@ pub fn face_prepare(o: &Object) -> Result<(Face, Option<&'static str>)> {
     }
     offset /= nv as f64;
     let warning = (nv > 3 && badvert).then_some("non-planar vertex");
-    let mut ax = (norm.y.abs() > norm.x.abs()) as usize;
-    if norm.z.abs() > norm[ax].abs() {
-        ax = 2;
-    }
+    let ax = crate::geometry::polygon::dominant_axis(norm);
     Ok((Face { verts: verts.into(), norm, offset, area: area * 0.5, ax }, warning))
 }
 

@@ -174,8 +174,7 @@ impl RenderScene {
         let Preparer { materials, shaders, patterns, .. } = prep;
         // Sources are the scene's own surfaces: Radiance never sees those
         // inside instances and meshes when it looks for sources.
-        let material_at = |obj: ObjIndex| Some(surface_materials[obj]).filter(|&m| m != u32::MAX).map(|m| m as ObjIndex);
-        let material_of = |obj: ObjIndex| if obj < top_len { material_at(obj) } else { None };
+        let material_of = |obj: ObjIndex| if obj < top_len { stored_material(surface_materials[obj]) } else { None };
         let sources = collect_sources(&scene, &material_of)?;
         // A polygon's vertices live on in its shape; only sources keep
         // their arguments (a million triangles would hold them twice).
@@ -269,14 +268,19 @@ impl RenderScene {
     /// at setup).
     #[inline]
     pub fn surface_material(&self, obj: ObjIndex) -> Option<ObjIndex> {
-        let m = self.surface_materials[obj];
-        (m != u32::MAX).then_some(m as ObjIndex)
+        stored_material(self.surface_materials[obj])
     }
 
     /// The material shading a surface, decoded.
     pub fn surface_shader(&self, obj: ObjIndex) -> Option<&Material> {
         self.scene.objects[obj].modifier.and_then(|m| self.material_of_modifier(m))
     }
+}
+
+/// A material as `surface_materials` stores it (`u32::MAX`: none).
+#[inline]
+fn stored_material(m: u32) -> Option<ObjIndex> {
+    (m != u32::MAX).then_some(m as ObjIndex)
 }
 
 /// Return to the system the heap pages freed since loading began (the
