@@ -278,7 +278,7 @@ impl OctreeBody {
             (d.tree(0)?, None)
         } else {
             let mut members = Vec::new();
-            d.skip_tree(0, &mut members, nobjects as usize)?;
+            d.skip_tree(&mut members, nobjects as usize)?;
             (OctNode::Empty, Some(members))
         };
         let mut scene = Scene::default();
@@ -405,41 +405,56 @@ impl<'a> Decoder<'a> {
     }
 
     /// Walk a tree as [`tree`](Self::tree) reads it, keeping only which
-    /// objects its leaves name (bits of `members`).
-    pub(crate) fn skip_tree(&mut self, depth: usize, members: &mut Vec<u64>, nobjects: usize) -> Result<()> {
-        if depth > MAX_DEPTH {
-            return Err(self.err("damaged octree"));
-        }
-        match self.r.byte() {
-            None => Err(self.err("truncated octree")),
-            Some(OT_EMPTY) => Ok(()),
-            Some(OT_FULL) => {
-                let k = self.int(self.width)?;
-                if !(0..=MAXSET as i64).contains(&k) {
-                    return Err(self.err("bad set in getfullnode"));
-                }
-                for _ in 0..k {
-                    let i = self.index()?;
-                    // Beyond the file's object count: damage (and no reason
-                    // to allocate).
-                    if i >= nobjects {
-                        return Err(self.err("bad object index in octree"));
-                    }
-                    if members.len() <= i / 64 {
-                        members.resize(i / 64 + 1, 0);
-                    }
-                    members[i / 64] |= 1 << (i % 64);
-                }
-                Ok(())
+    /// objects its leaves name (bits of `members`). The tree is its nodes
+    /// in preorder, so a count of the children still to come at each open
+    /// level is all the walk keeps.
+    pub(crate) fn skip_tree(&mut self, members: &mut Vec<u64>, nobjects: usize) -> Result<()> {
+        let mut open: Vec<u8> = vec![1];
+        while let Some(left) = open.last_mut() {
+            if *left == 0 {
+                open.pop();
+                continue;
             }
-            Some(OT_TREE) => {
-                for _ in 0..8 {
-                    self.skip_tree(depth + 1, members, nobjects)?;
-                }
-                Ok(())
+            *left -= 1;
+            // The node read next is at depth open.len() − 1.
+            if open.len() > MAX_DEPTH + 1 {
+                return Err(self.err("damaged octree"));
             }
-            Some(_) => Err(self.err("damaged octree")),
+            match self.r.byte() {
+                None => return Err(self.err("truncated octree")),
+                Some(OT_EMPTY) => {}
+                Some(OT_FULL) => self.skip_set(members, nobjects)?,
+                Some(OT_TREE) => open.push(8),
+                Some(_) => return Err(self.err("damaged octree")),
+            }
         }
+        Ok(())
+    }
+
+    /// A leaf's object set, its members marked in `members`.
+    fn skip_set(&mut self, members: &mut Vec<u64>, nobjects: usize) -> Result<()> {
+        let k = self.int(self.width)?;
+        if !(0..=MAXSET as i64).contains(&k) {
+            return Err(self.err("bad set in getfullnode"));
+        }
+        let w = self.width;
+        let Some(set) = self.r.bytes(k as usize * w) else { return Err(self.err("truncated octree")) };
+        for bytes in set.chunks_exact(w) {
+            let i = match *bytes {
+                [a, b, c, d] => i64::from(i32::from_be_bytes([a, b, c, d])),
+                _ => crate::io::portable::signed_int(bytes),
+            };
+            // Negative or beyond the file's object count: damage (and no
+            // reason to allocate).
+            let Some(i) = usize::try_from(i).ok().filter(|&i| i < nobjects) else {
+                return Err(self.err("bad object index in octree"));
+            };
+            if members.len() <= i / 64 {
+                members.resize(i / 64 + 1, 0);
+            }
+            members[i / 64] |= 1 << (i % 64);
+        }
+        Ok(())
     }
 
     /// The frozen scene section: type table, records, 0xFF.

@@ -78,6 +78,16 @@ pub fn decode_real(m: i64, e: i64) -> f64 {
     ldexp((m as f64 + adj) / REAL_SCALE, e as i32)
 }
 
+/// A big-endian integer, sign-extended from its first byte.
+#[inline]
+pub fn signed_int(bytes: &[u8]) -> i64 {
+    let mut r: i64 = if bytes.first().is_some_and(|b| b & 0x80 != 0) { -1 } else { 0 };
+    for &b in bytes {
+        r = (r << 8) | b as i64;
+    }
+    r
+}
+
 /// A read position in a byte slice holding portable data.
 pub struct ByteReader<'a> {
     data: &'a [u8],
@@ -103,13 +113,14 @@ impl<'a> ByteReader<'a> {
 
     /// An `n`-byte big-endian integer, sign-extended from its first byte.
     pub fn int(&mut self, n: usize) -> Option<i64> {
-        let bytes = self.data.get(self.pos..self.pos + n)?;
+        self.bytes(n).map(signed_int)
+    }
+
+    /// The next `n` bytes, or `None` if the data ends first.
+    pub fn bytes(&mut self, n: usize) -> Option<&'a [u8]> {
+        let bytes = self.data.get(self.pos..self.pos.checked_add(n)?)?;
         self.pos += n;
-        let mut r: i64 = if bytes.first().is_some_and(|b| b & 0x80 != 0) { -1 } else { 0 };
-        for &b in bytes {
-            r = (r << 8) | b as i64;
-        }
-        Some(r)
+        Some(bytes)
     }
 
     /// A 5-byte portable real.
