@@ -92,7 +92,7 @@ fn inside_projected(
 /// Where a ray meets a face's plane (unit `normal`, `offset`): the
 /// distance `t` with `FTINY < t < tmax`, or None.
 #[inline]
-pub(crate) fn plane_distance(normal: Vec3, offset: f64, org: Vec3, dir: Vec3, tmax: f64) -> Option<f64> {
+pub fn plane_distance(normal: Vec3, offset: f64, org: Vec3, dir: Vec3, tmax: f64) -> Option<f64> {
     let rdot = -dir.dot(normal);
     if rdot.abs() <= FTINY {
         return None; // parallel to the plane

@@ -27,6 +27,10 @@ pub struct SourceSample {
     /// The source is not subdivided for this point: one cell (`si.np == 1`),
     /// the condition for `direct()` to try the shadow cache.
     pub whole: bool,
+    /// The sample position is certainly inside the source polygon where
+    /// the ray meets its plane ([`holds`](super::source::FrameInside::holds)): the ray hits the
+    /// source iff it meets the plane.
+    pub inside: bool,
 }
 
 /// Whether `src` is passed over for a point at `point`: flagged skip, or a
@@ -120,8 +124,11 @@ fn sample_cell(
         return None;
     }
     let [su, sv, sw] = cell.size.map(f64::from);
+    let mut inside = false;
     let mut omega = if flags.contains(SourceFlags::FLAT) {
-        -src.normal().dot(dir) * (su * sv * (inv * inv))
+        let cos = -src.normal().dot(dir);
+        inside = !distant && src.frame_inside.is_some_and(|f| f.holds(pos, point, d, cos));
+        cos * (su * sv * (inv * inv))
     } else if flags.contains(SourceFlags::CYLINDER) {
         let a = dir.dot(u);
         (1.0 - a * (a / u.dot(u))).sqrt() * (su * inv)
@@ -143,6 +150,7 @@ fn sample_cell(
             omega,
             distance: FHUGE,
             whole,
+            inside,
         });
     }
     if omega <= 1e-4 {
@@ -165,6 +173,7 @@ fn sample_cell(
         omega,
         distance: d,
         whole,
+        inside,
     })
 }
 
@@ -396,5 +405,55 @@ mod tests {
         assert_eq!(distant_source_hit(&s[..2], Vec3::Z, None, true), None);
         assert_eq!(distant_source_hit(&s, -Vec3::Z, None, false), None);
         assert_eq!(distant_source_hit(&s, Vec3::Z, Some(7), false), None);
+    }
+
+    /// A sample marked `inside` hits its polygon wherever its ray meets the
+    /// polygon's plane: the inside test agrees on every one, for
+    /// parallelograms far from the origin, skinny ones, quadrilaterals that
+    /// are not quite parallelograms, jitter up to the cell edges and
+    /// grazing rays.
+    #[test]
+    fn samples_marked_inside_are_inside_the_polygon() {
+        let mut rnd = crate::geometry::testutil::uniform_sequence(11);
+        let (mut marked, mut unmarked) = (0, 0);
+        for case in 0..400 {
+            let at = Vec3::new(rnd(), rnd(), rnd()) * if case % 3 == 0 { 2e4 } else { 10.0 };
+            let u = Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * 4.0;
+            let mut v = Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * 4.0;
+            if case % 5 == 0 {
+                v = v.normalize() * 1e-3; // a thin strip
+            }
+            let mut corners = [at, at + u, at + u + v, at + v];
+            if case % 4 == 1 {
+                // Not a parallelogram: the third corner moved (in or off the plane).
+                corners[2] += Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * 10f64.powi(-(case % 9));
+            }
+            let args: Vec<f64> = corners.iter().flat_map(|c| c.to_array()).collect();
+            let object = mk(ObjType::Polygon, Some(0), &args);
+            let Ok(Some(crate::geometry::Shape::Polygon(poly))) = crate::geometry::Shape::from_object(&object) else { continue };
+            let scene = crate::scene::Scene { objects: vec![light(), object] };
+            let Ok(srcs) = crate::light::collect_sources(&scene, &|i| scene.objects[i].modifier) else { continue };
+            let normal = poly.normal;
+            for _ in 0..20 {
+                // Points in front, some nearly in the plane (grazing rays).
+                let lift = if rnd() < 0.3 { 1e-4 * rnd() } else { 3.0 * rnd() };
+                let point = at + u * (3.0 * rnd() - 1.0) + v * (3.0 * rnd() - 1.0) + normal * lift * (1.0 + at.length() * 1e-3);
+                for (ds, dj) in [(0.0, 0.0), (0.2, 0.0), (0.02, 1.0), (0.0, 1.0)] {
+                    let mut out = vec![];
+                    source_samples(&srcs, point, 1.0, &opts(ds, dj), &mut || rnd(), &mut Vec::new(), &mut out);
+                    for sample in &out {
+                        if !sample.inside {
+                            unmarked += 1;
+                            continue;
+                        }
+                        marked += 1;
+                        if let Some(t) = crate::geometry::polygon::plane_distance(poly.normal, poly.offset, point, sample.dir, FHUGE) {
+                            assert!(poly.contains(point + sample.dir * t), "case {case}: {sample:?} from {point} misses {corners:?}");
+                        }
+                    }
+                }
+            }
+        }
+        assert!(marked > 10_000 && unmarked > 1_000, "{marked} marked, {unmarked} not");
     }
 }

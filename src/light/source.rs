@@ -228,6 +228,50 @@ pub struct LightSource {
     /// The material is an `illum` with no (or a `void`) alternate.
     pub transparent_illum: bool,
     pub aim_stats: AimStats,
+    /// For a parallelogram polygon: where in its frame a sample is
+    /// certainly inside the polygon.
+    pub frame_inside: Option<FrameInside>,
+}
+
+/// How far inside a parallelogram source a point of its sampling frame
+/// certainly is. The frame of a four-sided polygon is the parallelogram
+/// centre ± U ± V; a frame point (a, b) lies at least
+/// (1 − max(|a|, |b|))·`reach` from the frame's edges in its plane, and the
+/// polygon's edges and plane are within `slack` of the frame's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameInside {
+    /// |U × V| / max(|U|, |V|): the frame's inset per unit of 1 − max(|a|, |b|).
+    pub reach: f64,
+    /// The corners' mismatch |v0 + v2 − v1 − v3| plus the vertices'
+    /// largest distance from the plane of the normal through the centre.
+    pub slack: f64,
+    /// The vertices' largest coordinate magnitude (what rounding scales with).
+    pub scale: f64,
+}
+
+impl FrameInside {
+    /// Of a quadrilateral with frame `center`, `u`, `v` and unit `normal`.
+    fn of(verts: &[Vec3], center: Vec3, u: Vec3, v: Vec3, normal: Vec3) -> Option<FrameInside> {
+        let [v0, v1, v2, v3] = verts else { return None };
+        let reach = u.cross(v).length() / u.length().max(v.length());
+        let off_plane = verts.iter().map(|p| (*p - center).dot(normal).abs()).fold(0.0, f64::max);
+        let slack = (*v0 + *v2 - *v1 - *v3).length() + off_plane;
+        let scale = verts.iter().map(|p| p.abs().max_element()).fold(0.0, f64::max);
+        (reach > 0.0 && reach.is_finite() && slack.is_finite()).then_some(FrameInside { reach, slack, scale })
+    }
+
+    /// Is the frame point `pos` (a, b, 0), seen from `point` at distance
+    /// `d` along unit `dir` with cosine `cos` to the normal, certainly
+    /// inside the polygon where that ray meets the polygon's plane? Its
+    /// inset must beat the slack and the rounding of the ray's hit point
+    /// (bounded by 1e-9 of the coordinates, some 10^7 times the rounding
+    /// of double arithmetic) with room to spare, both magnified by
+    /// 1/cos along the plane.
+    pub fn holds(&self, pos: [f64; 3], point: Vec3, d: f64, cos: f64) -> bool {
+        let inset = 1.0 - pos[0].abs().max(pos[1].abs());
+        let rounding = 1e-9 * (1.0 + self.scale + point.abs().max_element() + d);
+        pos[2] == 0.0 && inset > 0.0 && cos > 0.0 && inset * self.reach * cos > 4.0 * (self.slack + rounding)
+    }
 }
 
 impl LightSource {
@@ -246,6 +290,7 @@ impl LightSource {
             spot: None,
             transparent_illum: false,
             aim_stats: AimStats::new(leniency),
+            frame_inside: None,
         }
     }
 
@@ -466,6 +511,7 @@ fn polygon_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
     if nv == 4 {
         src.axes[0] = 0.5 * (v[1] - v[0]);
         src.axes[1] = 0.5 * (v[3] - v[0]);
+        src.frame_inside = FrameInside::of(v, center, src.axes[0], src.axes[1], f.normal);
     } else if nv == 3 {
         // U runs along the edge nearest the centre, as long as that distance.
         let mut near0 = 2;

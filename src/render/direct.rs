@@ -104,7 +104,7 @@ impl DirectBuffers {
     /// (`srcblocked`)?
     fn cached_block(&self, rs: &RenderScene, slot: usize, s: &SourceSample, org: crate::Vec3) -> bool {
         let b = self.blockers[slot];
-        b != NO_BLOCKER && blocked_by(rs, &rs.sources[s.source], b, org, s.dir)
+        b != NO_BLOCKER && blocked_by(rs, s.source, b, org, s.dir, s.inside)
     }
 }
 
@@ -170,7 +170,7 @@ impl Tracer<'_> {
                 continue;
             }
             let Some(base) = reflected.as_ref() else { return };
-            let (value, distance) = match self.plain_source_value(base, s.source, s.dir) {
+            let (value, distance) = match self.plain_source_value(base, s) {
                 Some(found) => found,
                 None => {
                     let mut sr = base.clone();
@@ -311,8 +311,9 @@ impl Tracer<'_> {
     /// that is only the colour of a light or glow seen from the front: a
     /// local source with a plain emitter and no medium on the way. Gives
     /// (value, distance), or None when the full path is needed.
-    fn plain_source_value(&self, base: &Ray, s: usize, dir: crate::Vec3) -> Option<(crate::Color, f64)> {
+    fn plain_source_value(&self, base: &Ray, sample: &SourceSample) -> Option<(crate::Color, f64)> {
         let rs = self.rs;
+        let (s, dir) = (sample.source, sample.dir);
         let src = &rs.sources[s];
         if rs.plain_emitters[s].is_none()
             || src.flags.contains(SourceFlags::DISTANT)
@@ -320,9 +321,18 @@ impl Tracer<'_> {
         {
             return None;
         }
+        let far = crate::render::record::FHUGE;
+        // A sample certainly inside its polygon hits it where the ray meets
+        // the plane: the inside test would only say yes.
+        if let (true, Some((normal, offset))) = (sample.inside, rs.source_planes[s]) {
+            let Some(t) = crate::geometry::polygon::plane_distance(normal, offset, base.org, dir, far) else {
+                return Some((crate::Color::ZERO, far));
+            };
+            return rs.plain_emission(s, -dir.dot(normal)).map(|color| (color, t));
+        }
         let shape = rs.bvh.shape(src.obj)?;
-        let Some(t) = shape.intersect(base.org, dir, crate::render::record::FHUGE) else {
-            return Some((crate::Color::ZERO, crate::render::record::FHUGE));
+        let Some(t) = shape.intersect(base.org, dir, far) else {
+            return Some((crate::Color::ZERO, far));
         };
         let rod = -dir.dot(shape.normal_at(base.org + dir * t));
         rs.plain_emission(s, rod).map(|color| (color, t))
@@ -369,7 +379,7 @@ mod tests {
     fn of(sources: &[usize]) -> Vec<SourceSample> {
         sources
             .iter()
-            .map(|&source| SourceSample { source, dir: crate::Vec3::Z, omega: 1.0, distance: 1.0, whole: true })
+            .map(|&source| SourceSample { source, dir: crate::Vec3::Z, omega: 1.0, distance: 1.0, whole: true, inside: false })
             .collect()
     }
 

@@ -50,6 +50,10 @@ pub struct RenderScene {
     /// front when its material is a light or glow with no modifiers (so
     /// that shading it is only that colour), else None.
     pub plain_emitters: Vec<Option<crate::Color>>,
+    /// Per source, the plane (unit normal, offset) of its polygon: what a
+    /// sample certainly inside it needs of the shape (kept beside the
+    /// source list rather than fetched from the hierarchy per sample).
+    pub source_planes: Vec<Option<(crate::Vec3, f64)>>,
     /// The octree's cube (origin, size).
     pub cube: (crate::Vec3, f64),
     /// This scene among all made by the process (from 1), so that a
@@ -204,6 +208,7 @@ impl RenderScene {
             ambient_set,
             patterns,
             plain_emitters: Vec::new(),
+            source_planes: Vec::new(),
             cube,
             id: LAST_SCENE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
             shadow_cache: std::sync::OnceLock::new(),
@@ -212,6 +217,12 @@ impl RenderScene {
         let bv = rs.options.backface_visible;
         rs.blocks_shadows = (0..rs.scene.len()).map(|o| rs.surface_shader(o).is_some_and(|m| m.blocks_shadows(bv))).collect();
         rs.plain_emitters = rs.sources.iter().map(|src| rs.plain_emitter(src.obj)).collect();
+        rs.source_planes = (rs.sources.iter())
+            .map(|src| match rs.bvh.shape(src.obj) {
+                Some(crate::geometry::Shape::Polygon(p)) => Some((p.normal, p.offset)),
+                _ => None,
+            })
+            .collect();
         rs.has_refractors = (0..rs.scene.len())
             .any(|o| rs.surface_shader(o).is_some_and(|m| matches!(m.model, Model::Dielectric(_))));
         Ok(rs)

@@ -364,13 +364,19 @@ fn is_opaque(m: &Object) -> bool {
 }
 
 /// Does cached blocker `blocker` stop the ray from `org` in `dir` before it
-/// reaches `src` (`srcblocked`)? Any hit blocks a distant source; a local
-/// source must not be hit nearer than the blocker.
-pub fn blocked_by(rs: &RenderScene, src: &LightSource, blocker: u32, org: Vec3, dir: Vec3) -> bool {
+/// reaches source `sn` (`srcblocked`)? Any hit blocks a distant source; a
+/// local source must not be hit nearer than the blocker. `inside`: the ray
+/// aims certainly inside the source polygon, so it hits the source where
+/// it meets the polygon's plane.
+pub fn blocked_by(rs: &RenderScene, sn: usize, blocker: u32, org: Vec3, dir: Vec3, inside: bool) -> bool {
     let Some(shape) = rs.bvh.shape(blocker as usize) else { return false };
     let Some(t) = shape.intersect(org, dir, FHUGE) else { return false };
+    let src = &rs.sources[sn];
     if src.flags.contains(SourceFlags::DISTANT) {
         return true;
+    }
+    if let (true, Some((normal, offset))) = (inside, rs.source_planes[sn]) {
+        return crate::geometry::polygon::plane_distance(normal, offset, org, dir, t).is_none();
     }
     rs.bvh.shape(src.obj).is_none_or(|s| s.intersect(org, dir, t).is_none())
 }
