@@ -53,6 +53,8 @@ pub struct DirectBuffers {
     cells: Vec<Cell>,
     /// The function evaluator's state between rays.
     pub(crate) eval_state: crate::cal::EvalState,
+    /// Per sample, its shadow-cache slot and the blocker cached there.
+    cached: Vec<Option<(usize, u32)>>,
     /// Scratch for sorting contributions.
     order: Vec<u64>,
     sorted: Vec<Contribution>,
@@ -100,11 +102,17 @@ impl DirectBuffers {
         std::mem::swap(contribs, &mut self.sorted);
     }
 
-    /// Does the blocker cached in `slot` stop this sample before its source
-    /// (`srcblocked`)?
-    fn cached_block(&self, rs: &RenderScene, slot: usize, s: &SourceSample, org: crate::Vec3) -> bool {
-        let b = self.blockers[slot];
-        b != NO_BLOCKER && blocked_by(rs, s.source, b, org, s.dir, s.inside)
+    /// Each sample's shadow-cache slot and the blocker cached there, in
+    /// `cached`. A pass of its own, with no branch on what it loads, so
+    /// that the loads of the cache's scattered cells overlap.
+    fn look_up_blockers(&mut self, rs: &RenderScene, samples: &[SourceSample], org: crate::Vec3) {
+        let cache = rs.shadow_cache();
+        let blockers = &self.blockers;
+        self.cached.clear();
+        self.cached.extend(samples.iter().map(|s| {
+            let slot = if s.whole { cache.slot(s.source, org, s.dir) } else { None };
+            slot.map(|k| (k, blockers[k]))
+        }));
     }
 }
 
@@ -153,6 +161,7 @@ impl Tracer<'_> {
         contribs.clear();
         self.buffers.start(rs);
         let cache = rs.shadow_cache();
+        self.buffers.look_up_blockers(rs, samples, r.point);
         // Every shadow ray of this point starts as the same spawned ray, so
         // it is made once per type and copied.
         let reflected = r.spawn(rtype::RSHADOW, None);
@@ -160,8 +169,9 @@ impl Tracer<'_> {
         // source whose cached blocker is in the way is dropped before its
         // value is computed, and counts as a test that found no source.
         for (i, s) in samples.iter().enumerate() {
-            let slot = if s.whole { cache.slot(s.source, r.point, s.dir) } else { None };
-            if slot.is_some_and(|k| self.buffers.cached_block(rs, k, s, r.point)) {
+            let cached = self.buffers.cached[i];
+            let slot = cached.map(|(k, _)| k);
+            if cached.is_some_and(|(_, b)| b != NO_BLOCKER && blocked_by(rs, s.source, b, r.point, s.dir, s.inside)) {
                 self.buffers.stats[s.source].record_test();
                 continue;
             }
