@@ -103,16 +103,19 @@ impl DirectBuffers {
     }
 
     /// Each sample's shadow-cache slot and the blocker cached there, in
-    /// `cached`. A pass of its own, with no branch on what it loads, so
-    /// that the loads of the cache's scattered cells overlap.
+    /// `cached`: the slots, then the blockers in a loop of their own, with
+    /// nothing but the loads, so that the loads of the cache's scattered
+    /// cells overlap.
     fn look_up_blockers(&mut self, rs: &RenderScene, samples: &[SourceSample], org: crate::Vec3) {
         let cache = rs.shadow_cache();
-        let blockers = &self.blockers;
         self.cached.clear();
         self.cached.extend(samples.iter().map(|s| {
             let slot = if s.whole { cache.slot(s.source, org, s.dir) } else { None };
-            slot.map(|k| (k, blockers[k]))
+            slot.map(|k| (k, NO_BLOCKER))
         }));
+        for (k, b) in self.cached.iter_mut().flatten() {
+            *b = self.blockers[*k];
+        }
     }
 }
 
