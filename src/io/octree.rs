@@ -491,12 +491,12 @@ impl<'a> Decoder<'a> {
             };
             let name = self.string()?;
             let ns = self.int(2)?;
-            let mut sargs = Vec::new();
+            let mut sargs = Vec::with_capacity(ns.max(0) as usize);
             for _ in 0..ns.max(0) {
                 sargs.push(self.string()?);
             }
             let nr = self.int(2)?;
-            let mut rargs = Vec::new();
+            let mut rargs = Vec::with_capacity(nr.max(0) as usize);
             for _ in 0..nr.max(0) {
                 rargs.push(self.r.real().ok_or_else(|| self.err("truncated octree"))?);
             }

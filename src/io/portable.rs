@@ -44,14 +44,21 @@ pub fn ldexp(f: f64, e: i32) -> f64 {
     let mut r = f;
     let mut e = e;
     while e > 1000 {
-        r *= 2f64.powi(1000);
+        r *= power_of_two(1000);
         e -= 1000;
     }
     while e < -1000 {
-        r *= 2f64.powi(-1000);
+        r *= power_of_two(-1000);
         e += 1000;
     }
-    r * 2f64.powi(e)
+    r * power_of_two(e)
+}
+
+/// 2^e for e in the normal range (−1022..=1023), from its bits.
+#[inline]
+fn power_of_two(e: i32) -> f64 {
+    debug_assert!((-1022..=1023).contains(&e));
+    f64::from_bits(((e + 1023) as u64) << 52)
 }
 
 /// Append a 5-byte portable real (mantissa int(4), exponent int(1)).
@@ -206,5 +213,12 @@ mod tests {
         let (fr, e) = frexp(5e-320);
         assert!((0.5..1.0).contains(&fr));
         assert_eq!(ldexp(fr, e), 5e-320);
+    }
+
+    #[test]
+    fn powers_of_two_from_bits_are_powi_s() {
+        for e in -1022..=1023 {
+            assert_eq!(power_of_two(e), 2f64.powi(e), "2^{e}");
+        }
     }
 }
