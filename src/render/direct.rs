@@ -33,12 +33,21 @@ struct Contribution {
     slot: Option<usize>,
 }
 
+/// One recursion depth's buffers of direct lighting: the samples, each
+/// sample's shadow-cache slot and cached blocker, the contributions.
+#[derive(Default)]
+struct Level {
+    samples: Vec<SourceSample>,
+    contribs: Vec<Contribution>,
+    cached: Vec<Option<(usize, u32)>>,
+}
+
 /// A thread's buffers reused across rays: direct lighting's, one level per
 /// recursion depth so a reflected ray's direct() does not clobber its
 /// parent's, and the pattern evaluator's state.
 #[derive(Default)]
 pub struct DirectBuffers {
-    levels: Vec<(Vec<SourceSample>, Vec<Contribution>)>,
+    levels: Vec<Level>,
     depth: usize,
     /// The scene (`RenderScene::id`) the statistics and shadow cache are
     /// for; 0 before the first.
@@ -53,8 +62,6 @@ pub struct DirectBuffers {
     cells: Vec<Cell>,
     /// The function evaluator's state between rays.
     pub(crate) eval_state: crate::cal::EvalState,
-    /// Per sample, its shadow-cache slot and the blocker cached there.
-    cached: Vec<Option<(usize, u32)>>,
     /// Scratch for sorting contributions.
     order: Vec<u64>,
     sorted: Vec<Contribution>,
@@ -106,14 +113,14 @@ impl DirectBuffers {
     /// `cached`: the slots, then the blockers in a loop of their own, with
     /// nothing but the loads, so that the loads of the cache's scattered
     /// cells overlap.
-    fn look_up_blockers(&mut self, rs: &RenderScene, samples: &[SourceSample], org: crate::Vec3) {
+    fn look_up_blockers(&self, rs: &RenderScene, samples: &[SourceSample], org: crate::Vec3, cached: &mut Vec<Option<(usize, u32)>>) {
         let cache = rs.shadow_cache();
-        self.cached.clear();
-        self.cached.extend(samples.iter().map(|s| {
+        cached.clear();
+        cached.extend(samples.iter().map(|s| {
             let slot = if s.whole { cache.slot(s.source, org, s.dir) } else { None };
             slot.map(|k| (k, NO_BLOCKER))
         }));
-        for (k, b) in self.cached.iter_mut().flatten() {
+        for (k, b) in cached.iter_mut().flatten() {
             *b = self.blockers[*k];
         }
     }
@@ -137,20 +144,15 @@ impl Tracer<'_> {
         if self.buffers.levels.len() <= depth {
             self.buffers.levels.push(Default::default());
         }
-        let (mut samples, mut contribs) = std::mem::take(&mut self.buffers.levels[depth]);
+        let mut level = std::mem::take(&mut self.buffers.levels[depth]);
         self.buffers.depth += 1;
-        self.direct_with(r, material, &mut samples, &mut contribs);
+        self.direct_with(r, material, &mut level);
         self.buffers.depth -= 1;
-        self.buffers.levels[depth] = (samples, contribs);
+        self.buffers.levels[depth] = level;
     }
 
-    fn direct_with(
-        &mut self,
-        r: &mut Ray,
-        material: &dyn DirectCoefficient,
-        samples: &mut Vec<SourceSample>,
-        contribs: &mut Vec<Contribution>,
-    ) {
+    fn direct_with(&mut self, r: &mut Ray, material: &dyn DirectCoefficient, level: &mut Level) {
+        let Level { samples, contribs, cached } = level;
         let rs = self.rs;
         if rs.sources.is_empty() {
             return;
@@ -164,7 +166,7 @@ impl Tracer<'_> {
         contribs.clear();
         self.buffers.start(rs);
         let cache = rs.shadow_cache();
-        self.buffers.look_up_blockers(rs, samples, r.point);
+        self.buffers.look_up_blockers(rs, samples, r.point, cached);
         // Every shadow ray of this point starts as the same spawned ray, so
         // it is made once per type and copied.
         let reflected = r.spawn(rtype::RSHADOW, None);
@@ -172,9 +174,8 @@ impl Tracer<'_> {
         // source whose cached blocker is in the way is dropped before its
         // value is computed, and counts as a test that found no source.
         for (i, s) in samples.iter().enumerate() {
-            let cached = self.buffers.cached[i];
-            let slot = cached.map(|(k, _)| k);
-            if cached.is_some_and(|(_, b)| b != NO_BLOCKER && blocked_by(rs, s.source, b, r.point, s.dir, s.inside)) {
+            let slot = cached[i].map(|(k, _)| k);
+            if cached[i].is_some_and(|(_, b)| b != NO_BLOCKER && blocked_by(rs, s.source, b, r.point, s.dir, s.inside)) {
                 self.buffers.stats[s.source].record_test();
                 continue;
             }
