@@ -7,7 +7,7 @@ use std::process::Command;
 
 use proptest::prelude::*;
 use radiance::io::octree::{
-    encode_octree, read_octree, read_octree_bounds, read_octree_bounds_from, read_octree_from, Cube, OctNode,
+    encode_octree, read_octree, read_octree_bounds, read_octree_bounds_from, read_octree_from, read_octree_scene_from, Cube, OctNode,
     OctreeOut,
 };
 use radiance::scene::ObjType;
@@ -235,6 +235,39 @@ proptest! {
         let bytes = std::fs::read(data_dir().join("f.oct")).unwrap();
         let e = read_octree_from(&bytes[..cut], "cut.oct").unwrap_err();
         prop_assert!(e.message.starts_with("(cut.oct): "), "{}", e.message);
+        // The renderers' reader, which skips the tree, too.
+        let e = read_octree_scene_from(&bytes[..cut], "cut.oct").unwrap_err();
+        prop_assert!(e.message.starts_with("(cut.oct): "), "{}", e.message);
+    }
+
+    /// The renderers' reader walks the tree without keeping it: on damaged
+    /// octrees it never panics, names the file, and where the tree-keeping
+    /// reader accepts the file it reads the same scene (or refuses an
+    /// object index beyond the scene, which only it checks).
+    #[test]
+    fn skipping_reader_agrees_on_mutated_octrees(
+        which in 0usize..3,
+        edits in proptest::collection::vec((any::<usize>(), any::<u8>()), 1..6),
+    ) {
+        let name = ["f.oct", "t.oct", "mixed_f.oct"][which];
+        let mut bytes = std::fs::read(data_dir().join(name)).unwrap();
+        for (at, b) in edits {
+            let i = at % bytes.len();
+            bytes[i] = b;
+        }
+        let kept = read_octree_from(&bytes[..], "bad.oct");
+        match read_octree_scene_from(&bytes[..], "bad.oct") {
+            Ok(skipped) => {
+                let kept = kept.expect("the tree-keeping reader accepts what the skipping one does");
+                prop_assert_eq!(skipped.scene.objects.len(), kept.scene.objects.len());
+            }
+            Err(e) => {
+                prop_assert!(e.message.contains("bad.oct") || e.message.contains("scene"), "{}", e.message);
+                if kept.is_ok() {
+                    prop_assert!(e.message.contains("bad object index"), "{}", e.message);
+                }
+            }
+        }
     }
 
     #[test]

@@ -188,6 +188,11 @@ pub fn read_octree_from(mut reader: impl BufRead, name: &str) -> Result<Octree> 
     read_octree_with(&mut reader, name, true)
 }
 
+/// As [`read_octree_scene`], from any reader; `name` labels errors.
+pub fn read_octree_scene_from(mut reader: impl BufRead, name: &str) -> Result<Octree> {
+    read_octree_with(&mut reader, name, false)
+}
+
 fn read_octree_with(mut reader: &mut dyn BufRead, name: &str, keep_tree: bool) -> Result<Octree> {
     let err = |msg: &str| Error::user(format!("({name}): {msg}"));
     let ioerr = |e: std::io::Error| Error::system(format!("({name}): read error: {e}"));
