@@ -240,36 +240,11 @@ proptest! {
         prop_assert!(e.message.starts_with("(cut.oct): "), "{}", e.message);
     }
 
-    /// The renderers' reader walks the tree without keeping it: on damaged
-    /// octrees it never panics, names the file, and where the tree-keeping
-    /// reader accepts the file it reads the same scene (or refuses an
-    /// object index beyond the scene, which only it checks).
-    #[test]
-    fn skipping_reader_agrees_on_mutated_octrees(
-        which in 0usize..3,
-        edits in proptest::collection::vec((any::<usize>(), any::<u8>()), 1..6),
-    ) {
-        let name = ["f.oct", "t.oct", "mixed_f.oct"][which];
-        let mut bytes = std::fs::read(data_dir().join(name)).unwrap();
-        for (at, b) in edits {
-            let i = at % bytes.len();
-            bytes[i] = b;
-        }
-        let kept = read_octree_from(&bytes[..], "bad.oct");
-        match read_octree_scene_from(&bytes[..], "bad.oct") {
-            Ok(skipped) => {
-                let kept = kept.expect("the tree-keeping reader accepts what the skipping one does");
-                prop_assert_eq!(skipped.scene.objects.len(), kept.scene.objects.len());
-            }
-            Err(e) => {
-                prop_assert!(e.message.contains("bad.oct") || e.message.contains("scene"), "{}", e.message);
-                if kept.is_ok() {
-                    prop_assert!(e.message.contains("bad object index"), "{}", e.message);
-                }
-            }
-        }
-    }
-
+    /// Damaged octrees never make either reader panic, and their errors name
+    /// the file. The renderers' reader walks the tree without keeping it:
+    /// where the tree-keeping reader accepts a file it reads the same scene
+    /// (or refuses an object index beyond the scene, which only it checks),
+    /// and it accepts nothing the other refuses.
     #[test]
     fn mutated_octrees_never_panic(
         which in 0usize..3,
@@ -281,8 +256,22 @@ proptest! {
             let i = at % bytes.len();
             bytes[i] = b;
         }
-        if let Err(e) = read_octree_from(&bytes[..], "bad.oct") {
-            prop_assert!(e.message.contains("bad.oct") || e.message.contains("scene"), "{}", e.message);
+        let names_file = |e: &radiance::Error| e.message.contains("bad.oct") || e.message.contains("scene");
+        let kept = read_octree_from(&bytes[..], "bad.oct");
+        if let Err(e) = &kept {
+            prop_assert!(names_file(e), "{}", e.message);
+        }
+        match read_octree_scene_from(&bytes[..], "bad.oct") {
+            Ok(skipped) => {
+                let kept = kept.expect("the tree-keeping reader accepts what the skipping one does");
+                prop_assert_eq!(skipped.scene.objects.len(), kept.scene.objects.len());
+            }
+            Err(e) => {
+                prop_assert!(names_file(&e), "{}", e.message);
+                if kept.is_ok() {
+                    prop_assert!(e.message.contains("bad object index"), "{}", e.message);
+                }
+            }
         }
     }
 }
