@@ -127,7 +127,8 @@ fn sample_cell(
     let mut inside = false;
     let mut omega = if flags.contains(SourceFlags::FLAT) {
         let cos = -src.normal().dot(dir);
-        inside = !distant && src.frame_inside.is_some_and(|f| f.holds(pos, point, d, cos));
+        // Only polygons have a frame to be inside (never distant sources).
+        inside = src.frame_inside.is_some_and(|f| f.holds(pos, point, d, cos));
         cos * (su * sv * (inv * inv))
     } else if flags.contains(SourceFlags::CYLINDER) {
         let a = dir.dot(u);

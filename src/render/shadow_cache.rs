@@ -177,7 +177,7 @@ impl ShadowCache {
         let cast = rs.sources.len().min(MAX2SHADE);
         let next = std::sync::atomic::AtomicUsize::new(0);
         let threads = rayon::current_num_threads().clamp(1, cast.max(1));
-        let found: Vec<(usize, Vec<u32>, u64)> = std::thread::scope(|scope| {
+        let found: Vec<(usize, Cast)> = std::thread::scope(|scope| {
             let workers: Vec<_> = (0..threads)
                 .map(|_| {
                     scope.spawn(|| {
@@ -187,8 +187,8 @@ impl ShadowCache {
                             if sn >= cast {
                                 return mine;
                             }
-                            if let Some((cells, rays)) = cache.cast_from(rs, sn) {
-                                mine.push((sn, cells, rays));
+                            if let Some(cast) = cache.cast_from(rs, sn) {
+                                mine.push((sn, cast));
                             }
                         }
                     })
@@ -197,11 +197,11 @@ impl ShadowCache {
             workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
         });
         let mut rays = 0;
-        for (sn, cells, n) in found {
+        for (sn, cast) in found {
             if let Some(c) = &cache.sources[sn] {
-                cache.initial[c.offset..c.offset + cells.len()].copy_from_slice(&cells);
+                cache.initial[c.offset..c.offset + cast.cells.len()].copy_from_slice(&cast.cells);
             }
-            rays += n;
+            rays += cast.rays;
         }
         crate::render::ray_count::add(rays);
         cache
@@ -223,7 +223,7 @@ impl ShadowCache {
     /// order (a later ray's blocker replaces an earlier one's in a shared
     /// cell): the source's cells and the rays cast, or `None` when it has
     /// no cache.
-    fn cast_from(&self, rs: &RenderScene, sn: usize) -> Option<(Vec<u32>, u64)> {
+    fn cast_from(&self, rs: &RenderScene, sn: usize) -> Option<Cast> {
         let c = self.sources[sn].as_ref()?;
         let mut out = Cast { cells: vec![NO_BLOCKER; c.layout.cells()], rays: 0 };
         let src = &rs.sources[sn];
@@ -279,7 +279,7 @@ impl ShadowCache {
                 }
             }
         }
-        Some((out.cells, out.rays))
+        Some(out)
     }
 
     /// One setup ray away from source `sn` (`castshadow`): past every
