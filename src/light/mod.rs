@@ -6,13 +6,15 @@
 //! * [`source`]: [`LightSource`] and [`collect_sources`].
 //! * [`partition`]: splitting a source into at most [`MAXSPART`] cells.
 //! * [`sample`]: [`source_samples`] and [`distant_source_hit`].
+//! * [`virtual_source`]: images of sources in mirrors (`-dr`).
 
 pub mod partition;
 pub mod sample;
 pub mod source;
+pub mod virtual_source;
 
 pub use partition::{Cell, MAXSPART};
-pub use sample::{FHUGE, SourceSample, distant_source_hit, source_samples};
+pub use sample::{FHUGE, SourceSample, distant_source_hit, samples_of, source_samples};
 pub use source::{
     AimStats, HitStats, LightSource, SourceFlags, Spot, collect_sources, collect_sources_with,
 };

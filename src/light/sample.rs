@@ -62,23 +62,32 @@ pub fn source_samples(
     out: &mut Vec<SourceSample>,
 ) {
     out.clear();
-    for (sn, src) in sources.iter().enumerate() {
-        if skip_source(src, point) {
-            continue;
-        }
-        partition(src, point, weight, options.source_subdivision, cells);
-        let whole = cells.len() == 1;
-        for cell in cells.iter() {
-            out.extend(sample_cell(
-                src,
-                sn,
-                cell,
-                whole,
-                point,
-                options.direct_jitter,
-                rand,
-            ));
-        }
+    for sn in 0..sources.len() {
+        samples_of(sources, sn, point, weight, options, rand, cells, out);
+    }
+}
+
+/// The samples of source `sn` alone for a point (none when it is passed
+/// over there), appended to `out`.
+#[allow(clippy::too_many_arguments)]
+pub fn samples_of(
+    sources: &[LightSource],
+    sn: usize,
+    point: Vec3,
+    weight: f64,
+    options: &RenderOptions,
+    rand: &mut dyn FnMut() -> f64,
+    cells: &mut Vec<Cell>,
+    out: &mut Vec<SourceSample>,
+) {
+    let src = &sources[sn];
+    if skip_source(src, point) {
+        return;
+    }
+    partition(src, point, weight, options.source_subdivision, cells);
+    let whole = cells.len() == 1;
+    for cell in cells.iter() {
+        out.extend(sample_cell(src, sn, cell, whole, point, options.direct_jitter, rand));
     }
 }
 

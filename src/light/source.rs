@@ -106,7 +106,7 @@ impl Spot {
 
     /// Whether any of the cone lies in front of a flat source with unit
     /// normal `normal` (Radiance's `checkspot`).
-    fn in_front_of(&self, normal: Vec3) -> bool {
+    pub(crate) fn in_front_of(&self, normal: Vec3) -> bool {
         let d = self.aim.dot(normal);
         if d > FTINY {
             return true;
@@ -231,6 +231,9 @@ pub struct LightSource {
     /// For a parallelogram polygon: where in its frame a sample is
     /// certainly inside the polygon.
     pub frame_inside: Option<FrameInside>,
+    /// For a virtual source, the source it is an image of and the plane
+    /// of the surface that relays it (`sa.sv`; `obj` is that surface).
+    pub virtual_of: Option<super::virtual_source::VirtualLink>,
 }
 
 /// How far inside a parallelogram source a point of its sampling frame
@@ -291,6 +294,7 @@ impl LightSource {
             transparent_illum: false,
             aim_stats: AimStats::new(leniency),
             frame_inside: None,
+            virtual_of: None,
         }
     }
 

@@ -84,8 +84,10 @@ impl Emitter {
             r.coef = Color::ZERO;
             return true;
         }
-        // An illum not being sampled shows its alternate.
-        if self.kind == EmitterKind::Illum && (r.source.is_none() || aimed_elsewhere) {
+        // An illum not being sampled, or relaying a virtual source, shows
+        // its alternate (`passillum`).
+        let relaying = r.source.is_some_and(|s| tracer.imaged_source(s).is_some());
+        if self.kind == EmitterKind::Illum && (r.source.is_none() || aimed_elsewhere || relaying) {
             return match self.alternate {
                 Alternate::Modifier(m) => tracer.rayshade(r, Some(m)),
                 Alternate::None | Alternate::Void => {

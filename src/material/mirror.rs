@@ -1,5 +1,6 @@
-//! mirror: planar specular reflection (`scene-language.md` §3.8), without
-//! virtual light sources yet.
+//! mirror: planar specular reflection (`scene-language.md` §3.8), and the
+//! relay of shadow rays aimed at the virtual sources it makes
+//! (`light::virtual_source`).
 
 use crate::material::emitter::Alternate;
 use crate::render::ray::{rtype, Ray};
@@ -52,6 +53,15 @@ impl Mirror {
         let Some(mut nr) = tracer.child(r, rtype::REFLECTED, Some(mcolor)) else {
             return true;
         };
+        // A shadow ray aimed at a source imaged here goes on to the source
+        // imaged, reflected about the unperturbed normal.
+        if let Some(s) = r.source {
+            nr.source = tracer.imaged_source(s);
+            nr.aim((r.dir + r.normal * (2.0 * r.rod)).normalize());
+            tracer.rayvalue(&mut nr);
+            self.add_reflection(tracer, r, &nr, true);
+            return true;
+        }
         let mut pure = true;
         let mut dir = r.dir + r.normal * (2.0 * r.rod);
         if r.crtype & rtype::AMBIENT == 0 && r.has_texture() {
@@ -64,6 +74,12 @@ impl Mirror {
         }
         nr.aim(dir.normalize());
         tracer.rayvalue(&mut nr);
+        self.add_reflection(tracer, r, &nr, pure);
+        true
+    }
+
+    /// Add the reflected ray's value to the ray's, as its mirrored part.
+    fn add_reflection(&self, tracer: &Tracer, r: &mut Ray, nr: &Ray, pure: bool) {
         let v = nr.value * nr.coef;
         r.mirrored = v;
         r.value += v;
@@ -71,6 +87,5 @@ impl Mirror {
         if pure && tracer.hit_is_flat(r) {
             r.mirrored_length += nr.effective_length();
         }
-        true
     }
 }

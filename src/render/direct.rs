@@ -352,24 +352,44 @@ impl Tracer<'_> {
         rs.plain_emission(s, rod).map(|color| (color, t))
     }
 
+    /// Intersect surface `obj` alone, setting the ray's hit (the object
+    /// functions Radiance calls on a source's surface).
+    fn meet_alone(&self, sr: &mut Ray, obj: crate::scene::ObjIndex) -> bool {
+        let Some(shape) = self.rs.bvh.shape(obj) else { return false };
+        let Some(t) = shape.intersect(sr.org, sr.dir, crate::render::record::FHUGE) else { return false };
+        sr.target = Target::Surface(obj);
+        sr.t = t;
+        sr.point = sr.org + sr.dir * t;
+        sr.normal = shape.normal_at(sr.point);
+        sr.rod = -sr.dir.dot(sr.normal);
+        true
+    }
+
     /// The value a shadow ray would bring from its source if nothing were in
     /// the way (`srcvalue`): intersect the source alone and shade it.
-    fn source_value(&mut self, sr: &mut Ray) {
+    pub(crate) fn source_value(&mut self, sr: &mut Ray) {
         let rs = self.rs;
         let Some(s) = sr.source else { return };
         let src = &rs.sources[s];
+        if src.virtual_of.is_some() {
+            // Meet the relay alone; its material relays the ray on toward
+            // the source imaged, also as a source value (`eval_source`).
+            if !self.meet_alone(sr, src.obj) {
+                return;
+            }
+            sr.eval_source = true;
+            let m = rs.scene.objects[src.obj].modifier;
+            self.rayshade(sr, m);
+            sr.eval_source = false;
+            crate::render::trace::participate(sr);
+            return;
+        }
         if src.flags.contains(SourceFlags::DISTANT) {
             if !self.source_hit(sr) {
                 return;
             }
-        } else {
-            let Some(shape) = rs.bvh.shape(src.obj) else { return };
-            let Some(t) = shape.intersect(sr.org, sr.dir, crate::render::record::FHUGE) else { return };
-            sr.target = Target::Surface(src.obj);
-            sr.t = t;
-            sr.point = sr.org + sr.dir * t;
-            sr.normal = shape.normal_at(sr.point);
-            sr.rod = -sr.dir.dot(sr.normal);
+        } else if !self.meet_alone(sr, src.obj) {
+            return;
         }
         match rs.plain_emission(s, sr.rod) {
             // What rayshade gives for a light or glow seen from the front.

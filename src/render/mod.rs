@@ -10,6 +10,7 @@ pub mod renderer;
 pub mod scene;
 pub mod shadow_cache;
 pub mod trace;
+pub mod virtual_sources;
 pub mod volumes;
 
 pub use options::RenderOptions;

@@ -97,6 +97,9 @@ pub struct Ray {
     pub depth: u32,
     /// Extinction coefficient of the medium the ray travels in (`cext`).
     pub extinction: Color,
+    /// The ray and its children are evaluated as the unobstructed value of
+    /// their source (Radiance's `revf` = `srcvalue`), not traced.
+    pub eval_source: bool,
 }
 
 impl Ray {
@@ -131,6 +134,7 @@ impl Ray {
             unmirrored_length: FHUGE,
             depth: 0,
             extinction: Color::ZERO,
+            eval_source: false,
         };
         r.clear();
         r
@@ -188,6 +192,7 @@ impl Ray {
             path_coef: self.path_coef * self.coef,
             depth: self.depth + 1,
             extinction: self.extinction,
+            eval_source: self.eval_source,
             ..Ray::primary(self.point, self.dir, rmax)
         };
         // Estimate the parent's extinction for the weight (`rayorigin`).

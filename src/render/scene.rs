@@ -165,7 +165,6 @@ impl RenderScene {
             names: &names,
             materials: Vec::new(),
             shaders: vec![None; scene.len()],
-            options: &options,
             patterns: crate::pattern::Patterns::default(),
         };
         let mut surface_materials = vec![u32::MAX; scene.len()];
@@ -225,6 +224,7 @@ impl RenderScene {
             .collect();
         rs.has_refractors = (0..rs.scene.len())
             .any(|o| rs.surface_shader(o).is_some_and(|m| matches!(m.model, Model::Dielectric(_))));
+        crate::render::virtual_sources::mark_virtuals(&mut rs);
         Ok(rs)
     }
 
@@ -318,7 +318,6 @@ struct Preparer<'a> {
     names: &'a ModifierNames<'a>,
     materials: Vec<Material>,
     shaders: Vec<Option<Shader>>,
-    options: &'a RenderOptions,
     patterns: crate::pattern::Patterns,
 }
 
@@ -445,12 +444,6 @@ impl Preparer<'_> {
             ObjType::Mirror => {
                 if o.rargs.len() != 3 {
                     return Err(bad());
-                }
-                if self.options.direct_relays > 0 {
-                    return Err(not_built(
-                        o,
-                        "virtual light sources from mirrors (use -dr 0 to render without them)",
-                    ));
                 }
                 let alt = alternate(self.names)?;
                 Model::Mirror(Mirror { color: crate::Color::new(o.rargs[0], o.rargs[1], o.rargs[2]), alternate: alt })

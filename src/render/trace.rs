@@ -135,6 +135,10 @@ impl<'a> Tracer<'a> {
 
     /// Trace a ray and compute its value (`raytrace`).
     pub fn rayvalue(&mut self, r: &mut Ray) {
+        if r.eval_source {
+            self.source_value(r);
+            return;
+        }
         if self.local_hit(r) {
             if !self.cast_only {
                 self.raycont(r);
@@ -413,9 +417,16 @@ impl<'a> Tracer<'a> {
         }
     }
 
-    /// The surface object of source `s`.
+    /// The surface object of source `s` (for a virtual source, the
+    /// surface that relays it).
     pub fn source_object(&self, s: usize) -> ObjIndex {
         self.rs.sources[s].obj
+    }
+
+    /// The source that virtual source `s` is an image of (None for a real
+    /// source).
+    pub fn imaged_source(&self, s: usize) -> Option<usize> {
+        self.rs.sources[s].virtual_of.map(|link| link.parent)
     }
 
     /// An illum hit from the front blocks shadow rays aimed at a glow or
@@ -423,7 +434,8 @@ impl<'a> Tracer<'a> {
     pub fn illum_blocks(&self, r: &Ray) -> bool {
         let Some(s) = r.source else { return false };
         let src = &self.rs.sources[s];
-        r.rod > 0.0
+        src.virtual_of.is_none()
+            && r.rod > 0.0
             && self.rs.surface_shader(src.obj).and_then(Material::emitter).is_some_and(|e| e.is_weak_source())
     }
 
