@@ -1,6 +1,8 @@
 //! Radiance's own mesh.rif (a circle of women: woman.rtm placed by `!xform
-//! -a` arrays, with its own materials and under chrome) and inst.rif (two
-//! instances of porsche.octf, one under an ashik2 material) rendered by our
+//! -a` arrays, with its own materials and under chrome), inst.rif (two
+//! instances of porsche.octf, one under an ashik2 material), prism1.rif and
+//! prism2.rif (prism windows with their virtual sources) and dielectric.rif
+//! rendered by our
 //! oconv and rpict, against real rpict's pictures in tests/data/pictures
 //! (regenerate.sh there records them; the scenes are read in
 //! ../shared/radiance-tests/renders, never copied; skipped with a notice
@@ -19,7 +21,7 @@
 //!   real's (plus 0.5%): pictures of a wrong scene, a missing mesh or
 //!   material, or a wrong transform are many times off.
 //!
-//! Runtime: five small pictures at the rifs' settings, about a minute of
+//! Runtime: ten small pictures at the rifs' settings, about two minutes of
 //! one core in release; skipped in debug builds (.ci/run runs this file in
 //! release).
 
@@ -44,7 +46,7 @@ fn renders() -> Option<PathBuf> {
     if d.is_dir() {
         Some(d)
     } else {
-        eprintln!("notice: {} is absent; mesh.rif and inst.rif not rendered", d.display());
+        eprintln!("notice: {} is absent; its rifs are not rendered", d.display());
         None
     }
 }
@@ -187,6 +189,26 @@ fn mesh_rif_matches_real_rpict() {
 #[test]
 fn inst_rif_matches_real_rpict() {
     check_rif("inst");
+}
+
+/// prism1.rif: the sunset sky through a prism1 window (prism.cal), its
+/// virtual sources at `-dr 1`, the gold vase.
+#[test]
+fn prism1_rif_matches_real_rpict() {
+    check_rif("prism1");
+}
+
+/// prism2.rif: as prism1.rif with both of prism.cal's redirections.
+#[test]
+fn prism2_rif_matches_real_rpict() {
+    check_rif("prism2");
+}
+
+/// dielectric.rif: a dielectric pane, the vase mesh under its own
+/// materials, the rectangular fixture.
+#[test]
+fn dielectric_rif_matches_real_rpict() {
+    check_rif("dielectric");
 }
 
 /// The block comparison tells a picture from a darker one.

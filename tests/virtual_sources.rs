@@ -2,7 +2,8 @@
 //! tests/data/virtual holds our own scenes (a lamp beside a mirror with a
 //! blocker, a bulb between two facing mirrors, a mirror light shelf under
 //! gensky's sun behind glass, a spotlight on a round floor mirror and a
-//! wall mirror), real oconv's octrees and real rtrace's answers for view
+//! wall mirror, a prism1 and a prism2 window of our own bend.cal), real
+//! oconv's octrees and real rtrace's answers for view
 //! rays and irradiance points at each option line of runs.txt, made by
 //! regenerate.sh there. Deterministic settings (`-dj 0 -dt 0 -u-`) and the
 //! default `-dt` at one thread (whose statistics are then real's) agree to
@@ -63,7 +64,7 @@ fn disagreements(name: &str, ours: &[f64], real: &[f64]) -> Vec<String> {
         .collect()
 }
 
-const CASES: [&str; 4] = ["lamp", "facing", "shelf", "spot"];
+const CASES: [&str; 5] = ["lamp", "facing", "shelf", "spot", "prism"];
 
 #[test]
 fn virtual_sources_match_real_rtrace() {

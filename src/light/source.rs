@@ -4,7 +4,7 @@
 
 use std::f64::consts::PI;
 use std::ops::{BitOr, BitOrAssign};
-use std::sync::atomic::{AtomicI64, Ordering::Relaxed};
+use std::sync::atomic::{AtomicBool, Ordering::Relaxed};
 
 use super::{f32r, normalize};
 use crate::error::{Result, warning};
@@ -170,37 +170,46 @@ impl Default for HitStats {
 const AIMREQT: i64 = 100;
 
 /// Aiming statistics for the "aiming failure" warning (Radiance's
-/// `sa.success`): the warning is given once, on the first miss after the
+/// `sa.success`): the warning is given on the first miss after the
 /// leniency (one miss for most sources, three for cylinders) is used up,
-/// each miss costing [`AIMREQT`] hits.
+/// each miss costing [`AIMREQT`] hits. Each rendering thread counts in a
+/// counter of its own (as each of rtrace -n's processes does), starting at
+/// [`start`](AimStats::start); the warning is given once per source.
 #[derive(Debug)]
-pub struct AimStats(AtomicI64);
+pub struct AimStats {
+    start: i64,
+    warned: AtomicBool,
+}
 
 impl AimStats {
     fn new(leniency: i64) -> AimStats {
-        AimStats(AtomicI64::new((leniency + 1) * AIMREQT - 1))
+        AimStats { start: (leniency + 1) * AIMREQT - 1, warned: AtomicBool::new(false) }
     }
 
-    /// Record whether a sample ray aimed at the source hit it. Returns true
-    /// exactly when the caller should warn `aiming failure for light source
-    /// "name"`.
-    pub fn record(&self, hit: bool) -> bool {
-        let s = self.0.load(Relaxed);
-        if s < 0 {
+    /// Where a thread's counter starts.
+    pub fn start(&self) -> i64 {
+        self.start
+    }
+
+    /// Record on a thread's counter `success` whether a ray aimed at the
+    /// source hit it. Returns true exactly when the caller should warn
+    /// `aiming failure for light source "name"`.
+    pub fn record(&self, success: &mut i64, hit: bool) -> bool {
+        if *success < 0 {
             return false;
         }
         if hit {
-            self.0.store(s + 1, Relaxed);
+            *success += 1;
             return false;
         }
-        self.0.store(s - AIMREQT, Relaxed);
-        s - AIMREQT < 0
+        *success -= AIMREQT;
+        *success < 0 && !self.warned.swap(true, Relaxed)
     }
 }
 
 impl Clone for AimStats {
     fn clone(&self) -> AimStats {
-        AimStats(AtomicI64::new(self.0.load(Relaxed)))
+        AimStats { start: self.start, warned: AtomicBool::new(self.warned.load(Relaxed)) }
     }
 }
 
@@ -937,13 +946,18 @@ mod tests {
         h.record_test();
         assert_eq!((h.tests(), h.hits()), (0xffff_fff1, 11));
         let a = AimStats::new(1);
-        assert!(!a.record(false));
-        assert!(a.record(false));
-        assert!(!a.record(false));
+        let mut s = a.start();
+        assert!(!a.record(&mut s, false));
+        assert!(a.record(&mut s, false));
+        assert!(!a.record(&mut s, false));
         let a = AimStats::new(1);
-        assert!(!a.record(true));
-        assert!(!a.record(false));
-        assert!(!a.record(false));
-        assert!(a.record(false));
+        let mut s = a.start();
+        assert!(!a.record(&mut s, true));
+        assert!(!a.record(&mut s, false));
+        assert!(!a.record(&mut s, false));
+        assert!(a.record(&mut s, false));
+        // Another thread's counter runs out too, but the warning was given.
+        let mut t = a.start();
+        assert!(!a.record(&mut t, false) && !a.record(&mut t, false));
     }
 }

@@ -23,6 +23,8 @@ pub struct VirtualLink {
     /// The relay surface's plane: unit normal and offset (`getplaneq`).
     pub normal: Vec3,
     pub offset: f64,
+    /// Which of its relay's projections made it (`sa.sv.pn`: prism2 has two).
+    pub projection: usize,
 }
 
 /// A surface that relays sources: a mirror polygon or ring, with its plane
@@ -76,6 +78,34 @@ impl Projection {
         Projection { m, t: [2.0 * offset * n.x, 2.0 * offset * n.y, 2.0 * offset * n.z] }
     }
 
+    /// The projection of a redirecting surface in the plane n·p = offset
+    /// that turns direction `old` into `new` (`dir_proj`): the shear
+    /// I + n hᵀ with h = new/(new·n) − old/(old·n), which keeps the plane's
+    /// points; when the two lie on opposite sides of the plane Radiance adds
+    /// a reflection's terms, −2nnᵀ and 2·offset·n, to the shear's (not a
+    /// composition: such an image is off the redirected ray, as real
+    /// Radiance's is).
+    pub fn redirection(n: Vec3, offset: f64, old: Vec3, new: Vec3) -> Projection {
+        let (olddot, newdot) = (old.dot(n), new.dot(n));
+        let h = new / newdot - old / olddot;
+        let mut p = Projection { m: [[0.0; 3]; 3], t: [0.0; 3] };
+        for i in 0..3 {
+            for j in 0..3 {
+                p.m[i][j] = f64::from(u8::from(i == j)) + n[i] * h[j];
+            }
+            p.t[i] = -offset * h[i];
+        }
+        if (newdot > 0.0) ^ (olddot > 0.0) {
+            for i in 0..3 {
+                for j in 0..3 {
+                    p.m[i][j] -= 2.0 * n[i] * n[j];
+                }
+                p.t[i] += 2.0 * offset * n[i];
+            }
+        }
+        p
+    }
+
     /// A point mapped (`multp3`).
     pub fn point(&self, p: Vec3) -> Vec3 {
         self.vector(p) + Vec3::from_array(self.t)
@@ -125,14 +155,12 @@ pub struct Candidate {
     pub disk_radius2: f64,
 }
 
-/// The image of source `sn` through `relay` under `proj`, if it can light
+/// The image of source `sn` through `relay` under `proj` (not the
+/// identity: the caller deals with that as Radiance does), if it can light
 /// anything (`makevsrc` up to its pretest): `None` when the relay disk is
 /// on the wrong side of the parent's own relay, the image is at the
 /// source, beyond a glow's reach, or its spot misses the parent's spot.
-pub fn make_virtual(relay: &Relay, sources: &[LightSource], sn: usize, proj: &Projection) -> Option<Candidate> {
-    if proj.is_identity() {
-        return None;
-    }
+pub fn make_virtual(relay: &Relay, sources: &[LightSource], sn: usize, proj: &Projection, projection: usize) -> Option<Candidate> {
     let parent = &sources[sn];
     let pf = parent.flags;
     let mut flags = pf | SourceFlags::VIRTUAL | SourceFlags::SPOT | SourceFlags::FOLLOW;
@@ -220,7 +248,7 @@ pub fn make_virtual(relay: &Relay, sources: &[LightSource], sn: usize, proj: &Pr
     source.material = relay.material;
     source.transparent_illum = false;
     source.frame_inside = None;
-    source.virtual_of = Some(VirtualLink { parent: sn, normal: relay.normal, offset: relay.offset });
+    source.virtual_of = Some(VirtualLink { parent: sn, normal: relay.normal, offset: relay.offset, projection });
     Some(Candidate { source, disk_center: center, disk_radius2: rad2 })
 }
 
@@ -356,7 +384,7 @@ mod tests {
         assert_eq!(relay.center, Vec3::new(2.0, 0.5, 1.0));
         assert_eq!(relay.radius2, 8.0);
         let proj = mirror_projection(&relay, &sources[0]).expect("the light is in front of the mirror");
-        let c = make_virtual(&relay, &sources, 0, &proj).expect("an image");
+        let c = make_virtual(&relay, &sources, 0, &proj, 0).expect("an image");
         let v = &c.source;
         assert_eq!(v.center, Vec3::new(3.5, 0.5, 2.0));
         assert_eq!(v.normal(), -Vec3::Z);
@@ -374,11 +402,11 @@ mod tests {
         relay.radius2 = 0.01;
         relay.center = Vec3::new(2.0, 0.5, -20.0);
         let proj = mirror_projection(&relay, &sources[0]).unwrap();
-        let v = make_virtual(&relay, &sources, 0, &proj).unwrap().source;
+        let v = make_virtual(&relay, &sources, 0, &proj, 0).unwrap().source;
         let spot = v.spot.as_ref().expect("a spot");
         assert!(spot.solid_angle < 0.02, "{}", spot.solid_angle);
         // Toward the disk it is inside, away from it outside.
-        let c = make_virtual(&relay, &sources, 0, &proj).unwrap();
+        let c = make_virtual(&relay, &sources, 0, &proj, 0).unwrap();
         let toward_image = |p: Vec3| (v.center - p).normalize();
         let through_disk = v.center + (c.disk_center - v.center) * 1.5;
         assert!(!spot.outside(through_disk, toward_image(through_disk)));
@@ -392,6 +420,28 @@ mod tests {
         relay.normal = Vec3::X;
         relay.offset = 2.0;
         assert!(mirror_projection(&relay, &sources[0]).is_none());
+    }
+
+    /// A redirection keeps the plane's points; when light goes on through
+    /// the plane it maps a point along `old` before the plane to the line
+    /// back along `new`; when it turns back, Radiance adds its reflection
+    /// term to the shear (p′ = p + (n·p − offset)(h − 2n)), which we keep.
+    #[test]
+    fn a_redirection_is_radiance_s_shear() {
+        let (n, offset) = (Vec3::new(0.0, 0.6, 0.8), 2.0);
+        let on_plane = n * offset + Vec3::new(1.0, 0.8, -0.6);
+        let (old, new) = (Vec3::new(0.3, -0.5, -0.8).normalize(), Vec3::new(-0.2, -0.9, -0.3).normalize());
+        let p = Projection::redirection(n, offset, old, new);
+        assert!((p.point(on_plane) - on_plane).length() < 1e-12);
+        let along = p.point(on_plane - old) - on_plane;
+        assert!(along.cross(new).length() < 1e-12 && along.dot(new) < 0.0, "{along} {new}");
+        let back = -new;
+        let p = Projection::redirection(n, offset, old, back);
+        let h = back / back.dot(n) - old / old.dot(n);
+        for q in [on_plane - old, Vec3::new(3.0, -1.0, 0.5)] {
+            let expected = q + (h - 2.0 * n) * (n.dot(q) - offset);
+            assert!((p.point(q) - expected).length() < 1e-12);
+        }
     }
 
     #[test]

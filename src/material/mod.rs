@@ -9,6 +9,7 @@ pub mod emitter;
 pub mod glass;
 pub mod mirror;
 pub mod normal;
+pub mod prism;
 
 pub use aniso::{Aniso, AnisoKind};
 pub use ashikhmin::Ashikhmin;
@@ -19,6 +20,7 @@ pub use emitter::{Alternate, Emitter, EmitterKind};
 pub use glass::Glass;
 pub use mirror::Mirror;
 pub use normal::{Normal, NormalKind};
+pub use prism::Prism;
 
 use crate::render::ray::Ray;
 use crate::render::trace::Tracer;
@@ -36,6 +38,7 @@ pub enum Model {
     Ashikhmin(Ashikhmin),
     Brdf(Brdf),
     BrtdFunc(BrtdFunc),
+    Prism(Prism),
 }
 
 /// A material ready to shade: the object that defines it (named by `-oM`),
@@ -61,6 +64,7 @@ impl Material {
             Model::Ashikhmin(m) => m.shade(tracer, r, self.omod),
             Model::Brdf(m) => m.shade(tracer, r, self.omod),
             Model::BrtdFunc(m) => m.shade(tracer, r, self.omod),
+            Model::Prism(m) => m.shade(tracer, r, self.omod),
         }
     }
 
@@ -74,6 +78,8 @@ impl Material {
             Model::Emitter(e) => e.kind != EmitterKind::Illum,
             // plastic2, metal2, trans2, ashik2 and the *func/*data types block all.
             Model::Aniso(_) | Model::Ashikhmin(_) | Model::Brdf(_) => true,
+            // prism1 and prism2 pass only rays aimed at their own images.
+            Model::Prism(_) => true,
             // BRTDfunc passes shadow rays with its through coefficient.
             Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) => false,
         }

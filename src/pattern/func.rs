@@ -73,15 +73,30 @@ impl FunctionSpace {
 pub const BRDF_CHANNELS: [(&str, u32); 7] =
     [("NxP", 28), ("NyP", 29), ("NzP", 30), ("RdotP", 31), ("CrP", 32), ("CgP", 33), ("CbP", 34)];
 
+/// The direction a prism1 or prism2 relays a shadow ray toward (m_direct.c's
+/// `DxA`, `DyA`, `DzA`), channels after the BRDF ones.
+pub const RELAY_CHANNELS: [(&str, u32); 3] = [("DxA", 35), ("DyA", 36), ("DzA", 37)];
+
 /// Define the BRDF variables in the global context once (Radiance sets
 /// them with `varset` when such a material is first shaded).
 pub fn define_brdf_variables(calc: &mut Calc) -> Result<()> {
-    if calc.is_defined(BRDF_CHANNELS[0].0).is_some() {
+    define_channel_variables(calc, &BRDF_CHANNELS)
+}
+
+/// Define the relay-direction variables of prisms, as the BRDF ones.
+pub fn define_relay_variables(calc: &mut Calc) -> Result<()> {
+    define_channel_variables(calc, &RELAY_CHANNELS)
+}
+
+/// Define each name as its channel in the global context, unless the
+/// first already is.
+fn define_channel_variables(calc: &mut Calc, vars: &[(&str, u32)]) -> Result<()> {
+    if calc.is_defined(vars[0].0).is_some() {
         return Ok(());
     }
     let saved = calc.context().to_string();
     calc.set_context("");
-    let vars: String = BRDF_CHANNELS.iter().map(|(n, c)| format!("{n}=${c};")).collect();
+    let vars: String = vars.iter().map(|(n, c)| format!("{n}=${c};")).collect();
     let r = calc.compile_str(&vars, None);
     calc.set_context(&saved);
     r
@@ -89,12 +104,13 @@ pub fn define_brdf_variables(calc: &mut Calc) -> Result<()> {
 
 /// The ray variables `$1`…`$27` of one ray in one function space, and the
 /// primitive's real arguments for `arg(n)`; for BRDF materials also
-/// `$28`…`$34` (`BRDF_CHANNELS`).
+/// `$28`…`$34` (`BRDF_CHANNELS`), for prisms `$35`…`$37` (`RELAY_CHANNELS`).
 #[derive(Clone, Copy)]
 pub struct RayHost<'a> {
-    pub chan: [f64; 35],
+    pub chan: [f64; 38],
     pub args: &'a [f64],
     pub brdf: bool,
+    pub relay: bool,
 }
 
 impl<'a> RayHost<'a> {
@@ -102,7 +118,7 @@ impl<'a> RayHost<'a> {
         let x = &fs.inverse;
         let m = &x.m;
         let sca = x.scale;
-        let mut c = [0.0; 35];
+        let mut c = [0.0; 38];
         let d = x.vector(r.dir) / sca;
         let n = x.vector(r.normal) / sca;
         let p = if r.t >= FHUGE * 0.99 { crate::Vec3::ZERO } else { x.point(r.point) };
@@ -121,7 +137,7 @@ impl<'a> RayHost<'a> {
         c[25] = (r.t + r.shadow_length) * sca;
         c[26] = r.uv[0];
         c[27] = r.uv[1];
-        RayHost { chan: c, args, brdf: false }
+        RayHost { chan: c, args, brdf: false, relay: false }
     }
 
     /// Set the BRDF variables: the perturbed normal `pnorm` (world, mapped
@@ -133,6 +149,12 @@ impl<'a> RayHost<'a> {
         self.chan[32..35].copy_from_slice(&color.to_array());
         self.brdf = true;
     }
+
+    /// Set the relay direction (already in function space).
+    pub fn set_relay(&mut self, d: crate::Vec3) {
+        self.chan[35..38].copy_from_slice(&d.to_array());
+        self.relay = true;
+    }
 }
 
 impl Host for RayHost<'_> {
@@ -140,6 +162,7 @@ impl Host for RayHost<'_> {
         match n {
             1..=27 => Ok(self.chan[n as usize]),
             28..=34 if self.brdf => Ok(self.chan[n as usize]),
+            35..=37 if self.relay => Ok(self.chan[n as usize]),
             _ => Err(Error::user("illegal channel number")),
         }
     }

@@ -54,6 +54,8 @@ pub struct DirectBuffers {
     scene: u64,
     /// This thread's shadow-test statistics, one per source.
     stats: Vec<HitStats>,
+    /// This thread's aiming statistics, one per source (`sa.success`).
+    aims: Vec<i64>,
     /// This thread's shadow cache: the blockers cast at setup, then those
     /// its own shadow tests found (a thread is one of rtrace -n's
     /// processes, each of which has its own copy of the cache).
@@ -90,6 +92,7 @@ impl DirectBuffers {
         }
         self.scene = rs.id;
         self.stats = vec![HitStats::new(); rs.sources.len()];
+        self.aims = rs.sources.iter().map(|s| s.aim_stats.start()).collect();
         self.blockers = rs.shadow_cache().initial().to_vec();
     }
 
@@ -354,7 +357,7 @@ impl Tracer<'_> {
 
     /// Intersect surface `obj` alone, setting the ray's hit (the object
     /// functions Radiance calls on a source's surface).
-    fn meet_alone(&self, sr: &mut Ray, obj: crate::scene::ObjIndex) -> bool {
+    pub(crate) fn meet_alone(&self, sr: &mut Ray, obj: crate::scene::ObjIndex) -> bool {
         let Some(shape) = self.rs.bvh.shape(obj) else { return false };
         let Some(t) = shape.intersect(sr.org, sr.dir, crate::render::record::FHUGE) else { return false };
         sr.target = Target::Surface(obj);
@@ -384,11 +387,12 @@ impl Tracer<'_> {
             crate::render::trace::participate(sr);
             return;
         }
-        if src.flags.contains(SourceFlags::DISTANT) {
-            if !self.source_hit(sr) {
-                return;
-            }
-        } else if !self.meet_alone(sr, src.obj) {
+        let hit = if src.flags.contains(SourceFlags::DISTANT) { self.source_hit(sr) } else { self.meet_alone(sr, src.obj) };
+        self.buffers.start(rs);
+        if src.aim_stats.record(&mut self.buffers.aims[s], hit) {
+            crate::error::warning(format!("aiming failure for light source \"{}\"", rs.scene.objects[src.obj].name));
+        }
+        if !hit {
             return;
         }
         match rs.plain_emission(s, sr.rod) {

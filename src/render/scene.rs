@@ -463,6 +463,7 @@ impl Preparer<'_> {
             | ObjType::Metdata
             | ObjType::Transdata => Model::Brdf(Brdf::decode(obj, o, &mut self.patterns)?),
             ObjType::BRTDfunc => Model::BrtdFunc(BrtdFunc::decode(obj, o, &mut self.patterns)?),
+            ObjType::Prism1 | ObjType::Prism2 => Model::Prism(crate::material::Prism::decode(obj, o, &mut self.patterns)?),
             t => return Err(not_built(o, t.name())),
         };
         if let Model::Emitter(Emitter { alternate: Alternate::Modifier(a), .. })

@@ -1,6 +1,7 @@
 //! Virtual light sources for a scene (`-dr`, `-dp`; Radiance's
 //! `markvirtuals`, `addvirtuals`, `vproject` and the pretest `vstestvis`):
-//! every mirror polygon or ring images every source in front of it, and
+//! every mirror or prism polygon or ring images every source it can relay
+//! (a prism2 by each of its two redirections), and
 //! each image again in the other mirrors, to `-dr` relays. An image that
 //! no pretest ray from its mirror can see the source through is dropped;
 //! one that every pretest ray sees unobstructed needs no shadow ray
@@ -8,14 +9,14 @@
 
 use crate::color::mean;
 use crate::geometry::Shape;
-use crate::light::virtual_source::{make_virtual, mirror_projection, Candidate, Relay};
+use crate::light::virtual_source::{make_virtual, mirror_projection, Candidate, Projection, Relay};
 use crate::light::{samples_of, SourceFlags};
-use crate::material::{Alternate, Model};
+use crate::material::{Alternate, Material, Model};
 use crate::render::ray::{rtype, Ray};
 use crate::render::record::FHUGE;
 use crate::render::scene::RenderScene;
 use crate::render::trace::Tracer;
-use crate::scene::{Class, ObjType};
+use crate::scene::{Class, ObjIndex, ObjType};
 use crate::{Vec3, FTINY};
 
 /// The fewest pretest rays (`MINSAMPLES`).
@@ -38,61 +39,102 @@ pub(crate) fn mark_virtuals(rs: &mut RenderScene) {
     }
 }
 
-/// The scene's own surfaces whose material relays sources (a mirror, or
-/// an illum whose alternate is one: `vsmaterial`), in object order. Only
-/// polygons and rings can: others are warned about.
-fn relays(rs: &RenderScene) -> Vec<Relay> {
+/// A surface that relays sources and the material object that does it
+/// (a mirror, prism1 or prism2).
+struct Relaying {
+    relay: Relay,
+    by: ObjIndex,
+    otype: ObjType,
+}
+
+impl Relaying {
+    /// How many projections the material makes (`nproj`).
+    fn projections(&self) -> usize {
+        if self.otype == ObjType::Prism2 { 2 } else { 1 }
+    }
+}
+
+/// The scene's own surfaces whose material relays sources (a mirror or a
+/// prism, or an illum whose alternate is one: `vsmaterial`), in object
+/// order. Only polygons and rings can: others are warned about.
+fn relays(rs: &RenderScene) -> Vec<Relaying> {
     let mut out = Vec::new();
     for (i, o) in rs.scene.objects[..rs.top_len].iter().enumerate() {
         if o.otype.class() != Class::Surface || o.modifier.is_none() {
             continue;
         }
         let Some(m) = rs.surface_material(i) else { continue };
-        let relaying = match rs.surface_shader(i).map(|s| &s.model) {
+        let by = match rs.surface_shader(i).map(|s| &s.model) {
             Some(Model::Emitter(e)) if rs.scene.objects[m].otype == ObjType::Illum => match e.alternate {
-                Alternate::Modifier(a) => rs.scene.objects[a].otype,
-                _ => ObjType::Illum,
+                Alternate::Modifier(a) => a,
+                _ => m,
             },
-            _ => rs.scene.objects[m].otype,
+            _ => m,
         };
-        if relaying != ObjType::Mirror {
+        let otype = rs.scene.objects[by].otype;
+        if !matches!(otype, ObjType::Mirror | ObjType::Prism1 | ObjType::Prism2) {
             continue;
         }
-        match rs.bvh.shape(i) {
-            Some(Shape::Polygon(p)) => out.push(Relay::of_polygon(i, m, &p.vertices, p.normal, p.offset)),
-            Some(Shape::Triangle(t)) => out.push(Relay::of_polygon(i, m, &t.vertices, t.normal, t.offset)),
-            Some(Shape::Ring(r)) => out.push(Relay::of_ring(i, m, r.center, r.normal, r.r1)),
-            Some(_) => crate::error::warning(format!("secondary sources not supported for {}", o.describe())),
+        let relay = match rs.bvh.shape(i) {
+            Some(Shape::Polygon(p)) => Relay::of_polygon(i, m, &p.vertices, p.normal, p.offset),
+            Some(Shape::Triangle(t)) => Relay::of_polygon(i, m, &t.vertices, t.normal, t.offset),
+            Some(Shape::Ring(r)) => Relay::of_ring(i, m, r.center, r.normal, r.r1),
+            Some(_) => {
+                crate::error::warning(format!("secondary sources not supported for {}", o.describe()));
+                continue;
+            }
             // A degenerate polygon or ring: no disk to relay through.
-            None => {}
-        }
+            None => continue,
+        };
+        out.push(Relaying { relay, by, otype });
     }
     out
 }
 
 /// The images of source `sn` in every relay, and theirs in turn, while
 /// relays are left (`addvirtuals`).
-fn add_virtuals(rs: &mut RenderScene, relays: &[Relay], sn: usize, relays_left: i32) {
+fn add_virtuals(rs: &mut RenderScene, relays: &[Relaying], sn: usize, relays_left: i32) {
     if relays_left <= 0 || rs.sources[sn].flags.contains(SourceFlags::SKIP) {
         return;
     }
-    for relay in relays {
+    for r in relays {
+        let relay = &r.relay;
         // A surface does not image itself (`vproject`).
         if relay.obj == rs.sources[sn].obj {
             continue;
         }
-        let Some(proj) = mirror_projection(relay, &rs.sources[sn]) else { continue };
-        let Some(mut candidate) = make_virtual(relay, &rs.sources, sn, &proj) else { continue };
-        let flags = pretest(rs, relay, &candidate, sn);
-        if flags.contains(SourceFlags::SKIP) {
-            continue;
+        for n in 0..r.projections() {
+            let Some(proj) = projection(rs, r, sn, n) else { continue };
+            if proj.is_identity() {
+                // Radiance's makevsrc answers source 0 for a projection
+                // that changes nothing, and vproject then images source 0
+                // again with the relays left: its images are made twice
+                // and light twice. Real rtrace's numbers are kept.
+                add_virtuals(rs, relays, 0, relays_left - 1);
+                continue;
+            }
+            let Some(mut candidate) = make_virtual(relay, &rs.sources, sn, &proj, n) else { continue };
+            let flags = pretest(rs, relay, &candidate, sn);
+            if flags.contains(SourceFlags::SKIP) {
+                continue;
+            }
+            candidate.source.flags = flags;
+            rs.sources.push(candidate.source);
+            rs.plain_emitters.push(None);
+            rs.source_planes.push(None);
+            add_virtuals(rs, relays, rs.sources.len() - 1, relays_left - 1);
         }
-        candidate.source.flags = flags;
-        rs.sources.push(candidate.source);
-        rs.plain_emitters.push(None);
-        rs.source_planes.push(None);
-        add_virtuals(rs, relays, rs.sources.len() - 1, relays_left - 1);
     }
+}
+
+/// Projection `n` of source `sn` by a relay (`vproj`).
+fn projection(rs: &RenderScene, r: &Relaying, sn: usize, n: usize) -> Option<Projection> {
+    let src = &rs.sources[sn];
+    if r.otype == ObjType::Mirror {
+        return mirror_projection(&r.relay, src);
+    }
+    let Some(Material { model: Model::Prism(prism), .. }) = rs.material_of_modifier(r.by) else { return None };
+    prism.projection(&mut Tracer::new(rs, 0), &r.relay, src, n)
 }
 
 /// Radiance's pretest of an image (`vstestvis`, `-dp` rays per steradian

@@ -38,6 +38,12 @@ pts += ["%g %g 2.101 0 0 1" % p for p in grid(1.1, 4.9, 0.1, 1.1, 2)]
 targets = [(x, y, 3) for x, y in grid(0.5, 5.5, 0.5, 4.5, 5)] + [(3, 0.6, 2.1), (2, 0, 2)]
 write("shelf", views((3, 4.5, 1.5), targets), pts)
 
+# prism: the ceiling and floor of a 6 x 5 x 3 room, views of the films.
+pts = ["%g %g 2.999 0 0 -1" % p for p in grid(0.2, 5.8, 0.2, 4.8, 6)]
+pts += ["%g %g 0.001 0 0 1" % p for p in grid(0.2, 5.8, 0.2, 4.8, 4)]
+targets = [(x, y, 3) for x, y in grid(0.5, 5.5, 0.5, 4.5, 4)] + [(2, 0, 2), (4, 0, 1.5), (4, 0, 2.5)]
+write("prism", views((3, 4.5, 1.5), targets), pts)
+
 # spot: the ceiling above the floor mirror, the floor, the wall mirror's image.
 pts = ["%g %g 2.999 0 0 -1" % p for p in grid(-1, 4, -1, 4.5, 7)]
 pts += ["%g %g 0.001 0 0 1" % p for p in grid(-1, 3.9, -1, 4.5, 4)]
