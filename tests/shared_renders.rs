@@ -3,7 +3,8 @@
 //! trans.rif and patterns.rif (in ../shared/radiance-tests/renders, read
 //! there, never copied here; skipped with a notice when absent) and our
 //! daylit courtyard radiance-scenes/daylight/daylight.rad (a `!gensky`
-//! sky). Each case folder holds scene.txt (the scene files, oconv's
+//! sky) and office with a mirror light shelf radiance-scenes/lightshelf
+//! (virtual sources of the sun). Each case folder holds scene.txt (the scene files, oconv's
 //! arguments), the hash of real oconv's frozen octree of them, the rays
 //! (rays.txt: real vwrays of the views; points.rays: irradiance points;
 //! sparse.rays: every fourth view ray), runs.txt and noise.txt. The octree
@@ -70,6 +71,7 @@ struct Case {
 fn case(name: &'static str) -> Option<Case> {
     let scene = match name {
         "daylight" => repo().join("radiance-scenes/daylight"),
+        "lightshelf" => repo().join("radiance-scenes/lightshelf"),
         _ => repo().join("../shared/radiance-tests/renders"),
     };
     if !scene.is_dir() {
@@ -339,6 +341,18 @@ fn patterns_rif_matches_real_rtrace() {
 #[test]
 fn daylight_matches_real_rtrace() {
     check_runs("daylight");
+}
+
+/// Our office with a mirror light shelf: the sun's images in the shelf's
+/// mirrors at rtrace's default `-dr 2`.
+#[test]
+fn lightshelf_matches_real_rtrace() {
+    check_runs("lightshelf");
+}
+
+#[test]
+fn lightshelf_ab2_within_real_noise() {
+    check_noise("lightshelf");
 }
 
 #[test]

@@ -2,8 +2,9 @@
 # Rebuilds the goldens of tests/shared_renders.rs with real Radiance 6.
 # Cases: trans and patterns (Radiance's own trans.rif and patterns.rif, read
 # in ../shared/radiance-tests/renders, never copied here, nor any octree of
-# them) and daylight (our radiance-scenes/daylight/daylight.rad, a !gensky
-# sky). In each case folder:
+# them), daylight (our radiance-scenes/daylight/daylight.rad, a !gensky
+# sky) and lightshelf (our radiance-scenes/lightshelf: a mirror light shelf,
+# virtual sources at rtrace's default -dr 2). In each case folder:
 #   scene.txt   the scene files (the arguments of `oconv -f`, in the rif's
 #               order: its materials and scene lines), hand-written
 #   real.oct.sha256  the hash of real `oconv -f` of them, made in a
@@ -31,7 +32,7 @@
 # rifs' text patterns ask for helvet.fnt, which is Radiance's and not ours;
 # the test gives our rtrace the same font the same way).
 #
-# Usage: tests/data/renders/regenerate.sh [CASE...]   (default: all three;
+# Usage: tests/data/renders/regenerate.sh [CASE...]   (default: all four;
 #   RADIANCE_ORACLE_BIN=dir, REF_PASSES (64), REF_AD (1024), REAL_RUNS (5))
 # Takes about 15 minutes on 2 cores.
 set -euo pipefail
@@ -51,6 +52,7 @@ export RAYPATH="$tmp:.:$lib"
 folder() {
   case "$1" in
     daylight) echo "$repo/radiance-scenes/daylight" ;;
+    lightshelf) echo "$repo/radiance-scenes/lightshelf" ;;
     *) echo "$renders" ;;
   esac
 }
@@ -88,6 +90,13 @@ extra_trans() {
         }
   }'
 }
+# The light shelf: from the back of the office toward the windows, and up
+# at the ceiling the shelf lights.
+views_lightshelf() {
+  "$bin/vwrays" -fa -x 20 -y 16 -vtv -vp 3 4.6 1.5 -vd 0 -1 0.15 -vh 80 -vv 60
+  "$bin/vwrays" -fa -x 16 -y 16 -vtv -vp 3 2.5 1.2 -vd 0 -0.3 1 -vh 90 -vv 90
+}
+extra_lightshelf() { :; }
 extra_patterns() { :; }
 extra_daylight() { :; }
 
@@ -141,7 +150,7 @@ regenerate() {
 }
 
 cases=("$@")
-[ ${#cases[@]} -gt 0 ] || cases=(trans patterns daylight)
+[ ${#cases[@]} -gt 0 ] || cases=(trans patterns daylight lightshelf)
 for c in "${cases[@]}"; do
   regenerate "$c"
 done
