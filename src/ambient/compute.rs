@@ -112,8 +112,10 @@ impl Tracer<'_> {
     }
 
     /// Is there an opaque surface within `dist` of `org` along `dir`?
-    /// (the leak test of `plugaleak`; transparent surfaces are passed).
-    fn opaque_between(&self, org: Vec3, dir: Vec3, dist: f64) -> bool {
+    /// (the leak test of `plugaleak`; transparent surfaces are passed, and
+    /// so are those the clip set `clip` of the ray asking clips; an
+    /// antimatter surface is opaque here).
+    fn opaque_between(&self, org: Vec3, dir: Vec3, dist: f64, clip: &crate::render::clip::Clip) -> bool {
         let mut ray = Ray::primary(org, dir, dist);
         ray.rtype = rtype::RSHADOW;
         ray.crtype = rtype::RSHADOW;
@@ -122,8 +124,9 @@ impl Tracer<'_> {
                 return false;
             }
             let Target::Surface(obj) = ray.target else { return false };
+            let clipped = || self.rs.scene.objects[obj].modifier.is_some_and(|m| crate::render::clip::is_clipped(clip, m));
             if let Some(m) = self.rs.surface_material(obj) {
-                if !self.rs.scene.objects[m].otype.is_transparent() {
+                if !self.rs.scene.objects[m].otype.is_transparent() && !clipped() {
                     return true;
                 }
             }
@@ -171,7 +174,7 @@ impl Tracer<'_> {
         let mut acc = Color::ZERO;
         let wsum = {
             let this = &*self;
-            sum_ambient(&rs.ambient, &q, &mut acc, &mut |org, dir, dist| this.opaque_between(org, dir, dist))
+            sum_ambient(&rs.ambient, &q, &mut acc, &mut |org, dir, dist| this.opaque_between(org, dir, dist, &r.clip))
         };
         if wsum > FTINY {
             return coef * (acc / wsum);

@@ -1,6 +1,7 @@
 //! Materials: how a surface answers a ray. Each kind lives in its own file.
 
 pub mod aniso;
+pub mod antimatter;
 pub mod ashikhmin;
 pub mod brdf;
 pub mod brtdfunc;
@@ -11,6 +12,7 @@ pub mod mirror;
 pub mod normal;
 
 pub use aniso::{Aniso, AnisoKind};
+pub use antimatter::Antimatter;
 pub use ashikhmin::Ashikhmin;
 pub use brdf::{Brdf, BrdfKind};
 pub use brtdfunc::BrtdFunc;
@@ -36,6 +38,7 @@ pub enum Model {
     Ashikhmin(Ashikhmin),
     Brdf(Brdf),
     BrtdFunc(BrtdFunc),
+    Antimatter(Antimatter),
 }
 
 /// A material ready to shade: the object that defines it (named by `-oM`),
@@ -61,6 +64,9 @@ impl Material {
             Model::Ashikhmin(m) => m.shade(tracer, r, self.omod),
             Model::Brdf(m) => m.shade(tracer, r, self.omod),
             Model::BrtdFunc(m) => m.shade(tracer, r, self.omod),
+            // Its own modifiers are never applied: it shades with mod1 or
+            // lets the ray through.
+            Model::Antimatter(m) => m.shade(tracer, r),
         }
     }
 
@@ -76,6 +82,8 @@ impl Material {
             Model::Aniso(_) | Model::Ashikhmin(_) | Model::Brdf(_) => true,
             // BRTDfunc passes shadow rays with its through coefficient.
             Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) => false,
+            // Antimatter lets rays through, or shades them with mod1.
+            Model::Antimatter(_) => false,
         }
     }
 

@@ -1,5 +1,6 @@
 //! Renderers: the ray tree, shading dispatch, direct lighting.
 
+pub mod clip;
 pub mod direct;
 pub mod options;
 pub mod random;

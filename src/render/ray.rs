@@ -2,6 +2,7 @@
 //! it is, what it hit, and the value it brings back.
 
 use crate::color::max_channel;
+use crate::render::clip::{self, Clip};
 use crate::render::record::FHUGE;
 use crate::scene::ObjIndex;
 use crate::{Color, Vec3};
@@ -97,7 +98,20 @@ pub struct Ray {
     pub depth: u32,
     /// Extinction coefficient of the medium the ray travels in (`cext`).
     pub extinction: Color,
+    /// The antimatter clip set the ray travels with (`clipset`) and the
+    /// crossings of its ancestry ([`crate::render::clip`]).
+    pub clip: Clip,
+    /// What its transmitted children take (`newcset`): `clip` until an
+    /// antimatter it hits changes it.
+    pub next_clip: Clip,
+    /// The surface hit is modified by this modifier, which some antimatter
+    /// lists (`NO_CLIP_MOD` when not): a ray continuing from it without
+    /// reflection counts a crossing of it.
+    pub clip_hit: u32,
 }
+
+/// `Ray::clip_hit` when the surface hit is none an antimatter lists.
+pub const NO_CLIP_MOD: u32 = u32::MAX;
 
 impl Ray {
     /// A primary ray (Radiance's `rayorigin(r, PRIMARY, NULL, NULL)`).
@@ -131,6 +145,9 @@ impl Ray {
             unmirrored_length: FHUGE,
             depth: 0,
             extinction: Color::ZERO,
+            clip: None,
+            next_clip: None,
+            clip_hit: NO_CLIP_MOD,
         };
         r.clear();
         r
@@ -152,6 +169,8 @@ impl Ray {
         self.pcol = Color::ONE;
         self.mirrored = Color::ZERO;
         self.value = Color::ZERO;
+        self.clip_hit = NO_CLIP_MOD;
+        self.next_clip.clone_from(&self.clip);
     }
 
     /// A ray spawned from this one's hit point (`rayorigin` for a child):
@@ -176,6 +195,16 @@ impl Ray {
         } else {
             rmax = if self.rmax > crate::FTINY { self.rmax - self.t } else { 0.0 };
         }
+        // Reflected rays keep the parent's clip set, the others take the
+        // one it continues with, and count a crossing of the surface left
+        // when an antimatter lists its modifier (`rayorigin`, m_clip.c).
+        let clip = if rt & rtype::RAYREFL != 0 {
+            self.clip.clone()
+        } else if self.clip_hit != NO_CLIP_MOD {
+            clip::crossed(&self.next_clip, self.clip_hit as ObjIndex, self.rod > 0.0)
+        } else {
+            self.next_clip.clone()
+        };
         let mut r = Ray {
             rtype: rt,
             crtype: self.crtype | rt,
@@ -188,6 +217,8 @@ impl Ray {
             path_coef: self.path_coef * self.coef,
             depth: self.depth + 1,
             extinction: self.extinction,
+            next_clip: clip.clone(),
+            clip,
             ..Ray::primary(self.point, self.dir, rmax)
         };
         // Estimate the parent's extinction for the weight (`rayorigin`).

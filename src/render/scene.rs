@@ -4,7 +4,7 @@
 use crate::accel::Bvh;
 use crate::error::{Error, Result};
 use crate::light::{collect_sources, LightSource};
-use crate::material::{Alternate, Aniso, Ashikhmin, Brdf, BrtdFunc, Dielectric, Emitter, EmitterKind, Glass, Material, Mirror, Model, Normal};
+use crate::material::{Alternate, Aniso, Antimatter, Ashikhmin, Brdf, BrtdFunc, Dielectric, Emitter, EmitterKind, Glass, Material, Mirror, Model, Normal};
 use crate::render::RenderOptions;
 use crate::scene::modifiers::ModifierTable;
 use crate::scene::{Class, ObjIndex, ObjType, Object, Scene};
@@ -40,6 +40,14 @@ pub struct RenderScene {
     /// Does any surface bend rays (dielectric, interface)? Then a blocker
     /// behind it may not be on the shadow ray's path.
     pub has_refractors: bool,
+    /// The modifiers some antimatter lists, sorted: their surfaces may be
+    /// clipped, so rays crossing them count crossings and they are never
+    /// certain shadow blockers.
+    pub clippable: Vec<ObjIndex>,
+    /// Those listed by the antimatters that are the materials of the
+    /// scene's own surfaces (Radiance's `antimodlist`, made as it marks the
+    /// sources): their surfaces are never cached as shadow blockers.
+    pub antimods: Vec<ObjIndex>,
     /// The irradiance cache shared by all threads (`-ab` > 0).
     pub ambient: crate::ambient::AmbientCache,
     /// Which surfaces get an ambient calculation (`-ae/-ai`).
@@ -204,6 +212,8 @@ impl RenderScene {
             header,
             blocks_shadows: Vec::new(),
             has_refractors: false,
+            clippable: Vec::new(),
+            antimods: Vec::new(),
             ambient,
             ambient_set,
             patterns,
@@ -214,8 +224,11 @@ impl RenderScene {
             shadow_cache: std::sync::OnceLock::new(),
             top_len,
         };
+        (rs.clippable, rs.antimods) = rs.antimatter_lists();
         let bv = rs.options.backface_visible;
-        rs.blocks_shadows = (0..rs.scene.len()).map(|o| rs.surface_shader(o).is_some_and(|m| m.blocks_shadows(bv))).collect();
+        rs.blocks_shadows = (0..rs.scene.len())
+            .map(|o| rs.surface_shader(o).is_some_and(|m| m.blocks_shadows(bv)) && !rs.may_be_clipped(o))
+            .collect();
         rs.plain_emitters = rs.sources.iter().map(|src| rs.plain_emitter(src.obj)).collect();
         rs.source_planes = (rs.sources.iter())
             .map(|src| match rs.bvh.shape(src.obj) {
@@ -226,6 +239,43 @@ impl RenderScene {
         rs.has_refractors = (0..rs.scene.len())
             .any(|o| rs.surface_shader(o).is_some_and(|m| matches!(m.model, Model::Dielectric(_))));
         Ok(rs)
+    }
+
+    /// The modifiers any antimatter lists, and those the scene's own
+    /// surfaces' antimatters list (`markclip`), each sorted.
+    fn antimatter_lists(&self) -> (Vec<ObjIndex>, Vec<ObjIndex>) {
+        let lists = |m: &Material| match &m.model {
+            Model::Antimatter(a) => Some(a.mods.clone()),
+            _ => None,
+        };
+        let union = |sets: &mut dyn Iterator<Item = Vec<ObjIndex>>| {
+            let mut all: Vec<ObjIndex> = sets.flatten().collect();
+            all.sort_unstable();
+            all.dedup();
+            all
+        };
+        let clippable = union(&mut self.materials.iter().filter_map(lists));
+        if clippable.is_empty() {
+            return (clippable, Vec::new());
+        }
+        let antimods = union(&mut (0..self.top_len)
+            .filter(|&o| self.scene.objects[o].otype.class() == Class::Surface)
+            .filter_map(|o| self.surface_shader(o).and_then(lists)));
+        (clippable, antimods)
+    }
+
+    /// The modifier of surface `obj` when some antimatter lists it.
+    #[inline]
+    pub fn clippable_modifier(&self, obj: ObjIndex) -> Option<ObjIndex> {
+        if self.clippable.is_empty() {
+            return None;
+        }
+        self.scene.objects[obj].modifier.filter(|m| self.clippable.binary_search(m).is_ok())
+    }
+
+    /// May an antimatter clip surface `obj`?
+    pub fn may_be_clipped(&self, obj: ObjIndex) -> bool {
+        self.clippable_modifier(obj).is_some()
     }
 
     /// The decoded material of a modifier object, following pure aliases
@@ -470,6 +520,13 @@ impl Preparer<'_> {
             | ObjType::Metdata
             | ObjType::Transdata => Model::Brdf(Brdf::decode(obj, o, &mut self.patterns)?),
             ObjType::BRTDfunc => Model::BrtdFunc(BrtdFunc::decode(obj, o, &mut self.patterns)?),
+            ObjType::Antimatter => {
+                let (names, scene) = (self.names, self.scene);
+                let lastmod = |name: &str| names.table.last_before(&scene.objects, obj, name);
+                let a = Antimatter::decode(o, &lastmod)?;
+                self.prepare_chain(a.face)?;
+                Model::Antimatter(a)
+            }
             t => return Err(not_built(o, t.name())),
         };
         if let Model::Emitter(Emitter { alternate: Alternate::Modifier(a), .. })

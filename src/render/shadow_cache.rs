@@ -338,13 +338,15 @@ fn layout(src: &LightSource, cube_origin: Vec3, cube_size: f64) -> Option<Layout
 /// May surface `obj`, found blocking a shadow ray toward `src`, be
 /// cached (`srcblocker`)? Not the source itself, and only with an opaque
 /// material; never what an instance or mesh holds nor the volume itself
-/// (Radiance records no such "complex blockers"). (Radiance also refuses
-/// materials an antimatter may clip; antimatter is not built, so no such
-/// surface reaches here.)
+/// (Radiance records no such "complex blockers"), nor a surface whose
+/// modifier an antimatter of the scene's own surfaces lists (it could be
+/// clipped: `antimodlist`).
 pub fn reliable_blocker(rs: &RenderScene, src: &LightSource, obj: ObjIndex) -> bool {
     obj != src.obj
         && obj < rs.top_len
         && rs.scene.objects[obj].otype.class() != crate::scene::Class::Volume
+        && (rs.antimods.is_empty()
+            || rs.scene.objects[obj].modifier.is_none_or(|m| rs.antimods.binary_search(&m).is_err()))
         && rs.surface_material(obj).is_some_and(|m| is_opaque(&rs.scene.objects[m]))
 }
 

@@ -4,7 +4,7 @@
 
 use crate::material::Material;
 use crate::pattern::Outcome;
-use crate::render::ray::{rtype, Ray, Target};
+use crate::render::ray::{rtype, Ray, Target, NO_CLIP_MOD};
 use crate::accel::bvh::HitRules;
 use crate::render::record::RayRecord;
 use crate::render::scene::{RenderScene, Shader};
@@ -207,6 +207,9 @@ impl<'a> Tracer<'a> {
                 r.rod = -dir.dot(r.normal);
             }
         }
+        if let Target::Surface(o) = r.target {
+            r.clip_hit = rs.clippable_modifier(o).map_or(NO_CLIP_MOD, |m| m as u32);
+        }
         Hit::Surface
     }
 
@@ -222,11 +225,13 @@ impl<'a> Tracer<'a> {
         }
     }
 
-    /// Shade what was hit, or pass through when it has no material (`raycont`).
+    /// Shade what was hit, or pass through when it has no material or an
+    /// antimatter the ray entered clips its modifier (`raycont`).
     pub fn raycont(&mut self, r: &mut Ray) {
         let Some(obj) = r.target.object() else { return };
         let m = self.rs.scene.objects[obj].modifier;
-        if !self.rayshade(r, m) {
+        let clipped = r.clip.is_some() && m.is_some_and(|m| crate::render::clip::is_clipped(&r.clip, m));
+        if clipped || !self.rayshade(r, m) {
             self.raytrans(r);
         }
     }
@@ -283,7 +288,9 @@ impl<'a> Tracer<'a> {
     }
 
     fn shade_material(&mut self, r: &mut Ray, material: &Material) -> bool {
-        if self.irradiance && r.crtype & !(rtype::PRIMARY | rtype::TRANS) == 0 {
+        // Antimatter is left to itself (`raytirrad` passes MAT_CLIP by).
+        let antimatter = matches!(material.model, crate::material::Model::Antimatter(_));
+        if self.irradiance && r.crtype & !(rtype::PRIMARY | rtype::TRANS) == 0 && !antimatter {
             if material.transparent {
                 self.raytrans(r);
                 return true;
