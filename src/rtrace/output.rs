@@ -217,10 +217,11 @@ impl RecordWriter {
         self.write_fields(out, &self.spec.primary, primary, scene);
     }
 
+    /// Is a traced ray printed (`ourtrace`)? Every ray the trace holds,
+    /// shadow rays included: with `t` as with `T` Radiance prints a shadow
+    /// ray that met another surface than its source (and the rays that
+    /// continue it); `T` only adds those that reached it.
     fn traced(&self, rec: &RayRecord, scene: &Scene) -> bool {
-        if rec.shadow && !self.spec.trace_shadow {
-            return false;
-        }
         let in_list = |names: &Vec<String>| {
             rec.modifier.and_then(|m| scene.objects.get(m)).is_some_and(|o| names.iter().any(|n| *n == o.name))
         };
