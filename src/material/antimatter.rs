@@ -133,4 +133,67 @@ mod tests {
         assert!(e.message.contains("bad # arguments"));
         assert_eq!(Antimatter::decode(&am(&many[..MAXSET]), &numbered).unwrap().mods.len(), MAXSET);
     }
+
+    /// A scene of a grey polygon at z = 0 cut by an antimatter sphere
+    /// (radius 1 at the origin) whose cut face is red; `-av` lights it.
+    fn cut_scene() -> crate::render::scene::RenderScene {
+        let text = "void plastic grey 0 0 5 .5 .5 .5 0 0\n\
+                    void plastic red 0 0 5 .8 .1 .1 0 0\n\
+                    void plastic other 0 0 5 .5 .5 .5 0 0\n\
+                    grey polygon p 0 0 12 -3 -3 0 3 -3 0 3 3 0 -3 3 0\n\
+                    other polygon q 0 0 12 -3 -3 -4 3 -3 -4 3 3 -4 -3 3 -4\n\
+                    void antimatter cut 2 red grey 0 0\n\
+                    cut sphere hole 0 0 4 0 0 0 1\n\
+                    void light lamp 0 0 3 1 1 1\n\
+                    lamp sphere bulb 0 0 4 0 2.5 8 .5\n";
+        let mut reader = crate::scene::reader::SceneReader::new();
+        reader.read_str(text, "test.rad").unwrap();
+        let mut options = crate::render::RenderOptions::rtrace_defaults();
+        options.ambient_value = crate::Color::splat(1.0);
+        options.ambient_bounces = 0;
+        let cube = (crate::Vec3::splat(-5.0), 10.0);
+        crate::render::scene::RenderScene::new(reader.finish(), options, vec![], cube).unwrap()
+    }
+
+    #[test]
+    fn the_scene_knows_what_may_be_clipped() {
+        let rs = cut_scene();
+        // grey (object 0) is listed; red too (mod1 is among the names).
+        assert_eq!(rs.clippable, vec![0, 1]);
+        assert_eq!(rs.antimods, vec![0, 1]);
+        assert!(rs.may_be_clipped(3) && !rs.may_be_clipped(4));
+        // The cut polygon and the antimatter are no certain blockers.
+        assert!(!rs.blocks_shadows[3] && rs.blocks_shadows[4] && !rs.blocks_shadows[6]);
+        let src = &rs.sources[0];
+        assert!(!crate::render::shadow_cache::reliable_blocker(&rs, src, 3));
+        assert!(crate::render::shadow_cache::reliable_blocker(&rs, src, 4));
+    }
+
+    #[test]
+    fn rays_pass_what_they_entered_and_see_the_cut_face() {
+        let rs = cut_scene();
+        let mut t = Tracer::new(&rs, 1);
+        let shoot = |t: &mut Tracer, org: crate::Vec3, dir: crate::Vec3| {
+            let mut r = Ray::primary(org, dir, 0.0);
+            t.rayvalue(&mut r);
+            r
+        };
+        // Down through the sphere: in at its front (grey clipped), through
+        // the polygon from its front (one crossing), out at its back: the
+        // cut face, shaded red and flipped (lit by -av from the viewer).
+        let r = shoot(&mut t, crate::Vec3::new(0.2, 0.0, 5.0), -crate::Vec3::Z);
+        assert!(r.value.x > 4.0 * r.value.y && r.value.x > 0.1, "{:?}", r.value);
+        // Sideways above the polygon: no crossing, so the back of the
+        // sphere lets the ray go on to nothing.
+        let r = shoot(&mut t, crate::Vec3::new(-5.0, 0.0, 0.5), crate::Vec3::X);
+        assert_eq!(r.value, crate::Color::ZERO);
+        // Beside the sphere the polygon is grey as ever.
+        let r = shoot(&mut t, crate::Vec3::new(2.0, 0.0, 5.0), -crate::Vec3::Z);
+        assert!((r.value.x - r.value.y).abs() < 1e-9 && r.value.x > 0.1, "{:?}", r.value);
+        // Up from below: the ray enters the sphere at its bottom, meets the
+        // polygon's back (clipped), and leaves: -1 crossing, so no face.
+        let r = shoot(&mut t, crate::Vec3::new(0.2, 0.0, -2.0), crate::Vec3::Z);
+        assert_eq!(r.value, crate::Color::ZERO);
+    }
 }
+

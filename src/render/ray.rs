@@ -281,3 +281,66 @@ impl Ray {
         if self.flips & 1 == 1 { -self.normal } else { self.normal }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ray that hit something at distance 1, its clip set {3}, and {3, 5}
+    /// for the rays continuing from it.
+    fn hit_ray() -> Ray {
+        let mut r = Ray::primary(Vec3::ZERO, Vec3::Z, 0.0);
+        r.t = 1.0;
+        r.point = Vec3::Z;
+        r.target = Target::Surface(0);
+        r.clip = clip::after_antimatter(&None, &[3], true);
+        r.next_clip = clip::after_antimatter(&r.clip, &[5], true);
+        r
+    }
+
+    #[test]
+    fn reflected_rays_keep_the_clip_set_others_take_the_next() {
+        let r = hit_ray();
+        for rt in [rtype::REFLECTED, rtype::RSHADOW, rtype::RAMBIENT, rtype::RSPECULAR] {
+            let c = r.spawn(rt, None).unwrap();
+            assert!(clip::is_clipped(&c.clip, 3) && !clip::is_clipped(&c.clip, 5));
+            assert_eq!(c.next_clip, c.clip);
+        }
+        for rt in [rtype::TRANS, rtype::TSHADOW, rtype::TAMBIENT, rtype::TSPECULAR, rtype::REFRACTED] {
+            let c = r.spawn(rt, None).unwrap();
+            assert!(clip::is_clipped(&c.clip, 3) && clip::is_clipped(&c.clip, 5));
+            assert_eq!(clip::crossings_of(&c.clip, &[0, 3, 5]), 0);
+        }
+    }
+
+    #[test]
+    fn crossings_count_on_transmission_from_a_listed_surface() {
+        let mut r = hit_ray();
+        r.clip_hit = 7;
+        r.rod = 0.5;
+        let front = r.spawn(rtype::TRANS, None).unwrap();
+        assert_eq!(clip::crossings_of(&front.clip, &[7]), 1);
+        // Reflections do not count, but keep what the ancestry counted.
+        assert_eq!(clip::crossings_of(&r.spawn(rtype::REFLECTED, None).unwrap().clip, &[7]), 0);
+        let mut child = front.clone();
+        child.t = 1.0;
+        child.clip_hit = 7;
+        child.rod = -0.5;
+        assert_eq!(clip::crossings_of(&child.spawn(rtype::RAMBIENT, None).unwrap().clip, &[7]), 1);
+        assert_eq!(clip::crossings_of(&child.spawn(rtype::TSHADOW, None).unwrap().clip, &[7]), 0);
+        // Clearing a ray forgets its hit and restarts its next set.
+        child.next_clip = None;
+        child.clear();
+        assert_eq!(child.clip_hit, NO_CLIP_MOD);
+        assert_eq!(child.next_clip, child.clip);
+    }
+
+    #[test]
+    fn a_ray_without_antimatter_holds_no_clip_state() {
+        let r = Ray::primary(Vec3::ZERO, Vec3::Z, 0.0);
+        assert!(r.clip.is_none() && r.next_clip.is_none());
+        let mut r = r;
+        r.t = 1.0;
+        assert!(r.spawn(rtype::TRANS, None).unwrap().clip.is_none());
+    }
+}
