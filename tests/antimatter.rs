@@ -143,7 +143,7 @@ fn deterministic_cases_match_real_rtrace() {
         failures.extend(disagreements(&case.name, &got, &want).into_iter().take(5));
         checked += 1;
     }
-    assert!(checked >= 15, "only {checked} cases");
+    assert!(checked >= 16, "only {checked} cases");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
