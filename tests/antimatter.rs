@@ -21,6 +21,9 @@
 //! reverse order: another random sequence). Our oconv makes real oconv's
 //! octrees byte for byte, so the values hold for both.
 
+#[path = "oracle/common.rs"]
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -147,28 +150,14 @@ fn deterministic_cases_match_real_rtrace() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// Per-ray relative differences (max over RGB, relative to the larger of
-/// the reference and `floor`), sorted.
-fn relative_errors(a: &str, b: &str, floor: f64) -> Vec<f64> {
-    let rows = |s: &str| -> Vec<Vec<f64>> {
-        s.lines().map(|l| l.split_ascii_whitespace().map(|w| w.parse().unwrap()).collect()).collect()
-    };
-    let (a, b) = (rows(a), rows(b));
-    assert_eq!(a.len(), b.len());
-    let mut e: Vec<f64> = a
-        .iter()
-        .zip(&b)
-        .map(|(x, y)| {
-            let m = y.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(floor);
-            x.iter().zip(y).fold(0.0f64, |d, (p, q)| d.max((p - q).abs())) / m
-        })
-        .collect();
+/// Per-ray relative errors of `test` against `reference` (the shared
+/// oracle statistics: relative to the reference, or to 1% of the median
+/// positive value near zero), sorted.
+fn relative_errors(test: &str, reference: &str) -> Vec<f64> {
+    let values = |s: &str| common::parse_values(s).unwrap();
+    let (mut e, _) = common::rel_errors(&values(reference), &values(test)).unwrap();
     e.sort_by(f64::total_cmp);
     e
-}
-
-fn quantile(e: &[f64], q: f64) -> f64 {
-    e[((e.len() - 1) as f64 * q) as usize]
 }
 
 /// At `-ab 1` (an ambient cache, the leak test, ambient rays through
@@ -182,17 +171,17 @@ fn one_bounce_is_within_real_rtrace_s_noise() {
         let real = golden(&case.name);
         let real_again = golden(&format!("{}_rev", case.name));
         let got = our_rtrace(case, &rays_of(case));
-        let ours = relative_errors(&got, &real, 1e-2);
-        let noise = relative_errors(&real_again, &real, 1e-2);
+        let ours = relative_errors(&got, &real);
+        let noise = relative_errors(&real_again, &real);
         for q in [0.5, 0.9, 0.95] {
-            let (o, n) = (quantile(&ours, q), quantile(&noise, q));
+            let (o, n) = (common::percentile(&ours, q), common::percentile(&noise, q));
             eprintln!("{}: q{q}: ours {o:.4}, real's own {n:.4}", case.name);
             if o > 1.25 * n + 0.002 {
                 failures.push(format!("{}: quantile {q}: ours {o:.4}, real rtrace's own {n:.4}", case.name));
             }
         }
         // The noise is real: the second run differs.
-        assert!(quantile(&noise, 0.9) > 1e-3, "{}: real's two runs agree", case.name);
+        assert!(common::percentile(&noise, 0.9) > 1e-3, "{}: real's two runs agree", case.name);
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -281,26 +270,19 @@ fn the_goldens_see_antimatter_at_work() {
     assert!(red > 30, "only {red} rays see the red cut face");
 }
 
-fn oracle() -> Option<PathBuf> {
-    let bin = std::env::var("RADIANCE_BIN").or_else(|_| std::env::var("RADIANCE_ORACLE_BIN")).map(PathBuf::from).unwrap_or_else(|_| {
-        Path::new(&std::env::var("HOME").unwrap_or_default()).join(".cache/radiance-oracle/1.3.1/pyradiance/bin")
-    });
-    bin.join("rtrace").exists().then_some(bin)
-}
-
 /// Live: the goldens are what real rtrace gives now.
 #[test]
 fn goldens_are_real_rtrace_s_now() {
-    let Some(bin) = oracle() else {
+    let Some(real) = common::oracle() else {
         eprintln!("notice: real Radiance not installed; live antimatter checks skipped");
         return;
     };
-    let raypath = format!(".:{}", bin.join("../lib").display());
+    let raypath = &real.env.iter().find(|(k, _)| k == "RAYPATH").unwrap().1;
     for case in cases().iter().filter(|c| !c.name.ends_with("_ab1")) {
         let mut args: Vec<String> = vec!["-h".into()];
         args.extend(case.options.iter().cloned());
         args.push(format!("{}.oct", case.scene));
-        let (out, err, ok) = run(&bin.join("rtrace"), &args, &rays_of(case), &raypath);
+        let (out, err, ok) = run(&real.rtrace, &args, &rays_of(case), raypath);
         assert!(ok, "{}: real rtrace failed: {err}", case.name);
         assert!(out == golden(&case.name), "{}: real rtrace now differs from its golden (run regenerate.sh)", case.name);
     }

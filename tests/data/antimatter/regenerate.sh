@@ -12,16 +12,16 @@
 #                         expected/NAME_rev.txt from the rays in reverse order
 #   expected/errors.txt   real rtrace's messages for the scenes in errors/
 # Run from anywhere:  tests/data/antimatter/regenerate.sh
-#   ($RADIANCE_BIN, else RADIANCE_ORACLE_BIN, else the oracle's cache)
+#   ($RADIANCE_BIN or $RADIANCE_ORACLE_BIN, else the oracle's installer)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-bin="${RADIANCE_BIN:-${RADIANCE_ORACLE_BIN:-${XDG_CACHE_HOME:-$HOME/.cache}/radiance-oracle/1.3.1/pyradiance/bin}}"
-if [ ! -x "$bin/rtrace" ]; then
-  echo "regenerate.sh: no real Radiance in $bin (set RADIANCE_BIN)" >&2
-  exit 1
+repo="$(cd "$here/../../.." && pwd)"
+# $RADIANCE_BIN (the oracle's --env name) counts as RADIANCE_ORACLE_BIN.
+if [ -n "${RADIANCE_BIN:-}" ] && [ -z "${RADIANCE_ORACLE_BIN:-}" ]; then
+  export RADIANCE_ORACLE_BIN="$RADIANCE_BIN"
 fi
-lib="$(cd "$bin/../lib" && pwd)"
-export RAYPATH=".:$lib"
+# shellcheck source=../../oracle/oracle-bin.sh
+. "$repo/tests/oracle/oracle-bin.sh"
 D="-ab 0 -dj 0 -ds 0 -dt 0 -ss 0 -u- -av .05 .05 .05"
 cd "$here"
 python3 make_scenes.py
