@@ -47,7 +47,10 @@ impl Hit {
 
 /// The caller's rules for a search, passed down into instances.
 pub struct HitRules<'a> {
-    /// True: ignore this object (antimatter clip sets).
+    /// True: ignore this object. (Not how antimatter's clip sets work:
+    /// Radiance hits a clipped surface and continues the ray from it,
+    /// which the crossing counts, traces and `FTINY` gaps depend on; see
+    /// `Tracer::raycont`.)
     pub skip: &'a dyn Fn(ObjIndex) -> bool,
     /// Coincident hits: should the candidate (shading object, −D·N)
     /// replace the best (shading object, −D·N)?
