@@ -1,6 +1,7 @@
 //! Materials: how a surface answers a ray. Each kind lives in its own file.
 
 pub mod aniso;
+pub mod antimatter;
 pub mod ashikhmin;
 pub mod brdf;
 pub mod brtdfunc;
@@ -12,6 +13,7 @@ pub mod normal;
 pub mod prism;
 
 pub use aniso::{Aniso, AnisoKind};
+pub use antimatter::Antimatter;
 pub use ashikhmin::Ashikhmin;
 pub use brdf::{Brdf, BrdfKind};
 pub use brtdfunc::BrtdFunc;
@@ -39,6 +41,7 @@ pub enum Model {
     Brdf(Brdf),
     BrtdFunc(BrtdFunc),
     Prism(Prism),
+    Antimatter(Antimatter),
 }
 
 /// A material ready to shade: the object that defines it (named by `-oM`),
@@ -65,6 +68,9 @@ impl Material {
             Model::Brdf(m) => m.shade(tracer, r, self.omod),
             Model::BrtdFunc(m) => m.shade(tracer, r, self.omod),
             Model::Prism(m) => m.shade(tracer, r, self.omod),
+            // Its own modifiers are never applied: it shades with mod1 or
+            // lets the ray through.
+            Model::Antimatter(m) => m.shade(tracer, r),
         }
     }
 
@@ -82,6 +88,8 @@ impl Material {
             Model::Prism(_) => true,
             // BRTDfunc passes shadow rays with its through coefficient.
             Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) => false,
+            // Antimatter lets rays through, or shades them with mod1.
+            Model::Antimatter(_) => false,
         }
     }
 

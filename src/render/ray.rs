@@ -2,6 +2,7 @@
 //! it is, what it hit, and the value it brings back.
 
 use crate::color::max_channel;
+use crate::render::clip::{self, Clip};
 use crate::render::record::FHUGE;
 use crate::scene::ObjIndex;
 use crate::{Color, Vec3};
@@ -100,7 +101,20 @@ pub struct Ray {
     /// The ray and its children are evaluated as the unobstructed value of
     /// their source (Radiance's `revf` = `srcvalue`), not traced.
     pub eval_source: bool,
+    /// The antimatter clip set the ray travels with (`clipset`) and the
+    /// crossings of its ancestry ([`crate::render::clip`]).
+    pub clip: Clip,
+    /// What its transmitted children take (`newcset`): `clip` until an
+    /// antimatter it hits changes it.
+    pub next_clip: Clip,
+    /// The surface hit is modified by this modifier, which some antimatter
+    /// lists (`NO_CLIP_MOD` when not): a ray continuing from it without
+    /// reflection counts a crossing of it.
+    pub clip_hit: u32,
 }
+
+/// `Ray::clip_hit` when the surface hit is none an antimatter lists.
+pub const NO_CLIP_MOD: u32 = u32::MAX;
 
 impl Ray {
     /// A primary ray (Radiance's `rayorigin(r, PRIMARY, NULL, NULL)`).
@@ -135,6 +149,9 @@ impl Ray {
             depth: 0,
             extinction: Color::ZERO,
             eval_source: false,
+            clip: None,
+            next_clip: None,
+            clip_hit: NO_CLIP_MOD,
         };
         r.clear();
         r
@@ -156,6 +173,8 @@ impl Ray {
         self.pcol = Color::ONE;
         self.mirrored = Color::ZERO;
         self.value = Color::ZERO;
+        self.clip_hit = NO_CLIP_MOD;
+        self.next_clip.clone_from(&self.clip);
     }
 
     /// A ray spawned from this one's hit point (`rayorigin` for a child):
@@ -180,6 +199,16 @@ impl Ray {
         } else {
             rmax = if self.rmax > crate::FTINY { self.rmax - self.t } else { 0.0 };
         }
+        // Reflected rays keep the parent's clip set, the others take the
+        // one it continues with, and count a crossing of the surface left
+        // when an antimatter lists its modifier (`rayorigin`, m_clip.c).
+        let clip = if rt & rtype::RAYREFL != 0 {
+            self.clip.clone()
+        } else if self.clip_hit != NO_CLIP_MOD {
+            clip::crossed(&self.next_clip, self.clip_hit as ObjIndex, self.rod > 0.0)
+        } else {
+            self.next_clip.clone()
+        };
         let mut r = Ray {
             rtype: rt,
             crtype: self.crtype | rt,
@@ -193,6 +222,8 @@ impl Ray {
             depth: self.depth + 1,
             extinction: self.extinction,
             eval_source: self.eval_source,
+            next_clip: clip.clone(),
+            clip,
             ..Ray::primary(self.point, self.dir, rmax)
         };
         // Estimate the parent's extinction for the weight (`rayorigin`).
@@ -253,5 +284,68 @@ impl Ray {
     /// The unperturbed geometric normal, undoing flips (`-oN`).
     pub fn geometric_normal(&self) -> Vec3 {
         if self.flips & 1 == 1 { -self.normal } else { self.normal }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ray that hit something at distance 1, its clip set {3}, and {3, 5}
+    /// for the rays continuing from it.
+    fn hit_ray() -> Ray {
+        let mut r = Ray::primary(Vec3::ZERO, Vec3::Z, 0.0);
+        r.t = 1.0;
+        r.point = Vec3::Z;
+        r.target = Target::Surface(0);
+        r.clip = clip::after_antimatter(&None, &[3], true);
+        r.next_clip = clip::after_antimatter(&r.clip, &[5], true);
+        r
+    }
+
+    #[test]
+    fn reflected_rays_keep_the_clip_set_others_take_the_next() {
+        let r = hit_ray();
+        for rt in [rtype::REFLECTED, rtype::RSHADOW, rtype::RAMBIENT, rtype::RSPECULAR] {
+            let c = r.spawn(rt, None).unwrap();
+            assert!(clip::is_clipped(&c.clip, 3) && !clip::is_clipped(&c.clip, 5));
+            assert_eq!(c.next_clip, c.clip);
+        }
+        for rt in [rtype::TRANS, rtype::TSHADOW, rtype::TAMBIENT, rtype::TSPECULAR, rtype::REFRACTED] {
+            let c = r.spawn(rt, None).unwrap();
+            assert!(clip::is_clipped(&c.clip, 3) && clip::is_clipped(&c.clip, 5));
+            assert_eq!(clip::crossings_of(&c.clip, &[0, 3, 5]), 0);
+        }
+    }
+
+    #[test]
+    fn crossings_count_on_transmission_from_a_listed_surface() {
+        let mut r = hit_ray();
+        r.clip_hit = 7;
+        r.rod = 0.5;
+        let front = r.spawn(rtype::TRANS, None).unwrap();
+        assert_eq!(clip::crossings_of(&front.clip, &[7]), 1);
+        // Reflections do not count, but keep what the ancestry counted.
+        assert_eq!(clip::crossings_of(&r.spawn(rtype::REFLECTED, None).unwrap().clip, &[7]), 0);
+        let mut child = front.clone();
+        child.t = 1.0;
+        child.clip_hit = 7;
+        child.rod = -0.5;
+        assert_eq!(clip::crossings_of(&child.spawn(rtype::RAMBIENT, None).unwrap().clip, &[7]), 1);
+        assert_eq!(clip::crossings_of(&child.spawn(rtype::TSHADOW, None).unwrap().clip, &[7]), 0);
+        // Clearing a ray forgets its hit and restarts its next set.
+        child.next_clip = None;
+        child.clear();
+        assert_eq!(child.clip_hit, NO_CLIP_MOD);
+        assert_eq!(child.next_clip, child.clip);
+    }
+
+    #[test]
+    fn a_ray_without_antimatter_holds_no_clip_state() {
+        let r = Ray::primary(Vec3::ZERO, Vec3::Z, 0.0);
+        assert!(r.clip.is_none() && r.next_clip.is_none());
+        let mut r = r;
+        r.t = 1.0;
+        assert!(r.spawn(rtype::TRANS, None).unwrap().clip.is_none());
     }
 }
