@@ -1,8 +1,8 @@
 //! Radiance's own mesh.rif (a circle of women: woman.rtm placed by `!xform
 //! -a` arrays, with its own materials and under chrome), inst.rif (two
 //! instances of porsche.octf, one under an ashik2 material), prism1.rif and
-//! prism2.rif (prism windows with their virtual sources) and dielectric.rif
-//! rendered by our
+//! prism2.rif (prism windows with their virtual sources), mirror.rif (an
+//! antimatter portal and a mirror) and dielectric.rif rendered by our
 //! oconv and rpict, against real rpict's pictures in tests/data/pictures
 //! (regenerate.sh there records them; the scenes are read in
 //! ../shared/radiance-tests/renders, never copied; skipped with a notice
@@ -21,7 +21,7 @@
 //!   real's (plus 0.5%): pictures of a wrong scene, a missing mesh or
 //!   material, or a wrong transform are many times off.
 //!
-//! Runtime: ten small pictures at the rifs' settings, about two minutes of
+//! Runtime: eleven small pictures at the rifs' settings, about two minutes of
 //! one core in release; skipped in debug builds (.ci/run runs this file in
 //! release).
 
@@ -202,6 +202,13 @@ fn prism1_rif_matches_real_rpict() {
 #[test]
 fn prism2_rif_matches_real_rpict() {
     check_rif("prism2");
+}
+
+/// mirror.rif: an antimatter portal, a mirror with its virtual sources at
+/// `-dr 1`, glass, a bubble in a cube, the sunset sky.
+#[test]
+fn mirror_rif_matches_real_rpict() {
+    check_rif("mirror");
 }
 
 /// dielectric.rif: a dielectric pane, the vase mesh under its own
