@@ -11,6 +11,7 @@ pub mod glass;
 pub mod mirror;
 pub mod normal;
 pub mod prism;
+pub mod wgmdfunc;
 
 pub use aniso::{Aniso, AnisoKind};
 pub use antimatter::Antimatter;
@@ -23,6 +24,7 @@ pub use glass::Glass;
 pub use mirror::Mirror;
 pub use normal::{Normal, NormalKind};
 pub use prism::Prism;
+pub use wgmdfunc::Wgmd;
 
 use crate::render::ray::Ray;
 use crate::render::trace::Tracer;
@@ -41,6 +43,7 @@ pub enum Model {
     Brdf(Brdf),
     BrtdFunc(BrtdFunc),
     Prism(Prism),
+    Wgmd(Wgmd),
     Antimatter(Antimatter),
 }
 
@@ -68,6 +71,7 @@ impl Material {
             Model::Brdf(m) => m.shade(tracer, r, self.omod),
             Model::BrtdFunc(m) => m.shade(tracer, r, self.omod),
             Model::Prism(m) => m.shade(tracer, r, self.omod),
+            Model::Wgmd(m) => m.shade(tracer, r, self.omod),
             // Its own modifiers are never applied: it shades with mod1 or
             // lets the ray through.
             Model::Antimatter(m) => m.shade(tracer, r),
@@ -86,6 +90,8 @@ impl Material {
             Model::Aniso(_) | Model::Ashikhmin(_) | Model::Brdf(_) => true,
             // prism1 and prism2 pass only rays aimed at their own images.
             Model::Prism(_) => true,
+            // WGMDfunc stops shadow rays when its transmission is the string 0.
+            Model::Wgmd(w) => w.opaque,
             // BRTDfunc passes shadow rays with its through coefficient.
             Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) => false,
             // Antimatter lets rays through, or shades them with mod1.

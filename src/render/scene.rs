@@ -513,6 +513,16 @@ impl Preparer<'_> {
             | ObjType::Metdata
             | ObjType::Transdata => Model::Brdf(Brdf::decode(obj, o, &mut self.patterns)?),
             ObjType::BRTDfunc => Model::BrtdFunc(BrtdFunc::decode(obj, o, &mut self.patterns)?),
+            ObjType::WGMDfunc => {
+                let (names, scene) = (self.names, self.scene);
+                let main = o.modifier.map_or("void", |m| scene.objects[m].name.as_str());
+                let lastmod = |name: &str| names.table.last_before(&scene.objects, obj, name);
+                let w = crate::material::Wgmd::decode(obj, o, &mut self.patterns, main, &lastmod)?;
+                for m in w.part_modifiers() {
+                    self.prepare_chain(Some(m))?;
+                }
+                Model::Wgmd(w)
+            }
             ObjType::Prism1 | ObjType::Prism2 => Model::Prism(crate::material::Prism::decode(obj, o, &mut self.patterns)?),
             ObjType::Antimatter => {
                 let (names, scene) = (self.names, self.scene);
