@@ -12,7 +12,7 @@ pub mod sample;
 pub mod source;
 
 pub use partition::{Cell, MAXSPART};
-pub use sample::{FHUGE, SourceSample, distant_source_hit, source_samples};
+pub use sample::{FHUGE, SourceSample, distant_source_hit, source_samples, whole_source_sample};
 pub use source::{
     AimStats, HitStats, LightSource, SourceFlags, Spot, collect_sources, collect_sources_with,
 };

@@ -82,6 +82,24 @@ pub fn source_samples(
     }
 }
 
+/// One sample of the whole of source `sn` (undivided, Radiance's
+/// `nopart`) seen from `point`, jittered by `jitter` (`-dj`): what a mist
+/// volume's single scattering aims at from each point along a ray. `None`
+/// when the source is skipped for the point or the sample is dropped.
+pub fn whole_source_sample(
+    sources: &[LightSource],
+    sn: usize,
+    point: Vec3,
+    jitter: f64,
+    rand: &mut dyn FnMut() -> f64,
+) -> Option<SourceSample> {
+    let src = sources.get(sn)?;
+    if skip_source(src, point) {
+        return None;
+    }
+    sample_cell(src, sn, &Cell::WHOLE, true, point, jitter, rand)
+}
+
 /// The sample of one cell, or `None` if it is dropped: at the point,
 /// behind or grazing (pre-scaled ω ≤ 1e-4), beyond a glow's reach, or
 /// outside a spotlight's cone.

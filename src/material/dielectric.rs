@@ -58,23 +58,31 @@ impl Dielectric {
         let mut texture_sign = if has_texture { 1.0 } else { 0.0 };
         let flat = tracer.hit_is_flat(r) && (!has_texture || r.crtype & rtype::AMBIENT != 0);
         let mut nratio = self.index_ratio;
-        let global = tracer.options().mist_extinction;
+        let (global, global_albedo) = (tracer.options().mist_extinction, tracer.options().mist_albedo);
+        // The medium of the transmitted ray: extinction and albedo (the
+        // inside of a dielectric only absorbs).
         let trans_ext;
+        let mut trans_albedo = Color::ZERO;
         if cos1 < 0.0 {
             // Leaving the volume: the arriving ray travelled inside it.
             texture_sign = -texture_sign;
             cos1 = -cos1;
             dnorm = -dnorm;
             r.extinction = extinctions(self.inside, r.pcol);
+            (r.albedo, r.eccentricity) = (Color::ZERO, 0.0);
             trans_ext = match self.outside {
                 Some(o) => extinctions(o, r.pcol),
-                None => global,
+                None => {
+                    trans_albedo = global_albedo;
+                    global
+                }
             };
         } else {
             nratio = 1.0 / nratio;
             trans_ext = extinctions(self.inside, r.pcol);
             if let Some(o) = self.outside {
                 r.extinction = extinctions(o, r.pcol);
+                (r.albedo, r.eccentricity) = (Color::ZERO, 0.0);
             }
         }
         let d2 = 1.0 - nratio * nratio * (1.0 - cos1 * cos1);
@@ -94,6 +102,7 @@ impl Dielectric {
                 }
                 p.aim(dir.normalize());
                 p.extinction = trans_ext;
+                p.albedo = trans_albedo;
                 tracer.rayvalue(&mut p);
                 r.value += p.value * p.coef;
                 if flat || (1.0 - FTINY <= nratio && nratio <= 1.0 + FTINY) {

@@ -8,6 +8,7 @@ pub mod dielectric;
 pub mod emitter;
 pub mod glass;
 pub mod mirror;
+pub mod mist;
 pub mod normal;
 
 pub use aniso::{Aniso, AnisoKind};
@@ -18,6 +19,7 @@ pub use dielectric::Dielectric;
 pub use emitter::{Alternate, Emitter, EmitterKind};
 pub use glass::Glass;
 pub use mirror::Mirror;
+pub use mist::Mist;
 pub use normal::{Normal, NormalKind};
 
 use crate::render::ray::Ray;
@@ -36,6 +38,7 @@ pub enum Model {
     Ashikhmin(Ashikhmin),
     Brdf(Brdf),
     BrtdFunc(BrtdFunc),
+    Mist(Mist),
 }
 
 /// A material ready to shade: the object that defines it (named by `-oM`),
@@ -61,6 +64,7 @@ impl Material {
             Model::Ashikhmin(m) => m.shade(tracer, r, self.omod),
             Model::Brdf(m) => m.shade(tracer, r, self.omod),
             Model::BrtdFunc(m) => m.shade(tracer, r, self.omod),
+            Model::Mist(m) => m.shade(tracer, r, self.omod),
         }
     }
 
@@ -75,7 +79,7 @@ impl Material {
             // plastic2, metal2, trans2, ashik2 and the *func/*data types block all.
             Model::Aniso(_) | Model::Ashikhmin(_) | Model::Brdf(_) => true,
             // BRTDfunc passes shadow rays with its through coefficient.
-            Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) => false,
+            Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) | Model::Mist(_) => false,
         }
     }
 

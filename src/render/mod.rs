@@ -1,6 +1,7 @@
 //! Renderers: the ray tree, shading dispatch, direct lighting.
 
 pub mod direct;
+pub mod medium;
 pub mod options;
 pub mod random;
 pub mod ray;

@@ -95,8 +95,14 @@ pub struct Ray {
     pub unmirrored_length: f64,
     /// Depth in the tree, for trace output.
     pub depth: u32,
-    /// Extinction coefficient of the medium the ray travels in (`cext`).
+    /// Extinction coefficient of the medium the ray travels in (`cext`),
+    /// its scattering albedo and Henyey–Greenstein eccentricity (`gecc`),
+    /// and the sources it scatters (`slights`: a list of the tracer's
+    /// [`SourceLists`](crate::render::medium::SourceLists), 0 for none).
     pub extinction: Color,
+    pub albedo: Color,
+    pub eccentricity: f64,
+    pub lights: u32,
 }
 
 impl Ray {
@@ -131,6 +137,9 @@ impl Ray {
             unmirrored_length: FHUGE,
             depth: 0,
             extinction: Color::ZERO,
+            albedo: Color::ZERO,
+            eccentricity: 0.0,
+            lights: 0,
         };
         r.clear();
         r
@@ -188,6 +197,9 @@ impl Ray {
             path_coef: self.path_coef * self.coef,
             depth: self.depth + 1,
             extinction: self.extinction,
+            albedo: self.albedo,
+            eccentricity: self.eccentricity,
+            lights: self.lights,
             ..Ray::primary(self.point, self.dir, rmax)
         };
         // Estimate the parent's extinction for the weight (`rayorigin`).

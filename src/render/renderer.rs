@@ -157,6 +157,7 @@ impl Renderer {
 fn shoot_primary(tracer: &mut Tracer, origin: Vec3, direction: Vec3, dir: Vec3, request: &Request) -> Ray {
     if request.irradiance_at_point {
         let mut r = Ray::primary(origin + dir * IRRADIANCE_OFFSET, -dir, 0.0);
+        crate::render::medium::set_global(&mut r, tracer.options());
         r.t = IRRADIANCE_HIT;
         r.unmirrored_length = IRRADIANCE_HIT;
         r.point = r.org + r.dir * IRRADIANCE_HIT;
@@ -167,6 +168,7 @@ fn shoot_primary(tracer: &mut Tracer, origin: Vec3, direction: Vec3, dir: Vec3, 
     } else {
         let rmax = if request.limit_distance { direction.length() } else { 0.0 };
         let mut r = Ray::primary(origin, dir, rmax);
+        crate::render::medium::set_global(&mut r, tracer.options());
         tracer.rayvalue(&mut r);
         r
     }
@@ -191,6 +193,7 @@ impl RayTracer for Renderer {
         let request = Request { shade: true, ..Request::default() };
         self.traced(&request, seed, |tracer| {
             let mut r = Ray::primary(origin, direction, rmax);
+            crate::render::medium::set_global(&mut r, tracer.options());
             (r.rtype, r.crtype) = (rtype::SHADOW, rtype::SHADOW);
             r.source = Some(source);
             tracer.rayvalue(&mut r);

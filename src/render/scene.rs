@@ -4,7 +4,7 @@
 use crate::accel::Bvh;
 use crate::error::{Error, Result};
 use crate::light::{collect_sources, LightSource};
-use crate::material::{Alternate, Aniso, Ashikhmin, Brdf, BrtdFunc, Dielectric, Emitter, EmitterKind, Glass, Material, Mirror, Model, Normal};
+use crate::material::{Alternate, Aniso, Ashikhmin, Brdf, BrtdFunc, Dielectric, Emitter, EmitterKind, Glass, Material, Mirror, Mist, Model, Normal};
 use crate::render::RenderOptions;
 use crate::scene::modifiers::ModifierTable;
 use crate::scene::{Class, ObjIndex, ObjType, Object, Scene};
@@ -138,7 +138,6 @@ impl RenderScene {
     /// `cube`: the octree's cube (origin, size), which sets the ambient
     /// radius limits and the cache's tree.
     pub fn new(scene: Scene, options: RenderOptions, header: Vec<String>, cube: (crate::Vec3, f64)) -> Result<RenderScene> {
-        check_options(&options)?;
         let mut scene = scene;
         let top_len = scene.len();
         // Only polygons whose material emits can be light sources: the
@@ -175,11 +174,17 @@ impl RenderScene {
                 surface_materials[i] = find_material_with(&scene, &names, i).map_or(u32::MAX, |m| m as u32);
             }
         }
-        let Preparer { materials, shaders, patterns, .. } = prep;
+        let Preparer { mut materials, shaders, patterns, .. } = prep;
         // Sources are the scene's own surfaces: Radiance never sees those
         // inside instances and meshes when it looks for sources.
         let material_of = |obj: ObjIndex| if obj < top_len { stored_material(surface_materials[obj]) } else { None };
         let sources = collect_sources(&scene, &material_of)?;
+        // Mist volumes name the sources they scatter.
+        for m in materials.iter_mut() {
+            if let Model::Mist(mist) = &mut m.model {
+                mist.find_sources(&scene.objects[m.obj], &scene, &sources);
+            }
+        }
         // A polygon's vertices live on in its shape; only sources keep
         // their arguments (a million triangles would hold them twice).
         let mut is_source = vec![false; scene.len()];
@@ -303,14 +308,6 @@ pub(crate) fn release_freed_memory() {
     unsafe {
         libc::malloc_trim(0);
     }
-}
-
-/// Options this build cannot honour yet fail loudly instead of being ignored.
-fn check_options(o: &RenderOptions) -> Result<()> {
-    if o.mist_extinction != crate::Color::ZERO || o.mist_albedo != crate::Color::ZERO {
-        return Err(Error::unsupported("-me/-ma: participating media are not built yet"));
-    }
-    Ok(())
 }
 
 struct Preparer<'a> {
@@ -470,6 +467,7 @@ impl Preparer<'_> {
             | ObjType::Metdata
             | ObjType::Transdata => Model::Brdf(Brdf::decode(obj, o, &mut self.patterns)?),
             ObjType::BRTDfunc => Model::BrtdFunc(BrtdFunc::decode(obj, o, &mut self.patterns)?),
+            ObjType::Mist => Model::Mist(Mist::decode(o)?),
             t => return Err(not_built(o, t.name())),
         };
         if let Model::Emitter(Emitter { alternate: Alternate::Modifier(a), .. })

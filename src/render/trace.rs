@@ -63,6 +63,8 @@ pub struct Tracer<'a> {
     pub fatal: Option<crate::Error>,
     /// Rays this tracer cast into the scene ([`crate::render::ray_count`]).
     pub(crate) rays: std::cell::Cell<u64>,
+    /// The source lists its rays' media scatter ([`crate::render::medium`]).
+    pub(crate) media: crate::render::medium::SourceLists,
 }
 
 impl<'a> Tracer<'a> {
@@ -84,6 +86,7 @@ impl<'a> Tracer<'a> {
             eval: None,
             fatal: None,
             rays: std::cell::Cell::new(0),
+            media: Default::default(),
         }
     }
 
@@ -144,7 +147,7 @@ impl<'a> Tracer<'a> {
             let m = r.target.object().and_then(|o| self.rs.scene.objects[o].modifier);
             self.rayshade(r, m);
         }
-        participate(r);
+        self.participate(r);
         if self.trace_log.is_some() {
             let rec = self.record_of(r);
             if let Some(log) = self.trace_log.as_mut() {
@@ -453,18 +456,10 @@ impl<'a> Tracer<'a> {
     }
 }
 
-/// Attenuate a ray's value by the medium it crossed (`rayparticipate`;
-/// only absorbing media are built, so there is no in-scattering).
+/// Attenuate a shadow ray's value by the medium it crossed (the part of
+/// `rayparticipate` a shadow ray gets: it scatters nothing in).
 pub fn participate(r: &mut Ray) {
-    let ext = r.extinction;
-    if crate::color::max_channel(ext) <= 1.0 / crate::render::record::FHUGE {
-        return;
-    }
-    let att = |k: f64| {
-        let e = r.t * k;
-        if e <= FTINY { 1.0 } else if e > 92.0 { 0.0 } else { (-e).exp() }
-    };
-    r.value *= Color::new(att(ext.x), att(ext.y), att(ext.z));
+    crate::render::medium::attenuate(r);
 }
 
 /// The nearest surface along a ray, closer than `tmax`, with Radiance's

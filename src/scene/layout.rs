@@ -16,6 +16,8 @@ pub enum Count {
     Any,
     Exactly(usize),
     AtLeast(usize),
+    /// No more than this many.
+    AtMost(usize),
     /// One of a few exact counts.
     OneOf(&'static [usize]),
     /// Polygon vertices: a multiple of 3, at least 9.
@@ -28,6 +30,7 @@ impl Count {
             Count::Any => true,
             Count::Exactly(k) => n == k,
             Count::AtLeast(k) => n >= k,
+            Count::AtMost(k) => n <= k,
             Count::OneOf(ks) => ks.contains(&n),
             Count::Vertices => n >= 9 && n.is_multiple_of(3),
         }
@@ -45,7 +48,7 @@ const fn lay(strings: Count, reals: Count) -> Layout {
     Layout { strings, reals }
 }
 
-use Count::{Any, AtLeast, Exactly, OneOf};
+use Count::{Any, AtLeast, AtMost, Exactly, OneOf};
 
 /// The layout the §2 tables give for `t`. `alias` has no argument lists
 /// (its target is one word), so nothing is checked for it.
@@ -65,7 +68,8 @@ pub fn layout(t: ObjType) -> Layout {
         Spotlight => lay(Any, Exactly(7)),
         Prism1 => lay(AtLeast(5), Any),
         Prism2 => lay(AtLeast(9), Any),
-        Mist => lay(Any, OneOf(&[0, 3, 6, 7])),
+        // m_mist reads what is there of [ext×3 [albedo×3 [g]]].
+        Mist => lay(Any, AtMost(7)),
         Plastic | Metal => lay(Any, Exactly(5)),
         Trans => lay(Any, Exactly(7)),
         Plastic2 | Metal2 => lay(AtLeast(4), Exactly(6)),
@@ -109,7 +113,7 @@ pub fn layout(t: ObjType) -> Layout {
 /// The words Radiance uses when an object's arguments do not fit.
 fn complaint(t: ObjType) -> &'static str {
     match t {
-        Sphere | Bubble => "bad arguments",
+        Sphere | Bubble | Mist => "bad arguments",
         Polygon | Cone | Cup | Cylinder | Tube | Ring => "bad # arguments",
         Instance | Mesh => "bad # of arguments",
         _ => "bad number of arguments",
@@ -170,7 +174,7 @@ mod tests {
         assert!(fits(Glass, 0, 3) && fits(Glass, 0, 4) && !fits(Glass, 0, 5));
         assert!(fits(Texfunc, 4, 0) && !fits(Texfunc, 3, 0));
         assert!(fits(Colortext, 2, 15) && fits(Colortext, 5, 15) && !fits(Colortext, 1, 15));
-        assert!(fits(Mist, 2, 7) && !fits(Mist, 0, 5));
+        assert!(fits(Mist, 2, 7) && fits(Mist, 0, 5) && !fits(Mist, 0, 8));
         assert!(fits(BSDF, 6, 9) && !fits(BSDF, 6, 2));
         assert!(fits(Specfile, 1, 0) && !fits(Specfile, 2, 0));
     }
