@@ -10,6 +10,7 @@ room_view.rays   rays from a view point in the room outside the box of
                  then rays from a point inside the box of mist; each ray is
                  repeated `REPEAT` times (the scattering is Monte Carlo:
                  the test compares means)
+room_dirs.rays   the directions of room_view.rays, each once
 room_irr.rays    -I points on the floor of the room, inside and outside the
                  box of mist
 """
@@ -41,19 +42,22 @@ with open("boxes_irr.rays", "w") as f:
         for i in range(17):
             print("%g %g 0 0 0 1" % (-4 + i * 0.5, y), file=f)
 
+room = []
+eye = (-2.8, -1.8, 1.6)
+for j in range(10):
+    for i in range(15):
+        room.append(ray(eye, (3, -1.9 + i * 3.8 / 14, 0.1 + j * 2.8 / 9)))
+inside = (1.8, 1.0, 1.2)
+for j in range(5):
+    for i in range(10):
+        room.append(ray(inside, (-3, -1.9 + i * 3.8 / 9, 0.1 + j * 2.8 / 4)))
 with open("room_view.rays", "w") as f:
-    eye = (-2.8, -1.8, 1.6)
-    for j in range(10):
-        for i in range(15):
-            r = ray(eye, (3, -1.9 + i * 3.8 / 14, 0.1 + j * 2.8 / 9))
-            for _ in range(REPEAT):
-                print(r, file=f)
-    inside = (1.8, 1.0, 1.2)
-    for j in range(5):
-        for i in range(10):
-            r = ray(inside, (-3, -1.9 + i * 3.8 / 9, 0.1 + j * 2.8 / 4))
-            for _ in range(REPEAT):
-                print(r, file=f)
+    for r in room:
+        for _ in range(REPEAT):
+            print(r, file=f)
+with open("room_dirs.rays", "w") as f:
+    for r in room:
+        print(r, file=f)
 
 with open("room_irr.rays", "w") as f:
     for y in (-1, 0.6):
