@@ -4,8 +4,11 @@
 //! the run does not depend on the machine).
 //!
 //! - `exact` cases (absorption, the ambient value scattered in, shadow rays
-//!   through mist, global `-me/-ma/-mg`, `-I`) have no random part: ours
-//!   must give real rtrace's printed digits (one unit of the 7th digit).
+//!   through mist, global `-me/-ma/-mg`, `-I`, `-i`) have no random part:
+//!   ours must give real rtrace's printed digits (one unit of the 7th
+//!   digit). `near` cases (the global medium through a dielectric ball and
+//!   an interface slab) must be within 1e-3: there ours and real differ by
+//!   up to 5e-3 even without a medium, as they did before mist was built.
 //! - `mc` cases (single scattering from a spotlight named by a box of
 //!   mist, `-ms`, `-ab 1` in fog) are Monte Carlo: the mean over each group
 //!   of rays (the view point outside the mist, the one inside it, all) must
@@ -33,14 +36,24 @@ struct Case {
     name: String,
     octree: String,
     rays: String,
-    exact: bool,
+    /// Relative tolerance per value for the deterministic kinds; None
+    /// for Monte Carlo cases.
+    tolerance: Option<f64>,
     opts: Vec<String>,
 }
 
 fn cases() -> Vec<Case> {
     lines("cases.txt")
         .into_iter()
-        .map(|w| Case { name: w[0].clone(), octree: w[1].clone(), rays: w[2].clone(), exact: w[3] == "exact", opts: w[4..].to_vec() })
+        .map(|w| {
+            let tolerance = match w[3].as_str() {
+                "exact" => Some(2e-6),
+                "near" => Some(1e-3),
+                "mc" => None,
+                k => panic!("cases.txt: unknown kind {k}"),
+            };
+            Case { name: w[0].clone(), octree: w[1].clone(), rays: w[2].clone(), tolerance, opts: w[4..].to_vec() }
+        })
         .collect()
 }
 
@@ -110,12 +123,13 @@ fn expected(file: &str) -> Vec<[f64; 3]> {
 #[test]
 fn deterministic_cases_give_real_rtrace_s_digits() {
     let mut report = Vec::new();
-    for c in cases().iter().filter(|c| c.exact) {
+    for c in cases().iter() {
+        let Some(tolerance) = c.tolerance else { continue };
         let real = expected(&format!("{}.real", c.name));
         let ours = ours(c, &octree(&c.octree));
         assert_eq!(ours.len(), real.len(), "{}", c.name);
         let bad: Vec<usize> = (0..real.len())
-            .filter(|&i| (0..3).any(|k| (ours[i][k] - real[i][k]).abs() > 2e-6 * real[i][k].abs().max(1e-3)))
+            .filter(|&i| (0..3).any(|k| (ours[i][k] - real[i][k]).abs() > tolerance * real[i][k].abs().max(1e-3)))
             .collect();
         report.push(format!("{}: {} rays, {} differ", c.name, real.len(), bad.len()));
         assert!(bad.is_empty(), "{}: rays {:?} differ (first: ours {:?}, real {:?})", c.name, bad, ours[bad[0]], real[bad[0]]);
@@ -173,7 +187,7 @@ fn worst_deviation(name: &str, ours: &[[f64; 3]], report: &mut Vec<String>) -> f
 #[test]
 fn scattering_agrees_with_real_rtrace_within_its_noise() {
     let mut report = Vec::new();
-    for c in cases().iter().filter(|c| !c.exact) {
+    for c in cases().iter().filter(|c| c.tolerance.is_none()) {
         let ours = ours(c, &octree(&c.octree));
         let worst = worst_deviation(&c.name, &ours, &mut report);
         assert!(worst < 5.0, "{}: {worst:.1} σ from real rtrace\n{}", c.name, report.join("\n"));

@@ -13,6 +13,7 @@ room_view.rays   rays from a view point in the room outside the box of
 room_dirs.rays   the directions of room_view.rays, each once
 room_irr.rays    -I points on the floor of the room, inside and outside the
                  box of mist
+glass_view.rays  rays through glass.rad's dielectric ball and interface slab
 """
 import math
 
@@ -63,3 +64,10 @@ with open("room_irr.rays", "w") as f:
     for y in (-1, 0.6):
         for i in range(23):
             print("%g %g 0 0 0 1" % (-2.75 + i * 0.25, y), file=f)
+
+with open("glass_view.rays", "w") as f:
+    for j in range(7):
+        for i in range(9):
+            print(ray((0, -3.5, 1.5), (-0.8 + i * 0.2, 0, 0.2 + j * 0.2)), file=f)
+    for i in range(9):
+        print("%g 0.3 4 0 0 -1" % (-1.6 + i * 0.4), file=f)

@@ -2,8 +2,8 @@
 # Rebuilds the goldens of tests/mist.rs with real Radiance 6:
 #   rays.py writes the ray files;
 #   real oconv makes each octree of octrees.txt (in a temporary folder);
-#   for each case of cases.txt real rtrace writes expected/NAME.real (kind
-#   exact, one run with the case's -u-) or expected/NAME.real1 and
+#   for each case of cases.txt real rtrace writes expected/NAME.real (kinds
+#   exact and near, one run with the case's -u-) or expected/NAME.real1 and
 #   NAME.real2 (kind mc: two runs with -u+, which seeds real rtrace's random
 #   numbers with the time, so the runs are a second apart);
 #   for each of the faulty mists (bad_args, many_sources, unknown_source:
@@ -26,7 +26,7 @@ grep -v '^#' octrees.txt | while read -r name files; do
 done
 mkdir -p expected
 grep -v '^#' cases.txt | while read -r name oct rays kind opts; do
-  if [ "$kind" = exact ]; then
+  if [ "$kind" != mc ]; then
     # shellcheck disable=SC2086
     "$bin/rtrace" -h $opts "$tmp/$oct.oct" < "$rays" > "expected/$name.real"
   else
