@@ -1,6 +1,8 @@
 //! Radiance's own mesh.rif (a circle of women: woman.rtm placed by `!xform
-//! -a` arrays, with its own materials and under chrome) and inst.rif (two
-//! instances of porsche.octf, one under an ashik2 material) rendered by our
+//! -a` arrays, with its own materials and under chrome), inst.rif (two
+//! instances of porsche.octf, one under an ashik2 material) and mist.rif
+//! (a room in bluish mist, two spotlights whose cones of mist scatter
+//! their light, -ab 1) rendered by our
 //! oconv and rpict, against real rpict's pictures in tests/data/pictures
 //! (regenerate.sh there records them; the scenes are read in
 //! ../shared/radiance-tests/renders, never copied; skipped with a notice
@@ -19,9 +21,10 @@
 //!   real's (plus 0.5%): pictures of a wrong scene, a missing mesh or
 //!   material, or a wrong transform are many times off.
 //!
-//! Runtime: five small pictures at the rifs' settings, about a minute of
-//! one core in release; skipped in debug builds (.ci/run runs this file in
-//! release).
+//! Runtime: six small pictures at the rifs' settings, about a minute of
+//! one core in release for mesh and inst, and some three minutes more for
+//! mist (real rpict takes longer); skipped in debug builds (.ci/run runs
+//! this file in release).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -187,6 +190,11 @@ fn mesh_rif_matches_real_rpict() {
 #[test]
 fn inst_rif_matches_real_rpict() {
     check_rif("inst");
+}
+
+#[test]
+fn mist_rif_matches_real_rpict() {
+    check_rif("mist");
 }
 
 /// The block comparison tells a picture from a darker one.

@@ -24,7 +24,7 @@ pub struct Mist {
     /// Scattering albedo inside (six reals or more).
     pub albedo: Option<Color>,
     /// Henyey–Greenstein eccentricity inside (seven reals).
-    pub eccentricity: Option<f64>,
+    pub eccentricity: Option<f32>,
     /// The sources named, as indices of the source list (set by
     /// [`Mist::find_sources`] once the sources are known).
     pub sources: Vec<u32>,
@@ -44,7 +44,7 @@ impl Mist {
         Ok(Mist {
             extinction: (a.len() > 2).then(|| single(Color::new(a[0], a[1], a[2]))),
             albedo: (a.len() > 5).then(|| single(Color::new(a[3], a[4], a[5]))),
-            eccentricity: (a.len() > 6).then(|| a[6] as f32 as f64),
+            eccentricity: (a.len() > 6).then(|| a[6] as f32),
             sources: Vec::new(),
         })
     }
@@ -83,7 +83,7 @@ impl Mist {
             self.enter(&mut p, mext, &mut tracer.media)
         } else {
             let global = tracer.options();
-            let (ext, alb, g) = (global.mist_extinction, global.mist_albedo, global.mist_eccentricity);
+            let (ext, alb, g) = (global.mist_extinction, global.mist_albedo, global.mist_eccentricity as f32);
             self.leave(r, &mut p, mext, (ext, alb, g), &mut tracer.media)
         };
         if let Err(e) = changed {
@@ -125,7 +125,7 @@ impl Mist {
     /// (it started inside) and whose list lacks some of the mist's sources
     /// is given the mist's medium for its own length first, as Radiance
     /// does.
-    fn leave(&self, r: &mut Ray, p: &mut Ray, mext: Color, global: (Color, Color, f64), lists: &mut SourceLists) -> Result<()> {
+    fn leave(&self, r: &mut Ray, p: &mut Ray, mext: Color, global: (Color, Color, f32), lists: &mut SourceLists) -> Result<()> {
         let (gext, galb, gecc) = global;
         if !self.sources.is_empty() {
             let (rest, found) = lists.remove(p.lights, &self.sources);
@@ -141,7 +141,7 @@ impl Mist {
             p.albedo = single(galb);
         }
         if self.eccentricity.is_some() {
-            p.eccentricity = gecc as f32 as f64;
+            p.eccentricity = gecc;
         }
         Ok(())
     }

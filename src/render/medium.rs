@@ -93,7 +93,7 @@ pub fn single(c: Color) -> Color {
 pub fn set_global(r: &mut Ray, o: &RenderOptions) {
     r.extinction = single(o.mist_extinction);
     r.albedo = single(o.mist_albedo);
-    r.eccentricity = o.mist_eccentricity as f32 as f64;
+    r.eccentricity = o.mist_eccentricity as f32;
     r.lights = 0;
 }
 
@@ -171,7 +171,7 @@ impl Tracer<'_> {
     /// each source is traced as a shadow ray through the scene, weighted by
     /// the phase function, the solid angle and the extinction to the point.
     fn scatter_sources(&mut self, r: &mut Ray) {
-        if r.t >= FHUGE * 0.99 || r.eccentricity >= 1.0 - FTINY || r.lights == 0 {
+        if r.t >= FHUGE * 0.99 || f64::from(r.eccentricity) >= 1.0 - FTINY || r.lights == 0 {
             return;
         }
         let nsamps = scatter_samples(r.t, self.rs.options.mist_sampling_distance);
@@ -215,7 +215,7 @@ impl Tracer<'_> {
                 if crate::color::bright(sr.value) <= FTINY {
                     continue;
                 }
-                let phase = henyey_greenstein(r.eccentricity, r.dir.dot(sr.dir));
+                let phase = henyey_greenstein(f64::from(r.eccentricity), r.dir.dot(sr.dir));
                 let d = phase * s.omega * r.t / (4.0 * PI * nsamps as f64);
                 r.value += sr.value * d * r.extinction * r.albedo * cvext;
             }

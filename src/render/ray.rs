@@ -101,7 +101,8 @@ pub struct Ray {
     /// [`SourceLists`](crate::render::medium::SourceLists), 0 for none).
     pub extinction: Color,
     pub albedo: Color,
-    pub eccentricity: f64,
+    /// (Single precision, as Radiance's float `gecc`.)
+    pub eccentricity: f32,
     pub lights: u32,
 }
 

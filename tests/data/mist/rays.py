@@ -14,8 +14,38 @@ room_dirs.rays   the directions of room_view.rays, each once
 room_irr.rays    -I points on the floor of the room, inside and outside the
                  box of mist
 glass_view.rays  rays through glass.rad's dielectric ball and interface slab
+
+With --check it writes nothing and fails if a ray file differs from what it
+would write.
 """
+import io
 import math
+import os
+import sys
+
+CHECK = "--check" in sys.argv[1:]
+os.chdir(os.path.dirname(os.path.abspath(__file__)))
+STALE = []
+
+
+class Out(io.StringIO):
+    """A ray file being written (or, with --check, compared)."""
+
+    def __init__(self, name):
+        super().__init__()
+        self.name = name
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if CHECK:
+            with open(self.name) as f:
+                if f.read() != self.getvalue():
+                    STALE.append(self.name)
+        else:
+            with open(self.name, "w") as f:
+                f.write(self.getvalue())
 
 REPEAT = 16
 
@@ -30,7 +60,7 @@ def ray(o, t):
     return "%g %g %g %.6f %.6f %.6f" % (o + d)
 
 
-with open("boxes_view.rays", "w") as f:
+with Out("boxes_view.rays") as f:
     eye = (0, -8, 3)
     for j in range(6):
         for i in range(17):
@@ -38,7 +68,7 @@ with open("boxes_view.rays", "w") as f:
     for k in range(9):
         print("-6 %g %g 1 0 0" % (-0.8 + k * 0.2, 0.2 + k * 0.2), file=f)
 
-with open("boxes_irr.rays", "w") as f:
+with Out("boxes_irr.rays") as f:
     for y in (-0.5, 0.5):
         for i in range(17):
             print("%g %g 0 0 0 1" % (-4 + i * 0.5, y), file=f)
@@ -52,22 +82,25 @@ inside = (1.8, 1.0, 1.2)
 for j in range(5):
     for i in range(10):
         room.append(ray(inside, (-3, -1.9 + i * 3.8 / 9, 0.1 + j * 2.8 / 4)))
-with open("room_view.rays", "w") as f:
+with Out("room_view.rays") as f:
     for r in room:
         for _ in range(REPEAT):
             print(r, file=f)
-with open("room_dirs.rays", "w") as f:
+with Out("room_dirs.rays") as f:
     for r in room:
         print(r, file=f)
 
-with open("room_irr.rays", "w") as f:
+with Out("room_irr.rays") as f:
     for y in (-1, 0.6):
         for i in range(23):
             print("%g %g 0 0 0 1" % (-2.75 + i * 0.25, y), file=f)
 
-with open("glass_view.rays", "w") as f:
+with Out("glass_view.rays") as f:
     for j in range(7):
         for i in range(9):
             print(ray((0, -3.5, 1.5), (-0.8 + i * 0.2, 0, 0.2 + j * 0.2)), file=f)
     for i in range(9):
         print("%g 0.3 4 0 0 -1" % (-1.6 + i * 0.4), file=f)
+
+if STALE:
+    sys.exit("rays.py: not what it writes: " + ", ".join(STALE))

@@ -5,7 +5,8 @@
 # picture with real rpict sharing one ambient file per rif; all of it twice
 # (runs a and b: -u+ seeds real rpict from the clock, so the two differ by
 # real rpict's own noise): RIF_VIEW_a.hdr, RIF_VIEW_b.hdr.
-# Usage: tests/data/pictures/regenerate.sh  (RADIANCE_ORACLE_BIN=dir to choose)
+# Usage: tests/data/pictures/regenerate.sh [RIF]  (RADIANCE_ORACLE_BIN=dir to
+# choose; with RIF only that rif's pictures are recorded again)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 renders="$(cd "$here/../../../../shared/radiance-tests/renders" && pwd)"
@@ -16,7 +17,9 @@ SIZE=96
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 export RAYPATH="$renders:$lib" PATH="$bin:$PATH"
+only="${1:-}"
 grep -v '^#' "$here/scenes.txt" | while read -r rif inputs; do
+  [ -z "$only" ] || [ "$rif" = "$only" ] || continue
   (cd "$renders" && eval "\"$bin/oconv\" -f $inputs" > "$scratch/$rif.oct")
   sha256sum < "$scratch/$rif.oct" | cut -d' ' -f1 > "$here/$rif.oct.sha256"
   for run in a b; do
