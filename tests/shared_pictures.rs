@@ -2,7 +2,9 @@
 //! -a` arrays, with its own materials and under chrome), inst.rif (two
 //! instances of porsche.octf, one under an ashik2 material), prism1.rif and
 //! prism2.rif (prism windows with their virtual sources), mirror.rif (an
-//! antimatter portal and a mirror) and dielectric.rif rendered by our
+//! antimatter portal and a mirror), mist.rif (a room in bluish mist, two
+//! spotlights whose cones of mist scatter their light, -ab 1) and
+//! dielectric.rif rendered by our
 //! oconv and rpict, against real rpict's pictures in tests/data/pictures
 //! (regenerate.sh there records them; the scenes are read in
 //! ../shared/radiance-tests/renders, never copied; skipped with a notice
@@ -21,8 +23,9 @@
 //!   real's (plus 0.5%): pictures of a wrong scene, a missing mesh or
 //!   material, or a wrong transform are many times off.
 //!
-//! Runtime: eleven small pictures at the rifs' settings, about two minutes of
-//! one core in release; skipped in debug builds (.ci/run runs this file in
+//! Runtime: twelve small pictures at the rifs' settings, about two minutes
+//! of one core in release, and some three minutes more for mist (real
+//! rpict takes longer); skipped in debug builds (.ci/run runs this file in
 //! release).
 
 use std::path::{Path, PathBuf};
@@ -216,6 +219,12 @@ fn mirror_rif_matches_real_rpict() {
 #[test]
 fn dielectric_rif_matches_real_rpict() {
     check_rif("dielectric");
+}
+
+/// mist.rif: mist volumes and spotlights scattering in them.
+#[test]
+fn mist_rif_matches_real_rpict() {
+    check_rif("mist");
 }
 
 /// The block comparison tells a picture from a darker one.

@@ -14,7 +14,7 @@ pub mod source;
 pub mod virtual_source;
 
 pub use partition::{Cell, MAXSPART};
-pub use sample::{FHUGE, SourceSample, distant_source_hit, samples_of, source_samples};
+pub use sample::{FHUGE, SourceSample, distant_source_hit, samples_of, source_samples, whole_source_sample};
 pub use source::{
     AimStats, HitStats, LightSource, SourceFlags, Spot, collect_sources, collect_sources_with,
 };

@@ -9,6 +9,7 @@ pub mod dielectric;
 pub mod emitter;
 pub mod glass;
 pub mod mirror;
+pub mod mist;
 pub mod normal;
 pub mod prism;
 pub mod wgmdfunc;
@@ -22,6 +23,7 @@ pub use dielectric::Dielectric;
 pub use emitter::{Alternate, Emitter, EmitterKind};
 pub use glass::Glass;
 pub use mirror::Mirror;
+pub use mist::Mist;
 pub use normal::{Normal, NormalKind};
 pub use prism::Prism;
 pub use wgmdfunc::Wgmd;
@@ -45,6 +47,7 @@ pub enum Model {
     Prism(Prism),
     Wgmd(Wgmd),
     Antimatter(Antimatter),
+    Mist(Mist),
 }
 
 /// A material ready to shade: the object that defines it (named by `-oM`),
@@ -75,6 +78,7 @@ impl Material {
             // Its own modifiers are never applied: it shades with mod1 or
             // lets the ray through.
             Model::Antimatter(m) => m.shade(tracer, r),
+            Model::Mist(m) => m.shade(tracer, r, self.omod),
         }
     }
 
@@ -93,7 +97,7 @@ impl Material {
             // WGMDfunc stops shadow rays when its transmission is the string 0.
             Model::Wgmd(w) => w.opaque,
             // BRTDfunc passes shadow rays with its through coefficient.
-            Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) => false,
+            Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) | Model::Mist(_) => false,
             // Antimatter lets rays through, or shades them with mod1.
             Model::Antimatter(_) => false,
         }

@@ -2,6 +2,7 @@
 
 pub mod clip;
 pub mod direct;
+pub mod medium;
 pub mod options;
 pub mod random;
 pub mod ray;

@@ -96,7 +96,10 @@ pub struct Ray {
     pub unmirrored_length: f64,
     /// Depth in the tree, for trace output.
     pub depth: u32,
-    /// Extinction coefficient of the medium the ray travels in (`cext`).
+    /// Extinction coefficient of the medium the ray travels in (`cext`),
+    /// its scattering albedo and Henyey–Greenstein eccentricity (`gecc`),
+    /// and the sources it scatters (`slights`: a list of the tracer's
+    /// [`SourceLists`](crate::render::medium::SourceLists), 0 for none).
     pub extinction: Color,
     /// The ray and its children are evaluated as the unobstructed value of
     /// their source (Radiance's `revf` = `srcvalue`), not traced.
@@ -111,6 +114,10 @@ pub struct Ray {
     /// lists (`NO_CLIP_MOD` when not): a ray continuing from it without
     /// reflection counts a crossing of it.
     pub clip_hit: u32,
+    pub albedo: Color,
+    /// (Single precision, as Radiance's float `gecc`.)
+    pub eccentricity: f32,
+    pub lights: u32,
 }
 
 /// `Ray::clip_hit` when the surface hit is none an antimatter lists.
@@ -152,6 +159,9 @@ impl Ray {
             clip: None,
             next_clip: None,
             clip_hit: NO_CLIP_MOD,
+            albedo: Color::ZERO,
+            eccentricity: 0.0,
+            lights: 0,
         };
         r.clear();
         r
@@ -224,6 +234,9 @@ impl Ray {
             eval_source: self.eval_source,
             next_clip: clip.clone(),
             clip,
+            albedo: self.albedo,
+            eccentricity: self.eccentricity,
+            lights: self.lights,
             ..Ray::primary(self.point, self.dir, rmax)
         };
         // Estimate the parent's extinction for the weight (`rayorigin`).

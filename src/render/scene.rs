@@ -4,7 +4,7 @@
 use crate::accel::Bvh;
 use crate::error::{Error, Result};
 use crate::light::{collect_sources, LightSource};
-use crate::material::{Alternate, Aniso, Antimatter, Ashikhmin, Brdf, BrtdFunc, Dielectric, Emitter, EmitterKind, Glass, Material, Mirror, Model, Normal};
+use crate::material::{Alternate, Aniso, Antimatter, Ashikhmin, Brdf, BrtdFunc, Dielectric, Emitter, EmitterKind, Glass, Material, Mirror, Mist, Model, Normal};
 use crate::render::RenderOptions;
 use crate::scene::modifiers::ModifierTable;
 use crate::scene::{Class, ObjIndex, ObjType, Object, Scene};
@@ -146,7 +146,6 @@ impl RenderScene {
     /// `cube`: the octree's cube (origin, size), which sets the ambient
     /// radius limits and the cache's tree.
     pub fn new(scene: Scene, options: RenderOptions, header: Vec<String>, cube: (crate::Vec3, f64)) -> Result<RenderScene> {
-        check_options(&options)?;
         let mut scene = scene;
         let top_len = scene.len();
         // Only polygons whose material emits can be light sources: the
@@ -238,6 +237,12 @@ impl RenderScene {
         rs.has_refractors = (0..rs.scene.len())
             .any(|o| rs.surface_shader(o).is_some_and(|m| matches!(m.model, Model::Dielectric(_))));
         crate::render::virtual_sources::mark_virtuals(&mut rs);
+        // Mist volumes name the sources they scatter, virtual ones too.
+        for m in rs.materials.iter_mut() {
+            if let Model::Mist(mist) = &mut m.model {
+                mist.find_sources(&rs.scene.objects[m.obj], &rs.scene, &rs.sources);
+            }
+        }
         Ok(rs)
     }
 
@@ -353,14 +358,6 @@ pub(crate) fn release_freed_memory() {
     unsafe {
         libc::malloc_trim(0);
     }
-}
-
-/// Options this build cannot honour yet fail loudly instead of being ignored.
-fn check_options(o: &RenderOptions) -> Result<()> {
-    if o.mist_extinction != crate::Color::ZERO || o.mist_albedo != crate::Color::ZERO {
-        return Err(Error::unsupported("-me/-ma: participating media are not built yet"));
-    }
-    Ok(())
 }
 
 struct Preparer<'a> {
@@ -531,6 +528,7 @@ impl Preparer<'_> {
                 self.prepare_chain(a.face)?;
                 Model::Antimatter(a)
             }
+            ObjType::Mist => Model::Mist(Mist::decode(o)?),
             t => return Err(not_built(o, t.name())),
         };
         if let Model::Emitter(Emitter { alternate: Alternate::Modifier(a), .. })
