@@ -1,0 +1,1 @@
+//! pkgBSDF (placeholder until written).
