@@ -23,18 +23,13 @@ pub const SXY: u16 = 4;
 pub const DXY: u16 = 8;
 pub const SEFF: u16 = 16;
 
-/// `drand48` in glibc's unseeded state (all 48 bits zero).
-#[derive(Clone, Debug)]
+/// `drand48`, starting (by default) in glibc's unseeded state: all 48
+/// bits zero.
+#[derive(Clone, Debug, Default)]
 pub struct Rand48(u64);
 
-impl Default for Rand48 {
-    fn default() -> Rand48 {
-        Rand48(0)
-    }
-}
-
 impl Rand48 {
-    pub fn next(&mut self) -> f64 {
+    pub fn next_f64(&mut self) -> f64 {
         self.0 = (self.0.wrapping_mul(0x5_DEEC_E66D).wrapping_add(0xB)) & ((1 << 48) - 1);
         self.0 as f64 / (1u64 << 48) as f64
     }
@@ -157,7 +152,7 @@ impl Color {
             self.ssum = 0;
             for i in 0..NSAMP {
                 let v = to_short(
-                    x * f64::from(XP[i]) + y * f64::from(YP[i]) + z * f64::from(ZP[i]) + rng.next(),
+                    x * f64::from(XP[i]) + y * f64::from(YP[i]) + z * f64::from(ZP[i]) + rng.next_f64(),
                 );
                 if v < 0 {
                     self.ssamp[i] = 0;
@@ -256,9 +251,9 @@ impl Color {
             }
             let at = |k: usize| f64::from(va.get(k).copied().unwrap_or(0.0));
             let v = if wl + 0.01 >= wl0 && wl - 0.01 <= wl0 {
-                scale * at(pos) + rng.next()
+                scale * at(pos) + rng.next_f64()
             } else {
-                rng.next() + scale / wlstep * (at(pos) * (wl0 + wlstep - wl) + at(pos + 1) * (wl - wl0))
+                rng.next_f64() + scale / wlstep * (at(pos) * (wl0 + wlstep - wl) + at(pos + 1) * (wl - wl0))
             };
             self.ssamp[i] = to_short(v);
             self.ssum += i64::from(self.ssamp[i]);
@@ -280,7 +275,7 @@ impl Color {
         self.ssum = 0;
         for i in 0..NSAMP {
             let wl = f64::from(MIN_WL + i as i32 * WL_STEP) * 1e-9;
-            self.ssamp[i] = to_short(sf * bbsp(wl, tk) + rng.next());
+            self.ssamp[i] = to_short(sf * bbsp(wl, tk) + rng.next_f64());
             self.ssum += i64::from(self.ssamp[i]);
         }
         self.flags = DSPEC | SSPEC;
@@ -348,7 +343,7 @@ pub fn mix(w1: f64, c1: &mut Color, w2: f64, c2: &mut Color, rng: &mut Rand48) -
         let scale = MAX_V / scale;
         res.ssum = 0;
         for i in 0..NSAMP {
-            res.ssamp[i] = to_short(scale * f64::from(cmix[i]) + rng.next());
+            res.ssamp[i] = to_short(scale * f64::from(cmix[i]) + rng.next_f64());
             res.ssum += i64::from(res.ssamp[i]);
         }
         res.flags = DSPEC | SSPEC;
@@ -457,9 +452,9 @@ mod tests {
     fn drand48_starts_where_c_does() {
         // drand48() of an unseeded glibc program: 3.9e-14, 0.000985394674650, 0.041631001594613
         let mut r = Rand48::default();
-        assert_eq!(r.next(), 11.0 / (1u64 << 48) as f64);
-        assert!((r.next() - 0.000985394674650).abs() < 1e-15);
-        assert!((r.next() - 0.041631001594613).abs() < 1e-15);
+        assert_eq!(r.next_f64(), 11.0 / (1u64 << 48) as f64);
+        assert!((r.next_f64() - 0.000985394674650).abs() < 1e-15);
+        assert!((r.next_f64() - 0.041631001594613).abs() < 1e-15);
     }
 
     #[test]

@@ -223,7 +223,7 @@ impl Context {
                 Ok(())
             }
             "cmix" => {
-                if ac < 5 || (ac - 1) % 2 != 0 {
+                if ac < 5 || !(ac - 1).is_multiple_of(2) {
                     return Err(MgError::Argc);
                 }
                 let mut wsum = flt(av[1])?;
@@ -301,7 +301,7 @@ impl Context {
                 };
                 *slot = v;
                 *rough = a;
-                if v < 0.0 || v > 1.0 || a < 0.0 {
+                if !(0.0..=1.0).contains(&v) || a < 0.0 {
                     return Err(MgError::Ill);
                 }
                 *col = color;

@@ -253,22 +253,22 @@ impl Reader {
         self.open(Some(av[1]), None)?;
         let mut xfargs = vec!["xf"];
         xfargs.extend_from_slice(&av[2..]);
-        if av.len() > 2 {
-            if let Err(e) = self.handle(h, &xfargs) {
-                self.close();
-                return Err(e);
-            }
+        if av.len() > 2
+            && let Err(e) = self.handle(h, &xfargs)
+        {
+            self.close();
+            return Err(e);
         }
         loop {
             if self.read_all(h).is_err() {
                 self.close();
                 return Err(MgError::Incl);
             }
-            if av.len() > 2 {
-                if let Err(e) = self.handle(h, &["xf"]) {
-                    self.close();
-                    return Err(e);
-                }
+            if av.len() > 2
+                && let Err(e) = self.handle(h, &["xf"])
+            {
+                self.close();
+                return Err(e);
             }
             if self.state.xf.stack.len() <= depth {
                 break;

@@ -476,11 +476,11 @@ pub fn run(argv: &[String], stdin: impl FnOnce() -> Vec<u8>, out: &mut impl Writ
         }
     }
     let mut messages = std::mem::take(&mut reader.state.messages);
-    if let (Some(mut f), Some(text)) = (mat_file, conv.mat_out.take()) {
-        if let Err(e) = f.write_all(&text) {
-            messages.push_str(&format!("{}: {e}\n", opts.material_file.unwrap_or_default()));
-            code = 2;
-        }
+    if let (Some(mut f), Some(text)) = (mat_file, conv.mat_out.take())
+        && let Err(e) = f.write_all(&text)
+    {
+        messages.push_str(&format!("{}: {e}\n", opts.material_file.unwrap_or_default()));
+        code = 2;
     }
     if let Err(e) = out.write_all(&conv.out) {
         if e.kind() != std::io::ErrorKind::BrokenPipe {

@@ -170,10 +170,10 @@ pub fn load(path: &str, name: &str) -> Result<Bsdf, SdError> {
         }
     }
     if let Some(geom) = child(Some(layer), "Geometry") {
-        if let Some(fmt) = geom.attribute("format") {
-            if !fmt.eq_ignore_ascii_case("MGF") {
-                return Err(SdError::new(SdKind::Support, format!("Unrecognized geometry format '{fmt}' in \"{name}\"")));
-            }
+        if let Some(fmt) = geom.attribute("format")
+            && !fmt.eq_ignore_ascii_case("MGF")
+        {
+            return Err(SdError::new(SdKind::Support, format!("Unrecognized geometry format '{fmt}' in \"{name}\"")));
         }
         if let Some(block) = child(Some(geom), "MGFblock") {
             let mgf = text(Some(block));
