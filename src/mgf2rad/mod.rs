@@ -116,9 +116,7 @@ impl Converter {
         if !is_flt(av[2]) || !is_flt(av[4]) {
             return Err(MgError::Type);
         }
-        let v1 = Self::vertex(st, av[1])?;
-        let v2 = Self::vertex(st, av[3])?;
-        let (p1, p2) = (st.xf.point(v1.p), st.xf.point(v2.p));
+        let (p1, p2) = Self::axis(st, av[1], av[3])?;
         let (mut r1, mut r2) = (st.xf.scale(atof(av[2])), st.xf.scale(atof(av[4])));
         let mut inv = r1 < 0.0;
         if r1 == 0.0 {
@@ -135,12 +133,24 @@ impl Converter {
         }
         let mat = self.material(st)?;
         self.counts.cones += 1;
-        let kind = if inv { "cup" } else { "cone" };
-        self.put(format!("\n{mat} {kind} {}c{}\n0\n0\n8\n", object_prefix(st), self.counts.cones));
+        let head = format!("{mat} {} {}c{}\n0\n0\n8", if inv { "cup" } else { "cone" }, object_prefix(st), self.counts.cones);
+        self.put_axial(&head, p1, p2, format!("{} {}", g(r1), g(r2)));
+        Ok(())
+    }
+
+    /// The transformed points of the two end vertices of a cone or cylinder.
+    fn axis(st: &State, a: &str, b: &str) -> Result<(Vec3, Vec3), MgError> {
+        let (v1, v2) = (Self::vertex(st, a)?, Self::vertex(st, b)?);
+        Ok((st.xf.point(v1.p), st.xf.point(v2.p)))
+    }
+
+    /// A cone or cylinder: its head line and argument count, the two
+    /// ends and the radii.
+    fn put_axial(&mut self, head: &str, p1: Vec3, p2: Vec3, radii: String) {
+        self.put(format!("\n{head}\n"));
         putv(&mut self.out, p1);
         putv(&mut self.out, p2);
-        self.put(format!("{} {}\n", g(r1), g(r2)));
-        Ok(())
+        self.put(format!("{radii}\n"));
     }
 
     fn cylinder(&mut self, st: &mut State, av: &[&str]) -> Result<(), MgError> {
@@ -150,9 +160,7 @@ impl Converter {
         if !is_flt(av[2]) {
             return Err(MgError::Type);
         }
-        let v1 = Self::vertex(st, av[1])?;
-        let v2 = Self::vertex(st, av[3])?;
-        let (p1, p2) = (st.xf.point(v1.p), st.xf.point(v2.p));
+        let (p1, p2) = Self::axis(st, av[1], av[3])?;
         let mut r = st.xf.scale(atof(av[2]));
         let inv = r < 0.0;
         if inv {
@@ -160,11 +168,8 @@ impl Converter {
         }
         let mat = self.material(st)?;
         self.counts.cyls += 1;
-        let kind = if inv { "tube" } else { "cylinder" };
-        self.put(format!("\n{mat} {kind} {}cy{}\n0\n0\n7\n", object_prefix(st), self.counts.cyls));
-        putv(&mut self.out, p1);
-        putv(&mut self.out, p2);
-        self.put(format!("{}\n", g(r)));
+        let head = format!("{mat} {} {}cy{}\n0\n0\n7", if inv { "tube" } else { "cylinder" }, object_prefix(st), self.counts.cyls);
+        self.put_axial(&head, p1, p2, g(r));
         Ok(())
     }
 
