@@ -321,6 +321,16 @@ mod tests {
     }
 
     #[test]
+    fn over_long_lines_stop_the_file_at_the_line_before() {
+        // Real mgf2rad on "# ok" and a 70000-byte comment: "long.mgf: 1: Input line too long".
+        let text = format!("# ok\n# {}\n", "x".repeat(70000));
+        let (res, log, msg) = run(&text);
+        assert_eq!(res, Err(MgError::Line));
+        assert_eq!(log, ["# ok"]);
+        assert_eq!(msg, "<stdin>: 1: Input line too long\n");
+    }
+
+    #[test]
     fn unknown_entities_are_counted_and_the_first_reported() {
         let (res, _, msg) = run("foo\nbar 1\n");
         assert_eq!(res, Ok(()));
