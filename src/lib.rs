@@ -5,6 +5,7 @@
 
 pub mod accel;
 pub mod ambient;
+pub mod bsdf;
 pub mod cal;
 pub mod color;
 pub mod error;

@@ -126,7 +126,8 @@ impl Tracer<'_> {
             let Target::Surface(obj) = ray.target else { return false };
             let clipped = || self.rs.scene.objects[obj].modifier.is_some_and(|m| crate::render::clip::is_clipped(clip, m));
             if let Some(m) = self.rs.surface_material(obj) {
-                if !self.rs.scene.objects[m].otype.is_transparent() && !clipped() {
+                let mo = &self.rs.scene.objects[m];
+                if !mo.otype.is_transparent() && !crate::material::BsdfMaterial::is_proxy(mo) && !clipped() {
                     return true;
                 }
             }

@@ -4,6 +4,7 @@ pub mod aniso;
 pub mod antimatter;
 pub mod ashikhmin;
 pub mod brdf;
+pub mod bsdf;
 pub mod brtdfunc;
 pub mod dielectric;
 pub mod emitter;
@@ -16,6 +17,7 @@ pub use aniso::{Aniso, AnisoKind};
 pub use antimatter::Antimatter;
 pub use ashikhmin::Ashikhmin;
 pub use brdf::{Brdf, BrdfKind};
+pub use bsdf::BsdfMaterial;
 pub use brtdfunc::BrtdFunc;
 pub use dielectric::Dielectric;
 pub use emitter::{Alternate, Emitter, EmitterKind};
@@ -42,6 +44,7 @@ pub enum Model {
     BrtdFunc(BrtdFunc),
     Prism(Prism),
     Antimatter(Antimatter),
+    Bsdf(BsdfMaterial),
 }
 
 /// A material ready to shade: the object that defines it (named by `-oM`),
@@ -68,6 +71,7 @@ impl Material {
             Model::Brdf(m) => m.shade(tracer, r, self.omod),
             Model::BrtdFunc(m) => m.shade(tracer, r, self.omod),
             Model::Prism(m) => m.shade(tracer, r, self.omod),
+            Model::Bsdf(m) => m.shade(tracer, r, self.omod),
             // Its own modifiers are never applied: it shades with mod1 or
             // lets the ray through.
             Model::Antimatter(m) => m.shade(tracer, r),
@@ -90,6 +94,9 @@ impl Material {
             Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) => false,
             // Antimatter lets rays through, or shades them with mod1.
             Model::Antimatter(_) => false,
+            // BSDF stops shadow rays only where its thickness is 0 (an
+            // expression) and aBSDF passes its through component.
+            Model::Bsdf(_) => false,
         }
     }
 

@@ -514,6 +514,7 @@ impl Preparer<'_> {
             | ObjType::Transdata => Model::Brdf(Brdf::decode(obj, o, &mut self.patterns)?),
             ObjType::BRTDfunc => Model::BrtdFunc(BrtdFunc::decode(obj, o, &mut self.patterns)?),
             ObjType::Prism1 | ObjType::Prism2 => Model::Prism(crate::material::Prism::decode(obj, o, &mut self.patterns)?),
+            ObjType::BSDF | ObjType::ABSDF => Model::Bsdf(crate::material::BsdfMaterial::decode(obj, o, &mut self.patterns)?),
             ObjType::Antimatter => {
                 let (names, scene) = (self.names, self.scene);
                 let lastmod = |name: &str| names.table.last_before(&scene.objects, obj, name);

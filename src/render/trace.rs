@@ -295,7 +295,8 @@ impl<'a> Tracer<'a> {
         // Antimatter is left to itself (`raytirrad` passes MAT_CLIP by).
         let antimatter = matches!(material.model, crate::material::Model::Antimatter(_));
         if self.irradiance && r.crtype & !(rtype::PRIMARY | rtype::TRANS) == 0 && !antimatter {
-            if material.transparent {
+            let proxy = crate::material::BsdfMaterial::is_proxy(&self.rs.scene.objects[material.obj]);
+            if material.transparent || proxy {
                 self.raytrans(r);
                 return true;
             }

@@ -110,7 +110,7 @@ pub fn layout(t: ObjType) -> Layout {
 fn complaint(t: ObjType) -> &'static str {
     match t {
         Sphere | Bubble => "bad arguments",
-        Polygon | Cone | Cup | Cylinder | Tube | Ring | Antimatter => "bad # arguments",
+        Polygon | Cone | Cup | Cylinder | Tube | Ring | Antimatter | BSDF | ABSDF => "bad # arguments",
         Instance | Mesh => "bad # of arguments",
         _ => "bad number of arguments",
     }

@@ -1,0 +1,275 @@
+//! Reading a BSDF file into a [`Bsdf`] (bsdf.c's `SDloadFile`, bsdf_m.c's
+//! `SDloadMtx`), and the process-wide cache Radiance's `loadBSDF` keeps:
+//! each file is found on RAYPATH and read once, however many materials
+//! name it.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
+
+use roxmltree::{Document, Node};
+
+use crate::bsdf::klems::KlemsMatrix;
+use crate::bsdf::klems_basis::{builtin, AngleBasis, Orient};
+use crate::bsdf::xml::{self, child, child_text, children, XmlError};
+use crate::bsdf::{Bsdf, Component, Distribution};
+use crate::error::{warning, Error, Result};
+
+/// A failed load: the error and, when it is the file's fault, its line.
+fn fail(line: u32, message: impl Into<String>) -> XmlError {
+    XmlError { line, message: message.into() }
+}
+
+/// Units of the `Material` dimensions, in metres (`to_meters`).
+fn to_meters(unit: Option<&str>) -> Option<f64> {
+    let Some(u) = unit else { return Some(1.0) };
+    match u.to_ascii_lowercase().as_str() {
+        "meter" => Some(1.0),
+        "foot" => Some(0.3048),
+        "inch" => Some(0.0254),
+        "centimeter" => Some(0.01),
+        "millimeter" => Some(0.001),
+        _ => None,
+    }
+}
+
+/// The checks `SDloadGeometry` makes (the dimensions and geometry are not
+/// used in rendering).
+fn check_geometry(doc: &Document, layer: Node) -> std::result::Result<(), XmlError> {
+    if let Some(mat) = child(layer, "Material") {
+        for dim in ["Width", "Height", "Thickness"] {
+            if let Some(n) = child(mat, dim) {
+                let unit = n.attribute("unit");
+                let Some(f) = to_meters(unit) else {
+                    return Err(XmlError::at(doc, n, format!("Unknown dimensional unit '{}'", unit.unwrap_or(""))));
+                };
+                if xml::atof(&xml::text(n)) * f < 0.0 {
+                    return Err(XmlError::at(doc, n, "Negative dimension"));
+                }
+            }
+        }
+    }
+    if let Some(g) = child(layer, "Geometry") {
+        if let Some(fmt) = g.attribute("format") {
+            if !fmt.eq_ignore_ascii_case("MGF") {
+                return Err(XmlError::at(doc, g, format!("Unrecognized geometry format '{fmt}'")));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Parse the text of a BSDF file named `name`.
+pub fn parse_bsdf(name: &str, text: &str) -> std::result::Result<Bsdf, XmlError> {
+    let doc = xml::parse(text)?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "WindowElement" {
+        return Err(XmlError::at(&doc, root, "top level node not 'WindowElement'"));
+    }
+    if let Some(ft) = child(root, "FileType") {
+        if xml::text(ft) != "BSDF" {
+            return Err(XmlError::at(&doc, ft, "wrong FileType (must be 'BSDF')"));
+        }
+    }
+    let Some(layer) = child(root, "Optical").and_then(|o| child(o, "Layer")) else {
+        return Err(XmlError::at(&doc, root, "no optical layers"));
+    };
+    check_geometry(&doc, layer)?;
+    let def = child(layer, "DataDefinition");
+    let structure = def.map(|d| child_text(d, "IncidentDataStructure")).unwrap_or_default();
+    let at = |n: Option<Node>| n.map(|n| xml::line_of(&doc, n)).unwrap_or_else(|| xml::line_of(&doc, layer));
+    if structure.is_empty() {
+        return Err(fail(at(def), "missing IncidentDataStructure"));
+    }
+    let mut sd = Bsdf { name: name.to_string(), ..Bsdf::default() };
+    if structure.eq_ignore_ascii_case("TensorTree3") || structure.eq_ignore_ascii_case("TensorTree4") {
+        return Err(fail(at(def), format!("tensor-tree BSDF data ({structure}) is not built yet")));
+    }
+    let rows_incident = if structure.eq_ignore_ascii_case("Rows") {
+        true
+    } else if structure.eq_ignore_ascii_case("Columns") {
+        false
+    } else {
+        return Err(fail(at(def), format!("unsupported IncidentDataStructure '{structure}'")));
+    };
+    let mut bases = builtin();
+    if let Some(d) = def {
+        for ab in children(d, "AngleBasis") {
+            read_angle_basis(&doc, ab, &mut bases)?;
+        }
+    }
+    for wd in children(layer, "WavelengthData") {
+        let wl = child_text(wd, "Wavelength");
+        if wl.eq_ignore_ascii_case("CIE-X") || wl.eq_ignore_ascii_case("CIE-Z") {
+            return Err(XmlError::at(&doc, wd, format!("colour BSDF data (Wavelength {wl}) is not built yet")));
+        }
+        if !wl.eq_ignore_ascii_case("Visible") {
+            continue;
+        }
+        for block in children(wd, "WavelengthDataBlock") {
+            read_block(&doc, block, &bases, rows_incident, &mut sd)?;
+        }
+    }
+    sd.r_lamb_front = take_diffuse(&mut sd.rf);
+    sd.r_lamb_back = take_diffuse(&mut sd.rb);
+    sd.t_lamb_front = take_diffuse(&mut sd.tf);
+    if sd.tb.is_some() {
+        sd.t_lamb_back = take_diffuse(&mut sd.tb);
+        if sd.tf.is_none() {
+            sd.t_lamb_front = sd.t_lamb_back;
+        }
+    } else if sd.tf.is_some() {
+        sd.t_lamb_back = sd.t_lamb_front;
+    }
+    for df in [&mut sd.rf, &mut sd.rb, &mut sd.tf, &mut sd.tb] {
+        if df.as_ref().is_some_and(|d| d.max_hemi <= 0.001) {
+            *df = None;
+        }
+    }
+    Ok(sd)
+}
+
+/// A file's own angle basis (`load_angle_basis`); a name already known is
+/// taken to be the same basis.
+fn read_angle_basis(doc: &Document, ab: Node, bases: &mut Vec<AngleBasis>) -> std::result::Result<(), XmlError> {
+    let name = child_text(ab, "AngleBasisName");
+    if name.is_empty() || bases.iter().any(|b| b.name.eq_ignore_ascii_case(&name)) {
+        return Ok(());
+    }
+    let mut rings = Vec::new();
+    let mut lower = 0.0;
+    for (k, block) in children(ab, "AngleBasisBlock").enumerate() {
+        let bounds = child(block, "ThetaBounds");
+        let bound = |what: &str| bounds.map(|b| xml::atof(&child_text(b, what))).unwrap_or(0.0);
+        let upper = bound("UpperTheta");
+        if k > 0 {
+            let lt = bound("LowerTheta");
+            let same = if lower != 0.0 { (lt / lower - 1.0).abs() <= 1e-6 } else { lt.abs() <= 1e-6 };
+            if !same {
+                return Err(XmlError::at(doc, block, format!("Theta values disagree in '{name}'")));
+            }
+        }
+        let nphis = xml::atoi(&child_text(block, "nPhis"));
+        if nphis <= 0 || (nphis == 1 && lower > crate::FTINY) || nphis > 1 << 20 {
+            return Err(XmlError::at(doc, block, format!("Illegal phi count in '{name}'")));
+        }
+        rings.push((upper, nphis as usize));
+        lower = upper;
+    }
+    if rings.is_empty() {
+        return Err(XmlError::at(doc, ab, format!("no AngleBasisBlock in '{name}'")));
+    }
+    bases.push(AngleBasis::from_rings(&name, &rings));
+    Ok(())
+}
+
+/// One `WavelengthDataBlock` of visible data (`load_bsdf_data`). Front and
+/// back are WINDOW's, the reverse of Radiance's: "Transmission Front" is
+/// light arriving at the back.
+fn read_block(doc: &Document, block: Node, bases: &[AngleBasis], rows_incident: bool, sd: &mut Bsdf) -> std::result::Result<(), XmlError> {
+    let dir = child_text(block, "WavelengthDataDirection");
+    let (slot, inc_orient, out_orient) = match dir.to_ascii_lowercase().as_str() {
+        "transmission front" => (&mut sd.tb, Orient::BackIn, Orient::FrontOut),
+        "transmission back" => (&mut sd.tf, Orient::FrontIn, Orient::BackOut),
+        "reflection front" => (&mut sd.rb, Orient::BackIn, Orient::BackOut),
+        "reflection back" => (&mut sd.rf, Orient::FrontIn, Orient::FrontOut),
+        // Radiance skips a block it cannot place.
+        _ => return Ok(()),
+    };
+    let basis = |what: &str| -> std::result::Result<AngleBasis, XmlError> {
+        let name = child_text(block, what);
+        if name.is_empty() {
+            return Err(XmlError::at(doc, block, format!("Missing {what}")));
+        }
+        bases
+            .iter()
+            .find(|b| b.name.eq_ignore_ascii_case(&name))
+            .cloned()
+            .ok_or_else(|| XmlError::at(doc, block, format!("Undefined {what} '{name}'")))
+    };
+    let inc = basis("ColumnAngleBasis")?;
+    let out = basis("RowAngleBasis")?;
+    let mut m = KlemsMatrix::new(inc, inc_orient, out, out_orient);
+    let data = child(block, "ScatteringData");
+    let text = data.map(xml::text).unwrap_or_default();
+    if text.is_empty() {
+        return Err(XmlError::at(doc, data.unwrap_or(block), "Missing BSDF ScatteringData"));
+    }
+    let n = m.ninc * m.nout;
+    let Some(vals) = xml::numbers(&text, n) else {
+        return Err(XmlError::at(doc, data.unwrap_or(block), format!("Bad/missing BSDF ScatteringData (want {n} numbers)")));
+    };
+    for (k, v) in vals.into_iter().enumerate() {
+        let v = if v < 0.0 { 0.0 } else { v } as f32;
+        if rows_incident {
+            let (r, c) = (k / m.nout, k % m.nout);
+            m.values[c * m.ninc + r] = v;
+        } else {
+            m.values[k] = v;
+        }
+    }
+    let (min_proj_sa, max_hemi) = m.extrema();
+    *slot = Some(Distribution { comps: vec![Component::Klems(m)], min_proj_sa, max_hemi });
+    Ok(())
+}
+
+/// Separate the diffuse part of a distribution (`extract_diffuse`):
+/// its hemispherical amount, taken from the components.
+fn take_diffuse(df: &mut Option<Distribution>) -> f64 {
+    let Some(d) = df.as_mut() else { return 0.0 };
+    let mut diffuse = 0.0;
+    for c in &mut d.comps {
+        match c {
+            Component::Klems(m) => {
+                diffuse = m.subtract_min();
+                m.finish();
+            }
+        }
+    }
+    d.max_hemi -= diffuse;
+    diffuse
+}
+
+/// Read a BSDF file (the path found) named `name` by its material.
+pub fn load_file(name: &str, path: &str) -> Result<Bsdf> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(&format!("cannot open BSDF \"{path}\""), &e))?;
+    let text = String::from_utf8_lossy(&bytes);
+    let sd = parse_bsdf(name, &text).map_err(|e| Error::user(format!("{path}:{}: {}", e.line, e.message)))?;
+    let check = |amt: f64, df: &Option<Distribution>, what: &str| {
+        let a = amt + df.as_ref().map_or(0.0, |d| d.max_hemi);
+        if a > 1.01 {
+            warning(format!("BSDF \"{name}\" has {:.1}% {what}", a * 100.0));
+        }
+    };
+    check(sd.r_lamb_front, &sd.rf, "front reflection");
+    check(sd.r_lamb_back, &sd.rb, "rear reflection");
+    check(sd.t_lamb_front, &sd.tf, "front transmission");
+    check(sd.t_lamb_back, &sd.tb, "back transmission");
+    Ok(sd)
+}
+
+type Cache = Mutex<HashMap<String, Arc<Bsdf>>>;
+
+fn cache() -> &'static Cache {
+    static CACHE: OnceLock<Cache> = OnceLock::new();
+    CACHE.get_or_init(|| Mutex::new(HashMap::new()))
+}
+
+/// The BSDF a material names, found through RAYPATH (`getpath`) and read
+/// on first use; later materials naming it share it.
+pub fn load_cached(name: &str) -> Result<Arc<Bsdf>> {
+    let mut map = cache().lock().unwrap_or_else(|p| p.into_inner());
+    if let Some(sd) = map.get(name) {
+        return Ok(sd.clone());
+    }
+    let Some(path) = crate::cal::getpath(name, &crate::cal::raypath()) else {
+        return Err(Error::system(format!("cannot find BSDF file \"{name}\"")));
+    };
+    let sd = Arc::new(load_file(name, &path)?);
+    map.insert(name.to_string(), sd.clone());
+    Ok(sd)
+}
+
+/// How many files the cache holds (for tests of reading once).
+pub fn cached_count() -> usize {
+    cache().lock().unwrap_or_else(|p| p.into_inner()).len()
+}

@@ -1,0 +1,285 @@
+//! BSDF and aBSDF materials against real rtrace (tests/data/bsdf: our
+//! scenes, BSDF files made by real bsdf2klems and wrapBSDF in
+//! make_bsdfs.sh, rays from make_rays.py, octrees and goldens from real
+//! oconv and rtrace in regenerate.sh there).
+//!
+//! * `klems`: a quarter-Klems glazing (peaked transmission and reflection,
+//!   both sides) between a sun and sky and a room with a lamp;
+//! * `redirect`: a half-Klems redirecting film whose up vector comes from a
+//!   function file through a rotation;
+//! * `diffuse_args`: a wrapBSDF diffusing glazing with the material's nine
+//!   diffuse real arguments, under a brightfunc pattern;
+//! * `proxy`: the glazing with a thickness, hiding bars behind it;
+//! * `absdf`: the glazing as an aBSDF (a through component).
+//!
+//! At `-ab 0 -dj 0 -ds 0 -dt 0 -ss 0 -u-` (where Radiance's BSDF direct
+//! part is deterministic: its jitter is scaled by `-ss` and it takes one
+//! sample at `-ss 0`; the specular sample's variable is then 0.5) our
+//! values are real rtrace's to the printed digits, view rays and `-I`
+//! points. At `-ab 1` and `-ab 2` our error against real rtrace is within
+//! real's own (the same rays in reverse order: another random sequence).
+
+#[path = "oracle/common.rs"]
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use proptest::prelude::*;
+
+/// Values are printed to 7 digits; near zero relative to 1e-3.
+const RELATIVE: f64 = 1e-5;
+
+const D: &str = "-ab 0 -dj 0 -ds 0 -dt 0 -ss 0 -u- -av .05 .05 .05";
+
+fn data() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bsdf")
+}
+
+struct Case {
+    name: String,
+    scene: String,
+    rays: String,
+    options: Vec<String>,
+}
+
+fn cases() -> Vec<Case> {
+    let text = std::fs::read_to_string(data().join("cases.txt")).unwrap();
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let w: Vec<&str> = l.split_ascii_whitespace().collect();
+            let options = w[3..]
+                .iter()
+                .flat_map(|&o| if o == "D" { D.split(' ').collect() } else { vec![o] })
+                .map(String::from)
+                .collect();
+            Case { name: w[0].into(), scene: w[1].into(), rays: w[2].into(), options }
+        })
+        .collect()
+}
+
+fn run(program: &Path, args: &[String], stdin: &[u8]) -> (String, String, Option<i32>) {
+    use std::io::Write;
+    let mut child = Command::new(program)
+        .args(args)
+        .current_dir(data())
+        .env("RAYPATH", ".")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut input = child.stdin.take().unwrap();
+    let stdin = stdin.to_vec();
+    let writer = std::thread::spawn(move || input.write_all(&stdin));
+    let out = child.wait_with_output().unwrap();
+    let _ = writer.join().unwrap();
+    (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        out.status.code(),
+    )
+}
+
+fn rtrace() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_rtrace"))
+}
+
+fn oconv() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_oconv"))
+}
+
+fn our_rtrace(case: &Case) -> String {
+    let mut args: Vec<String> = vec!["--threads".into(), "1".into(), "-h".into()];
+    args.extend(case.options.iter().cloned());
+    args.push(format!("{}.oct", case.scene));
+    let rays = std::fs::read(data().join(format!("{}.rays", case.rays))).unwrap();
+    let (out, err, code) = run(&rtrace(), &args, &rays);
+    assert_eq!(code, Some(0), "{}: our rtrace failed: {err}", case.name);
+    out
+}
+
+fn golden(name: &str) -> String {
+    std::fs::read_to_string(data().join("expected").join(format!("{name}.txt"))).unwrap()
+}
+
+fn disagreements(what: &str, ours: &str, real: &str) -> Vec<String> {
+    let (ol, rl): (Vec<&str>, Vec<&str>) = (ours.lines().collect(), real.lines().collect());
+    if ol.len() != rl.len() {
+        return vec![format!("{what}: {} lines, real rtrace gave {}", ol.len(), rl.len())];
+    }
+    let mut bad = Vec::new();
+    for (n, (a, b)) in ol.iter().zip(&rl).enumerate() {
+        let (x, y): (Vec<&str>, Vec<&str>) = (a.split_ascii_whitespace().collect(), b.split_ascii_whitespace().collect());
+        let same = x.len() == y.len()
+            && x.iter().zip(&y).all(|(p, q)| match (p.parse::<f64>(), q.parse::<f64>()) {
+                (Ok(p), Ok(q)) => (p - q).abs() <= RELATIVE * q.abs().max(1e-3),
+                _ => p == q,
+            });
+        if !same {
+            bad.push(format!("{what}: line {}: ours {a:?}, real {b:?}", n + 1));
+        }
+    }
+    bad
+}
+
+fn noisy(c: &Case) -> bool {
+    c.name.ends_with("_ab1") || c.name.ends_with("_ab2")
+}
+
+#[test]
+fn deterministic_cases_match_real_rtrace() {
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    for case in cases().iter().filter(|c| !noisy(c)) {
+        let want = golden(&case.name);
+        assert!(want.lines().count() >= 60, "{}: too few rays", case.name);
+        let got = our_rtrace(case);
+        failures.extend(disagreements(&case.name, &got, &want).into_iter().take(5));
+        checked += 1;
+    }
+    assert!(checked >= 10, "only {checked} cases");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+fn relative_errors(test: &str, reference: &str) -> Vec<f64> {
+    let values = |s: &str| common::parse_values(s).unwrap();
+    let (mut e, _) = common::rel_errors(&values(reference), &values(test)).unwrap();
+    e.sort_by(f64::total_cmp);
+    e
+}
+
+/// At `-ab 1` and `-ab 2` (ambient rays meeting the window, specular
+/// samples of the BSDF at `-ss 1`, the through component of aBSDF) our
+/// error against real rtrace is within real's own: median, p90 and p95,
+/// with a 25% allowance (and 0.002 absolute for medians near zero).
+#[test]
+fn indirect_is_within_real_rtrace_s_noise() {
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    for case in cases().iter().filter(|c| noisy(c)) {
+        let real = golden(&case.name);
+        let real_again = golden(&format!("{}_rev", case.name));
+        let got = our_rtrace(case);
+        let ours = relative_errors(&got, &real);
+        let noise = relative_errors(&real_again, &real);
+        for q in [0.5, 0.9, 0.95] {
+            let (o, n) = (common::percentile(&ours, q), common::percentile(&noise, q));
+            eprintln!("{}: q{q}: ours {o:.4}, real's own {n:.4}", case.name);
+            if o > 1.25 * n + 0.002 {
+                failures.push(format!("{}: quantile {q}: ours {o:.4}, real rtrace's own {n:.4}", case.name));
+            }
+        }
+        checked += 1;
+    }
+    assert!(checked >= 8);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Our oconv makes the octrees real oconv made.
+#[test]
+fn our_oconv_makes_real_octrees() {
+    for scene in ["klems", "redirect", "diffuse_args", "proxy", "absdf"] {
+        let (out, err, code) = run(&oconv(), &["room.rad".into(), format!("{scene}.rad")], b"");
+        assert_eq!(code, Some(0), "{scene}: {err}");
+        let want = std::fs::read(data().join(format!("{scene}.oct"))).unwrap();
+        assert!(out.as_bytes() == want.as_slice(), "{scene}: our octree differs from real oconv's");
+    }
+}
+
+/// The goldens see the BSDF at work: the sun's transmitted peak through
+/// the glazing is far brighter than the sky, and the aBSDF passes the sun
+/// itself to view rays along it.
+#[test]
+fn the_goldens_see_the_bsdf_at_work() {
+    let first = |name: &str| -> Vec<f64> {
+        golden(name).lines().map(|l| l.split_ascii_whitespace().next().unwrap().parse().unwrap()).collect()
+    };
+    let klems = first("klems_view");
+    assert!(klems.iter().take(25).any(|&v| v > 50.0), "no transmitted sun peak");
+    let absdf = first("absdf_view");
+    assert!(absdf.iter().take(25).any(|&v| v > 1e5), "no sun through the aBSDF");
+    let proxy = first("proxy_points");
+    let klems_pts = first("klems_points");
+    assert!(proxy.iter().zip(&klems_pts).any(|(p, k)| p > &(k + 1.0)), "the proxy passes no sun to the floor");
+}
+
+/// Real rtrace's messages for errors/: the same exit status, the words of
+/// real's message, and ours name the scene file, line and object.
+#[test]
+fn errors_name_file_line_and_object() {
+    let table = golden("errors");
+    let mut seen = 0;
+    for line in table.lines() {
+        let mut f = line.splitn(3, '\t');
+        let (name, status, msg) = (f.next().unwrap(), f.next().unwrap(), f.next().unwrap_or(""));
+        let rad = format!("errors/{name}.rad");
+        let oct = std::env::temp_dir().join(format!("bsdf-{}-{name}.oct", std::process::id()));
+        let (octree, err, code) = run(&oconv(), &["room.rad".into(), rad.clone()], b"");
+        assert_eq!(code, Some(0), "{name}: our oconv failed: {err}");
+        std::fs::write(&oct, octree).unwrap();
+        let (_, err, code) = run(&rtrace(), &["-h".into(), oct.display().to_string()], b"1 0 1.5 -1 0 0\n");
+        std::fs::remove_file(&oct).unwrap();
+        assert_eq!(code.map(|c| c.to_string()).as_deref(), Some(status), "{name}: exit status (real's {status}): {err}");
+        let lines: Vec<&str> = err.lines().filter(|l| !l.contains("warning")).collect();
+        assert_eq!(lines.len(), 1, "{name}: one line wanted: {err:?}");
+        let l = lines[0];
+        assert!(l.contains(&format!("{rad}:")) && l.contains("\"win\""), "{name}: no file, line or object: {l}");
+        assert!(!l.contains("panicked"), "{name}: {l}");
+        // The key words of real's message are in ours (for a file that is
+        // not well-formed XML, the file's name: the parsers' words differ).
+        let key = match name {
+            "missing" => "cannot find BSDF file \"nosuch.xml\"",
+            "unknown_basis" => "Undefined ColumnAngleBasis 'LBNL/Klems Eighth'",
+            "truncated" => "truncated.xml",
+            _ => "bad # arguments",
+        };
+        assert!(msg.contains(key) && l.contains(key), "{name}: real says {msg:?}, ours {l:?}");
+        seen += 1;
+    }
+    assert_eq!(seen, 5);
+}
+
+/// A file named by several materials is read once.
+#[test]
+fn a_file_is_read_once() {
+    let dir = data();
+    let _cwd = std::env::set_current_dir(&dir);
+    let a = radiance::bsdf::load_cached("glaze_q.xml").unwrap();
+    let b = radiance::bsdf::load_cached("glaze_q.xml").unwrap();
+    assert!(std::sync::Arc::ptr_eq(&a, &b));
+    assert!(a.rf.is_some() && a.rb.is_some() && a.tf.is_some() && a.tb.is_some());
+}
+
+fn valid_files() -> Vec<String> {
+    ["glaze_q.xml", "diffusing_q.xml"].iter().map(|f| std::fs::read_to_string(data().join(f)).unwrap()).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// Arbitrary bytes: an error, never a panic.
+    #[test]
+    fn arbitrary_bytes_give_an_error(bytes in proptest::collection::vec(any::<u8>(), 0..2000)) {
+        let text = String::from_utf8_lossy(&bytes);
+        prop_assert!(radiance::bsdf::parse_bsdf("fuzz", &text).is_err());
+    }
+
+    /// Valid files cut, with bytes changed or spliced: a BSDF or an error,
+    /// never a panic.
+    #[test]
+    fn mutated_files_never_panic(which in 0usize..2, cut in 0.0f64..1.0, edits in proptest::collection::vec((0.0f64..1.0, any::<u8>()), 0..8), keep in any::<bool>()) {
+        let files = valid_files();
+        let mut bytes = files[which].clone().into_bytes();
+        for (at, b) in edits {
+            let i = (at * bytes.len() as f64) as usize % bytes.len();
+            bytes[i] = b;
+        }
+        if !keep {
+            bytes.truncate((cut * bytes.len() as f64) as usize);
+        }
+        let text = String::from_utf8_lossy(&bytes);
+        let _ = radiance::bsdf::parse_bsdf("fuzz", &text);
+    }
+}

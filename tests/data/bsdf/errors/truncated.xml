@@ -1,0 +1,119 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- File produced by: bsdf2klems -p0 -n 64 -q +forward +backward -e 'lobe(ix,iy,iz,ox,oy,oz,s)=exp(-((ix+ox)^2+(iy+oy)^2)/s)/(PI*s)' -e 'f(ix,iy,iz,ox,oy,oz)=if(iz*oz, 0.06/PI+0.25*lobe(ix,iy,iz,ox,oy,oz,0.02), 0.08/PI+0.55*lobe(ix,iy,iz,ox,oy,oz,0.01))' f -->
+<WindowElement xmlns="http://windows.lbl.gov" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:schemaLocation="http://windows.lbl.gov/BSDF-v1.4.xsd">
+<WindowElementType>System</WindowElementType>
+<FileType>BSDF</FileType>
+<Optical>
+<Layer>
+	<Material>
+		<Name></Name>
+		<Manufacturer></Manufacturer>
+		<Thickness></Thickness>
+		<DeviceType>Other</DeviceType>
+		<ThermalConductivity>1</ThermalConductivity>
+		<EmissivityFront>0.9</EmissivityFront>
+		<EmissivityBack>0.9</EmissivityBack>
+		<TIR>0.1</TIR>
+		<EffectiveOpennessFraction>0.05</EffectiveOpennessFraction>
+	</Material>
+	<Geometry></Geometry>
+	<DataDefinition>
+		<IncidentDataStructure>Columns</IncidentDataStructure>
+		<AngleBasis>
+			<AngleBasisName>LBNL/Klems Quarter</AngleBasisName>
+			<AngleBasisBlock>
+				<Theta>0</Theta>
+				<nPhis>1</nPhis>
+				<ThetaBounds>
+					<LowerTheta>0</LowerTheta>
+					<UpperTheta>9</UpperTheta>
+				</ThetaBounds>
+			</AngleBasisBlock>
+			<AngleBasisBlock>
+				<Theta>18</Theta>
+				<nPhis>8</nPhis>
+				<ThetaBounds>
+					<LowerTheta>9</LowerTheta>
+					<UpperTheta>27</UpperTheta>
+				</ThetaBounds>
+			</AngleBasisBlock>
+			<AngleBasisBlock>
+				<Theta>36</Theta>
+				<nPhis>12</nPhis>
+				<ThetaBounds>
+					<LowerTheta>27</LowerTheta>
+					<UpperTheta>45</UpperTheta>
+				</ThetaBounds>
+			</AngleBasisBlock>
+			<AngleBasisBlock>
+				<Theta>54</Theta>
+				<nPhis>12</nPhis>
+				<ThetaBounds>
+					<LowerTheta>45</LowerTheta>
+					<UpperTheta>63</UpperTheta>
+				</ThetaBounds>
+			</AngleBasisBlock>
+			<AngleBasisBlock>
+				<Theta>76.5</Theta>
+				<nPhis>8</nPhis>
+				<ThetaBounds>
+					<LowerTheta>63</LowerTheta>
+					<UpperTheta>90</UpperTheta>
+				</ThetaBounds>
+			</AngleBasisBlock>
+			</AngleBasis>
+	</DataDefinition>
+	<WavelengthData>
+		<LayerNumber>System</LayerNumber>
+		<Wavelength unit="Integral">Visible</Wavelength>
+		<SourceSpectrum>CIE Illuminant D65 1nm.ssp</SourceSpectrum>
+		<DetectorSpectrum>ASTM E308 1931 Y.dsp</DetectorSpectrum>
+		<WavelengthDataBlock>
+			<WavelengthDataDirection>Reflection Front</WavelengthDataDirection>
+			<ColumnAngleBasis>LBNL/Klems Quarter</ColumnAngleBasis>
+			<RowAngleBasis>LBNL/Klems Quarter</RowAngleBasis>
+			<ScatteringDataType>BTDF</ScatteringDataType>
+			<ScatteringData>
+	1.799e+00
+	2.364e-01
+	2.226e-01
+	2.369e-01
+	2.007e-01
+	2.318e-01
+	2.482e-01
+	2.087e-01
+	2.310e-01
+	1.942e-02
+	1.955e-02
+	1.922e-02
+	1.933e-02
+	1.925e-02
+	1.927e-02
+	1.928e-02
+	1.947e-02
+	1.934e-02
+	1.918e-02
+	1.919e-02
+	1.934e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+	1.910e-02
+
+	2.230e-
