@@ -10,7 +10,10 @@
 //! * `diffuse_args`: a wrapBSDF diffusing glazing with the material's nine
 //!   diffuse real arguments, under a brightfunc pattern;
 //! * `proxy`: the glazing with a thickness, hiding bars behind it;
-//! * `absdf`: the glazing as an aBSDF (a through component).
+//! * `absdf`: the glazing as an aBSDF (a through component);
+//! * `ttree3`, `absdf_t3`: the glazing as an isotropic tensor tree (made by
+//!   real bsdf2ttree -t3), as BSDF and aBSDF;
+//! * `ttree4`: the redirecting film as an anisotropic tensor tree (-t4).
 //!
 //! At `-ab 0 -dj 0 -ds 0 -dt 0 -ss 0 -u-` (where Radiance's BSDF direct
 //! part is deterministic: its jitter is scaled by `-ss` and it takes one
@@ -139,7 +142,7 @@ fn deterministic_cases_match_real_rtrace() {
         failures.extend(disagreements(&case.name, &got, &want).into_iter().take(5));
         checked += 1;
     }
-    assert!(checked >= 10, "only {checked} cases");
+    assert!(checked >= 16, "only {checked} cases");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
@@ -151,21 +154,27 @@ fn relative_errors(test: &str, reference: &str) -> Vec<f64> {
 }
 
 /// At `-ab 1` and `-ab 2` (ambient rays meeting the window, specular
-/// samples of the BSDF at `-ss 1`, the through component of aBSDF) our
-/// error against real rtrace is within real's own: median, p90 and p95,
-/// with a 25% allowance (and 0.002 absolute for medians near zero).
+/// samples of the BSDF at `-ss 16`, the through component of aBSDF) our
+/// error against real rtrace is within real's own: median, p90 and p95 of
+/// the per-ray errors, against the larger of real's two other runs' (the
+/// rays reversed, and after a first pass of them) errors, with a 25%
+/// allowance (and 0.002 absolute for medians near zero). One pair of real
+/// runs alone is a poor measure of the spread: the sun seen in specular
+/// samples gives heavy tails.
 #[test]
 fn indirect_is_within_real_rtrace_s_noise() {
     let mut failures = Vec::new();
     let mut checked = 0;
     for case in cases().iter().filter(|c| noisy(c)) {
         let real = golden(&case.name);
-        let real_again = golden(&format!("{}_rev", case.name));
+        let rev = golden(&format!("{}_rev", case.name));
+        let alt = golden(&format!("{}_alt", case.name));
         let got = our_rtrace(case);
         let ours = relative_errors(&got, &real);
-        let noise = relative_errors(&real_again, &real);
+        let noise = [relative_errors(&rev, &real), relative_errors(&alt, &real)];
         for q in [0.5, 0.9, 0.95] {
-            let (o, n) = (common::percentile(&ours, q), common::percentile(&noise, q));
+            let o = common::percentile(&ours, q);
+            let n = noise.iter().map(|e| common::percentile(e, q)).fold(0.0, f64::max);
             eprintln!("{}: q{q}: ours {o:.4}, real's own {n:.4}", case.name);
             if o > 1.25 * n + 0.002 {
                 failures.push(format!("{}: quantile {q}: ours {o:.4}, real rtrace's own {n:.4}", case.name));
@@ -173,14 +182,14 @@ fn indirect_is_within_real_rtrace_s_noise() {
         }
         checked += 1;
     }
-    assert!(checked >= 8);
+    assert!(checked >= 12);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 /// Our oconv makes the octrees real oconv made.
 #[test]
 fn our_oconv_makes_real_octrees() {
-    for scene in ["klems", "redirect", "diffuse_args", "proxy", "absdf"] {
+    for scene in ["klems", "redirect", "diffuse_args", "proxy", "absdf", "ttree3", "ttree4", "absdf_t3"] {
         let (out, err, code) = run(&oconv(), &["room.rad".into(), format!("{scene}.rad")], b"");
         assert_eq!(code, Some(0), "{scene}: {err}");
         let want = std::fs::read(data().join(format!("{scene}.oct"))).unwrap();
@@ -200,6 +209,8 @@ fn the_goldens_see_the_bsdf_at_work() {
     assert!(klems.iter().take(25).any(|&v| v > 50.0), "no transmitted sun peak");
     let absdf = first("absdf_view");
     assert!(absdf.iter().take(25).any(|&v| v > 1e5), "no sun through the aBSDF");
+    let tree = first("ttree3_view");
+    assert!(tree.iter().take(25).any(|&v| v > 20.0), "no transmitted sun peak through the tree");
     let proxy = first("proxy_points");
     let klems_pts = first("klems_points");
     assert!(proxy.iter().zip(&klems_pts).any(|(p, k)| p > &(k + 1.0)), "the proxy passes no sun to the floor");
@@ -253,7 +264,7 @@ fn a_file_is_read_once() {
 }
 
 fn valid_files() -> Vec<String> {
-    ["glaze_q.xml", "diffusing_q.xml"].iter().map(|f| std::fs::read_to_string(data().join(f)).unwrap()).collect()
+    ["glaze_q.xml", "diffusing_q.xml", "glaze_t3.xml", "redirect_t4.xml"].iter().map(|f| std::fs::read_to_string(data().join(f)).unwrap()).collect()
 }
 
 proptest! {
@@ -269,7 +280,7 @@ proptest! {
     /// Valid files cut, with bytes changed or spliced: a BSDF or an error,
     /// never a panic.
     #[test]
-    fn mutated_files_never_panic(which in 0usize..2, cut in 0.0f64..1.0, edits in proptest::collection::vec((0.0f64..1.0, any::<u8>()), 0..8), keep in any::<bool>()) {
+    fn mutated_files_never_panic(which in 0usize..4, cut in 0.0f64..1.0, edits in proptest::collection::vec((0.0f64..1.0, any::<u8>()), 0..8), keep in any::<bool>()) {
         let files = valid_files();
         let mut bytes = files[which].clone().into_bytes();
         for (at, b) in edits {

@@ -82,7 +82,21 @@ pub fn parse_bsdf(name: &str, text: &str) -> std::result::Result<Bsdf, XmlError>
     }
     let mut sd = Bsdf { name: name.to_string(), ..Bsdf::default() };
     if structure.eq_ignore_ascii_case("TensorTree3") || structure.eq_ignore_ascii_case("TensorTree4") {
-        return Err(fail(at(def), format!("tensor-tree BSDF data ({structure}) is not built yet")));
+        let ndim = if structure.eq_ignore_ascii_case("TensorTree3") { 3 } else { 4 };
+        for wd in children(layer, "WavelengthData") {
+            let wl = child_text(wd, "Wavelength");
+            if wl.eq_ignore_ascii_case("CIE-u") || wl.eq_ignore_ascii_case("CIE-v") {
+                return Err(XmlError::at(&doc, wd, format!("colour BSDF data (Wavelength {wl}) is not built yet")));
+            }
+            if !wl.eq_ignore_ascii_case("Visible") {
+                continue;
+            }
+            for block in children(wd, "WavelengthDataBlock") {
+                read_tree_block(&doc, block, ndim, &mut sd)?;
+            }
+        }
+        finish(&mut sd);
+        return Ok(sd);
     }
     let rows_incident = if structure.eq_ignore_ascii_case("Rows") {
         true
@@ -109,6 +123,30 @@ pub fn parse_bsdf(name: &str, text: &str) -> std::result::Result<Bsdf, XmlError>
             read_block(&doc, block, &bases, rows_incident, &mut sd)?;
         }
     }
+    finish(&mut sd);
+    Ok(sd)
+}
+
+/// Separate the diffuse parts and drop what is left of insignificant
+/// distributions.
+fn finish(sd: &mut Bsdf) {
+    // Radiance quantises incident tree coordinates by one static step, the
+    // smallest cell of the trees read so far: here, of this file's trees.
+    let mut quantum = 1.0f64 / 256.0;
+    for df in [&sd.rf, &sd.rb, &sd.tf, &sd.tb].into_iter().flatten() {
+        for c in &df.comps {
+            if let Component::Tree(t) = c {
+                quantum = quantum.min(t.quantum());
+            }
+        }
+    }
+    for df in [&mut sd.rf, &mut sd.rb, &mut sd.tf, &mut sd.tb].into_iter().flatten() {
+        for c in &mut df.comps {
+            if let Component::Tree(t) = c {
+                t.set_quantum(quantum);
+            }
+        }
+    }
     sd.r_lamb_front = take_diffuse(&mut sd.rf);
     sd.r_lamb_back = take_diffuse(&mut sd.rb);
     sd.t_lamb_front = take_diffuse(&mut sd.tf);
@@ -125,7 +163,32 @@ pub fn parse_bsdf(name: &str, text: &str) -> std::result::Result<Bsdf, XmlError>
             *df = None;
         }
     }
-    Ok(sd)
+}
+
+/// One `WavelengthDataBlock` of a tensor tree (bsdf_t.c's `load_bsdf_data`).
+fn read_tree_block(doc: &Document, block: Node, ndim: usize, sd: &mut Bsdf) -> std::result::Result<(), XmlError> {
+    use crate::bsdf::tensor_tree::{Side, TensorTree};
+    let dir = child_text(block, "WavelengthDataDirection");
+    let (slot, side) = match dir.to_ascii_lowercase().as_str() {
+        "transmission front" => (&mut sd.tb, Side::BackTransmission),
+        "transmission back" => (&mut sd.tf, Side::FrontTransmission),
+        "reflection front" => (&mut sd.rb, Side::BackReflection),
+        "reflection back" => (&mut sd.rf, Side::FrontReflection),
+        _ => return Ok(()),
+    };
+    let basis = child_text(block, "AngleBasis");
+    if basis.is_empty() {
+        return Err(XmlError::at(doc, block, "Missing angle basis"));
+    }
+    if !basis.eq_ignore_ascii_case("LBNL/Shirley-Chiu") {
+        return Err(XmlError::at(doc, block, format!("Unsupported angle basis '{basis}'")));
+    }
+    let data = child(block, "ScatteringData");
+    let text = data.map(xml::text).unwrap_or_default();
+    let mut t = TensorTree::parse(&text, ndim, side).map_err(|m| XmlError::at(doc, data.unwrap_or(block), m))?;
+    let (min_proj_sa, max_hemi) = t.extrema();
+    *slot = Some(Distribution { comps: vec![Component::Tree(t)], min_proj_sa, max_hemi });
+    Ok(())
 }
 
 /// A file's own angle basis (`load_angle_basis`); a name already known is
@@ -223,6 +286,7 @@ fn take_diffuse(df: &mut Option<Distribution>) -> f64 {
                 diffuse = m.subtract_min();
                 m.finish();
             }
+            Component::Tree(t) => diffuse = t.subtract_min(),
         }
     }
     d.max_hemi -= diffuse;

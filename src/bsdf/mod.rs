@@ -13,11 +13,13 @@
 //! Vectors are in the BSDF's frame: z along the surface normal (front),
 //! y up; both vectors of a pair point away from the surface.
 
+pub mod disk;
 pub mod klems;
 pub mod klems_basis;
 pub mod load;
 pub mod query;
 pub mod sample;
+pub mod tensor_tree;
 pub mod xml;
 
 pub use load::{load_cached, load_file, parse_bsdf};
@@ -37,6 +39,7 @@ pub enum Query {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Component {
     Klems(KlemsMatrix),
+    Tree(tensor_tree::TensorTree),
 }
 
 /// A distribution (reflection or transmission on one side): its

@@ -71,12 +71,14 @@ impl Component {
     fn eval(&self, inv: Vec3, outv: Vec3) -> Option<f64> {
         match self {
             Component::Klems(m) => m.eval(inv, outv),
+            Component::Tree(t) => t.eval(inv, outv),
         }
     }
 
     fn query_psa(&self, psa: &mut [f64; 2], v1: Vec3, v2: Option<Vec3>, q: Query) {
         match self {
             Component::Klems(m) => m.query_psa(psa, v1, v2, q),
+            Component::Tree(t) => t.query_psa(psa, v1, v2, q),
         }
     }
 
@@ -85,6 +87,7 @@ impl Component {
     pub fn hemispherical(&self, inv: Vec3) -> Option<f64> {
         match self {
             Component::Klems(m) => m.cdist(inv).map(|c| c.total),
+            Component::Tree(t) => t.cdist(inv).map(|c| c.total),
         }
     }
 
@@ -100,6 +103,14 @@ impl Component {
                     return Some((0.0, Vec3::ZERO));
                 }
                 let dir = m.sample(cd, x)?;
+                Some((cd.total, dir))
+            }
+            Component::Tree(t) => {
+                let Some(cd) = t.cdist(inv) else { return Some((0.0, Vec3::ZERO)) };
+                if cd.total <= 1e-6 {
+                    return Some((0.0, Vec3::ZERO));
+                }
+                let dir = t.sample(&cd, inv, x)?;
                 Some((cd.total, dir))
             }
         }
@@ -256,15 +267,7 @@ impl Bsdf {
 /// unit square to the disk by Shirley and Chiu's concentric map.
 fn diffuse_direction(front: bool, x: f64) -> Vec3 {
     let [a, b] = multi_sample(x);
-    let (sx, sy) = (2.0 * a - 1.0, 2.0 * b - 1.0);
-    let (r, phi) = if sx == 0.0 && sy == 0.0 {
-        (0.0, 0.0)
-    } else if sx.abs() > sy.abs() {
-        (sx, (PI / 4.0) * (sy / sx))
-    } else {
-        (sy, PI / 2.0 - (PI / 4.0) * (sx / sy))
-    };
-    let (dx, dy) = (r * phi.cos(), r * phi.sin());
+    let (dx, dy) = crate::bsdf::disk::square_to_disk(a, b);
     let z2 = 1.0 - dx * dx - dy * dy;
     let z = (z2 * f64::from(u8::from(z2 > 0.0))).sqrt();
     Vec3::new(dx, dy, if front { z } else { -z })

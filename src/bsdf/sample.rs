@@ -5,37 +5,80 @@
 /// Bits per coordinate of the curve (63 bits of a 64-bit word split in two).
 const BITS: u32 = 31;
 
+/// The mask of every pair's low bit over `2 * bits` bits.
+fn pairs_low(bits: u32) -> u64 {
+    if 2 * bits >= 64 { u64::MAX / 3 } else { ((1u64 << (2 * bits)) - 1) / 3 }
+}
+
 /// The cell of the 2-D Hilbert curve of order [`BITS`] at `index`
 /// (Moore's `hilbert_i2c` orientation: the curve starts at (0, 0) and its
 /// first step is along the first coordinate).
 pub fn hilbert_cell(index: u64) -> [u64; 2] {
+    hilbert_cell_bits(index, BITS)
+}
+
+/// The cell at `index` on the curve of `bits` bits per coordinate (≤ 32).
+pub fn hilbert_cell_bits(index: u64, bits: u32) -> [u64; 2] {
     // Gray code of the index, with every pair's low bit inverted first.
-    let pairs_low = ((1u64 << (2 * BITS)) - 1) / 3;
-    let g = index ^ ((index ^ pairs_low) >> 1);
+    let g = index ^ ((index ^ pairs_low(bits)) >> 1);
     let mut rotated = 0u64;
     let mut rotation = 0u32;
     let mut flip = 0u64;
-    for level in (0..BITS).rev() {
-        let bits = (g >> (2 * level)) & 3;
-        let turned = if rotation == 1 { ((bits << 1) | (bits >> 1)) & 3 } else { bits };
+    for level in (0..bits).rev() {
+        let digit = (g >> (2 * level)) & 3;
+        let turned = if rotation == 1 { ((digit << 1) | (digit >> 1)) & 3 } else { digit };
         rotated = (rotated << 2) | (turned ^ flip);
         flip = 1 << rotation;
-        if bits & 1 == 0 {
+        if digit & 1 == 0 {
             rotation ^= 1;
         }
     }
     let mut shift = 2;
-    while shift < 2 * BITS {
+    while shift < 2 * bits {
         rotated ^= rotated >> shift;
         shift *= 2;
     }
     let mut c = [0u64; 2];
-    for level in 0..BITS {
+    for level in 0..bits {
         let pair = (rotated >> (2 * level)) & 3;
         c[0] |= (pair & 1) << level;
         c[1] |= (pair >> 1) << level;
     }
     c
+}
+
+/// The index of a cell on the curve of `bits` bits per coordinate: the
+/// inverse of [`hilbert_cell_bits`] (Moore's `hilbert_c2i`).
+pub fn hilbert_index_bits(c: [u64; 2], bits: u32) -> u64 {
+    let mut digits = vec![0u64; bits as usize];
+    for level in 0..bits {
+        digits[level as usize] = ((c[0] >> level) & 1) | (((c[1] >> level) & 1) << 1);
+    }
+    let mut g = 0u64;
+    let mut rotation = 0u32;
+    let mut flip = 0u64;
+    for level in (0..bits as usize).rev() {
+        // Undo the running XOR of the digits above.
+        let above = if level + 1 < bits as usize { digits[level + 1] } else { 0 };
+        let out = digits[level] ^ above;
+        let turned = out ^ flip;
+        let digit = if rotation == 1 { ((turned << 1) | (turned >> 1)) & 3 } else { turned };
+        g = (g << 2) | digit;
+        flip = 1 << rotation;
+        if digit & 1 == 0 {
+            rotation ^= 1;
+        }
+    }
+    // g = i ^ ((i ^ P) >> 1): with y = i ^ P, g ^ P is y's Gray code.
+    let p = pairs_low(bits);
+    let mut y = g ^ p;
+    let mut shift = 1;
+    while shift < 64 {
+        y ^= y >> shift;
+        shift *= 2;
+    }
+    let mask = if 2 * bits >= 64 { u64::MAX } else { (1u64 << (2 * bits)) - 1 };
+    (y ^ p) & mask
 }
 
 /// Two coordinates in [0, 1) from one variable in [0, 1). Radiance adds a
@@ -79,6 +122,19 @@ mod tests {
         ];
         for (i, c) in want {
             assert_eq!(hilbert_cell(i), c, "index {i}");
+        }
+    }
+
+    /// Radiance's hilbert_c2i(2, 16, ...) and hilbert_i2c(2, 32, ...).
+    #[test]
+    fn other_orders_are_radiance_s() {
+        for (c, i) in [([0, 0], 0u64), ([1, 0], 3), ([1, 1], 2), ([0, 1], 1), ([12345, 54321], 4128246504), ([65535, 0], 1431655765), ([40000, 40000], 2191532032)] {
+            assert_eq!(hilbert_index_bits(c, 16), i, "{c:?}");
+            assert_eq!(hilbert_cell_bits(i, 16), c, "{i}");
+        }
+        assert_eq!(hilbert_cell_bits(0x0123_4567_89ab_cdef, 32), [91926420, 348241455]);
+        for i in [0u64, 1, 77, 123456789, 1 << 40, u64::MAX] {
+            assert_eq!(hilbert_index_bits(hilbert_cell_bits(i, 32), 32), i);
         }
     }
 

@@ -109,13 +109,18 @@ fn skip_number(s: &[u8]) -> Option<usize> {
 /// The first `n` numbers of a `ScatteringData` text (separated by white
 /// space and optional commas); None when there are fewer.
 pub fn numbers(text: &str, n: usize) -> Option<Vec<f64>> {
+    numbers_with_length(text, n).map(|(v, _)| v)
+}
+
+/// The first `n` numbers of a text and how many bytes they took (with
+/// their separators); None when there are fewer.
+pub fn numbers_with_length(text: &str, n: usize) -> Option<(Vec<f64>, usize)> {
     let s = text.as_bytes();
     let mut out = Vec::with_capacity(n);
     let mut at = 0;
     while out.len() < n {
         let end = at + skip_number(&s[at..])?;
-        let v: f64 = text[at..end].trim_start().parse().ok()?;
-        out.push(v);
+        out.push(text[at..end].trim_start().parse().ok()?);
         at = end;
         while at < s.len() && s[at].is_ascii_whitespace() {
             at += 1;
@@ -124,7 +129,7 @@ pub fn numbers(text: &str, n: usize) -> Option<Vec<f64>> {
             at += 1;
         }
     }
-    Some(out)
+    Some((out, at))
 }
 
 /// C's `atof` on a whole text: the leading number, 0 when none.

@@ -38,3 +38,15 @@ mtx 0.0350 2.5 > tf.tmp
 mtx 0.0350 2.5 > tb.tmp
 wrapBSDF -a kq -f n=diffusing -f m=tests -f t=0.006 -tf tf.tmp -tb tb.tmp -rf rf.tmp -rb rb.tmp > diffusing_q.xml
 rm -f rf.tmp rb.tmp tf.tmp tb.tmp
+
+# Tensor trees from the glazing's function (bsdf2ttree): isotropic (-t3,
+# both sides) and, from the redirecting film's, anisotropic (-t4, front),
+# at low resolution.
+bsdf2ttree -t3 -g 4 -p0 -n 16 +forward +backward \
+	-e 'lobe(ix,iy,iz,ox,oy,oz,s)=exp(-((ix+ox)^2+(iy+oy)^2)/s)/(PI*s)' \
+	-e 'f(ix,iy,iz,ox,oy,oz)=if(iz*oz, 0.06/PI+0.25*lobe(ix,iy,iz,ox,oy,oz,0.02), 0.08/PI+0.55*lobe(ix,iy,iz,ox,oy,oz,0.01))' \
+	f > glaze_t3.xml 2>/dev/null
+bsdf2ttree -t4 -g 3 -p0 -n 16 \
+	-e 'lobe(ix,iy,iz,ox,oy,oz,s)=exp(-((ix+ox)^2+(iy+oy-0.35)^2)/s)/(PI*s)' \
+	-e 'f(ix,iy,iz,ox,oy,oz)=if(iz*oz, 0.05/PI, 0.05/PI+0.4*lobe(ix,iy,iz,ox,oy,oz,0.03))' \
+	f > redirect_t4.xml 2>/dev/null
