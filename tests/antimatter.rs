@@ -23,9 +23,13 @@
 
 #[path = "oracle/common.rs"]
 mod common;
+#[path = "oracle/golden_cases.rs"]
+mod golden_cases;
+
+use golden_cases::Case;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 /// Values are printed to 7 digits; near zero the difference is taken
 /// relative to 1e-3.
@@ -38,51 +42,14 @@ fn data() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/antimatter")
 }
 
-struct Case {
-    name: String,
-    scene: String,
-    rays: String,
-    options: Vec<String>,
-}
-
 fn cases() -> Vec<Case> {
-    let text = std::fs::read_to_string(data().join("cases.txt")).unwrap();
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| {
-            let w: Vec<&str> = l.split_ascii_whitespace().collect();
-            let options = w[3..]
-                .iter()
-                .flat_map(|&o| if o == "D" { D.split(' ').collect() } else { vec![o] })
-                .map(String::from)
-                .collect();
-            Case { name: w[0].into(), scene: w[1].into(), rays: w[2].into(), options }
-        })
-        .collect()
+    golden_cases::read_cases(&data().join("cases.txt"), D)
 }
 
 /// Run `program` in the data folder with `args`, `stdin` as input.
 fn run(program: &Path, args: &[String], stdin: &[u8], raypath: &str) -> (String, String, bool) {
-    use std::io::Write;
-    let mut child = Command::new(program)
-        .args(args)
-        .current_dir(data())
-        .env("RAYPATH", raypath)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut input = child.stdin.take().unwrap();
-    let stdin = stdin.to_vec();
-    let writer = std::thread::spawn(move || input.write_all(&stdin));
-    let out = child.wait_with_output().unwrap();
-    writer.join().unwrap().unwrap();
-    (
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-        out.status.success(),
-    )
+    let (out, err, code) = golden_cases::run_in(&data(), program, args, stdin, raypath);
+    (out, err, code == Some(0))
 }
 
 fn ours(tool: &str) -> PathBuf {
@@ -111,28 +78,8 @@ fn golden(name: &str) -> String {
     std::fs::read_to_string(data().join("expected").join(format!("{name}.txt"))).unwrap()
 }
 
-/// Token by token: numbers within RELATIVE, words equal; lines keep their
-/// leading tabs (the depth of a traced ray).
 fn disagreements(what: &str, ours: &str, real: &str) -> Vec<String> {
-    let (ol, rl): (Vec<&str>, Vec<&str>) = (ours.lines().collect(), real.lines().collect());
-    if ol.len() != rl.len() {
-        return vec![format!("{what}: {} lines, real rtrace gave {}", ol.len(), rl.len())];
-    }
-    let mut bad = Vec::new();
-    for (n, (a, b)) in ol.iter().zip(&rl).enumerate() {
-        let depth = |l: &str| l.len() - l.trim_start_matches('\t').len();
-        let (x, y): (Vec<&str>, Vec<&str>) = (a.split_ascii_whitespace().collect(), b.split_ascii_whitespace().collect());
-        let same = depth(a) == depth(b)
-            && x.len() == y.len()
-            && x.iter().zip(&y).all(|(p, q)| match (p.parse::<f64>(), q.parse::<f64>()) {
-                (Ok(p), Ok(q)) => (p - q).abs() <= RELATIVE * q.abs().max(1e-3),
-                _ => p == q,
-            });
-        if !same {
-            bad.push(format!("{what}: line {}: ours {a:?}, real {b:?}", n + 1));
-        }
-    }
-    bad
+    golden_cases::disagreements(what, ours, real, RELATIVE)
 }
 
 #[test]
@@ -150,15 +97,7 @@ fn deterministic_cases_match_real_rtrace() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// Per-ray relative errors of `test` against `reference` (the shared
-/// oracle statistics: relative to the reference, or to 1% of the median
-/// positive value near zero), sorted.
-fn relative_errors(test: &str, reference: &str) -> Vec<f64> {
-    let values = |s: &str| common::parse_values(s).unwrap();
-    let (mut e, _) = common::rel_errors(&values(reference), &values(test)).unwrap();
-    e.sort_by(f64::total_cmp);
-    e
-}
+use golden_cases::relative_errors;
 
 /// At `-ab 1` (an ambient cache, the leak test, ambient rays through
 /// antimatter) our error against real rtrace is no more than real rtrace's

@@ -24,11 +24,16 @@
 
 #[path = "oracle/common.rs"]
 mod common;
+#[path = "oracle/golden_cases.rs"]
+mod golden_cases;
+
+use golden_cases::{relative_errors, Case};
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 use proptest::prelude::*;
+use radiance::Vec3;
 
 /// Values are printed to 7 digits; near zero relative to 1e-3.
 const RELATIVE: f64 = 1e-5;
@@ -39,50 +44,12 @@ fn data() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bsdf")
 }
 
-struct Case {
-    name: String,
-    scene: String,
-    rays: String,
-    options: Vec<String>,
-}
-
 fn cases() -> Vec<Case> {
-    let text = std::fs::read_to_string(data().join("cases.txt")).unwrap();
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| {
-            let w: Vec<&str> = l.split_ascii_whitespace().collect();
-            let options = w[3..]
-                .iter()
-                .flat_map(|&o| if o == "D" { D.split(' ').collect() } else { vec![o] })
-                .map(String::from)
-                .collect();
-            Case { name: w[0].into(), scene: w[1].into(), rays: w[2].into(), options }
-        })
-        .collect()
+    golden_cases::read_cases(&data().join("cases.txt"), D)
 }
 
 fn run(program: &Path, args: &[String], stdin: &[u8]) -> (String, String, Option<i32>) {
-    use std::io::Write;
-    let mut child = Command::new(program)
-        .args(args)
-        .current_dir(data())
-        .env("RAYPATH", ".")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut input = child.stdin.take().unwrap();
-    let stdin = stdin.to_vec();
-    let writer = std::thread::spawn(move || input.write_all(&stdin));
-    let out = child.wait_with_output().unwrap();
-    let _ = writer.join().unwrap();
-    (
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-        out.status.code(),
-    )
+    golden_cases::run_in(&data(), program, args, stdin, ".")
 }
 
 fn rtrace() -> PathBuf {
@@ -107,26 +74,6 @@ fn golden(name: &str) -> String {
     std::fs::read_to_string(data().join("expected").join(format!("{name}.txt"))).unwrap()
 }
 
-fn disagreements(what: &str, ours: &str, real: &str) -> Vec<String> {
-    let (ol, rl): (Vec<&str>, Vec<&str>) = (ours.lines().collect(), real.lines().collect());
-    if ol.len() != rl.len() {
-        return vec![format!("{what}: {} lines, real rtrace gave {}", ol.len(), rl.len())];
-    }
-    let mut bad = Vec::new();
-    for (n, (a, b)) in ol.iter().zip(&rl).enumerate() {
-        let (x, y): (Vec<&str>, Vec<&str>) = (a.split_ascii_whitespace().collect(), b.split_ascii_whitespace().collect());
-        let same = x.len() == y.len()
-            && x.iter().zip(&y).all(|(p, q)| match (p.parse::<f64>(), q.parse::<f64>()) {
-                (Ok(p), Ok(q)) => (p - q).abs() <= RELATIVE * q.abs().max(1e-3),
-                _ => p == q,
-            });
-        if !same {
-            bad.push(format!("{what}: line {}: ours {a:?}, real {b:?}", n + 1));
-        }
-    }
-    bad
-}
-
 fn noisy(c: &Case) -> bool {
     c.name.ends_with("_ab1") || c.name.ends_with("_ab2")
 }
@@ -139,18 +86,11 @@ fn deterministic_cases_match_real_rtrace() {
         let want = golden(&case.name);
         assert!(want.lines().count() >= 60, "{}: too few rays", case.name);
         let got = our_rtrace(case);
-        failures.extend(disagreements(&case.name, &got, &want).into_iter().take(5));
+        failures.extend(golden_cases::disagreements(&case.name, &got, &want, RELATIVE).into_iter().take(5));
         checked += 1;
     }
     assert!(checked >= 16, "only {checked} cases");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-}
-
-fn relative_errors(test: &str, reference: &str) -> Vec<f64> {
-    let values = |s: &str| common::parse_values(s).unwrap();
-    let (mut e, _) = common::rel_errors(&values(reference), &values(test)).unwrap();
-    e.sort_by(f64::total_cmp);
-    e
 }
 
 /// At `-ab 1` and `-ab 2` (ambient rays meeting the window, specular
@@ -293,4 +233,97 @@ proptest! {
         let text = String::from_utf8_lossy(&bytes);
         let _ = radiance::bsdf::parse_bsdf("fuzz", &text);
     }
+}
+
+/// Radiance's own venetian-blind BSDF (../shared/radiance-tests/renders/
+/// blinds20c.xml: half Klems, with MGF geometry) packaged by real pkgBSDF
+/// as a proxy with its slats, at test time (nothing of it is committed),
+/// between a sun and sky and a lamp: at `-ab 0` (deterministic) our values
+/// are real rtrace's to the printed digits; at `-ab 1` within real's own
+/// noise (the larger of two other real runs': the rays reversed, and after
+/// a first pass of them). Skipped with a notice without the shared
+/// files or real Radiance.
+#[test]
+fn radiance_s_blinds_match_real_rtrace() {
+    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/radiance-tests/renders/blinds20c.xml");
+    let Some(real) = common::oracle() else {
+        eprintln!("notice: real Radiance not installed; the blinds are not compared");
+        return;
+    };
+    if !shared.is_file() {
+        eprintln!("notice: {} is absent; the blinds are not compared", shared.display());
+        return;
+    }
+    let bin = real.rtrace.parent().unwrap().to_path_buf();
+    let raypath = real.env.iter().find(|(k, _)| k == "RAYPATH").map(|(_, v)| v.clone()).unwrap();
+    let dir = std::env::temp_dir().join(format!("bsdf-blinds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(&shared, dir.join("blinds20c.xml")).unwrap();
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    let pkg = Command::new(bin.join("pkgBSDF")).args(["-s", "blinds20c.xml"]).current_dir(&dir).env("PATH", &path).env("RAYPATH", &raypath).output().unwrap();
+    assert!(pkg.status.success(), "pkgBSDF: {}", String::from_utf8_lossy(&pkg.stderr));
+    std::fs::write(dir.join("blinds.rad"), &pkg.stdout).unwrap();
+    std::fs::write(
+        dir.join("sky.rad"),
+        "void light sunlight 0 0 3 6e5 6e5 6e5\nsunlight source sun 0 0 4 0.3 0.45 -0.84 0.5\n\
+         void glow skyglow 0 0 4 1.2 1.3 1.6 0\nskyglow source sky 0 0 4 0 0 -1 180\n\
+         void plastic floormat 0 0 5 0.4 0.35 0.3 0 0\nfloormat polygon floor 0 0 12  -3 -2 4  3 -2 4  3 -2 0.01  -3 -2 0.01\n\
+         void light lamp 0 0 3 40 38 35\nlamp sphere bulb 0 0 4 0.8 -0.5 2.0 0.08\n",
+    )
+    .unwrap();
+    let oct = Command::new(&real.oconv).args(["sky.rad", "blinds.rad"]).current_dir(&dir).env("RAYPATH", &raypath).output().unwrap();
+    assert!(oct.status.success());
+    std::fs::write(dir.join("b.oct"), &oct.stdout).unwrap();
+    // View rays at the blinds from the room (+z) and -I points: on the
+    // floor facing the window's side, and facing the blinds.
+    let mut view = String::new();
+    let mut points = String::new();
+    for k in 0..60 {
+        let (a, b) = ((k % 10) as f64 / 10.0, (k / 10) as f64 / 6.0);
+        let o = Vec3::new(-1.0 + 2.0 * a, -0.4 + 0.8 * b, 1.0 + 2.0 * ((k * 7) % 11) as f64 / 11.0);
+        let t = Vec3::new(-1.4 + 2.8 * ((k * 3) % 10) as f64 / 10.0, -0.45 + 0.9 * ((k * 5) % 6) as f64 / 6.0, 0.0);
+        let d = (t - o).normalize();
+        view += &format!("{} {} {} {} {} {}\n", o.x, o.y, o.z, d.x, d.y, d.z);
+    }
+    for k in 0..30 {
+        points += &format!("{} -1.999 {} 0 1 0\n", -2.5 + 5.0 * (k as f64 + 0.5) / 30.0, 0.2 + 3.6 * ((k * 7) % 30) as f64 / 30.0);
+    }
+    for k in 0..20 {
+        points += &format!("{} {} 0.3 0 0 -1\n", -1.3 + 2.6 * (k as f64 + 0.5) / 20.0, -0.4 + 0.8 * ((k * 3) % 20) as f64 / 20.0);
+    }
+    let go = |program: &Path, args: &str, rays: &str, extra: &[&str]| -> String {
+        let mut a: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        a.extend(args.split(' ').map(String::from));
+        a.push("b.oct".into());
+        let (out, err, code) = golden_cases::run_in(&dir, program, &a, rays.as_bytes(), &raypath);
+        assert_eq!(code, Some(0), "{}: {err}", program.display());
+        out
+    };
+    let reverse = |s: &str| s.lines().rev().map(|l| format!("{l}\n")).collect::<String>();
+    let mut failures = Vec::new();
+    for (name, rays, i) in [("view", &view, ""), ("points", &points, "-I ")] {
+        let d = format!("{i}-h {D}");
+        let want = go(&real.rtrace, &d, rays, &[]);
+        let got = go(&rtrace(), &d, rays, &["--threads", "1"]);
+        failures.extend(golden_cases::disagreements(name, &got, &want, RELATIVE).into_iter().take(5));
+        let a1 = format!("{i}-h -ab 1 -ad 2048 -as 0 -aa 0 -ss 64 -u- -lw 1e-5");
+        let want = go(&real.rtrace, &a1, rays, &[]);
+        let again = reverse(&go(&real.rtrace, &a1, &reverse(rays), &[]));
+        let twice = go(&real.rtrace, &a1, &format!("{rays}{rays}"), &[]);
+        let n = rays.lines().count();
+        let alt: String = twice.lines().skip(n).map(|l| format!("{l}\n")).collect();
+        let got = go(&rtrace(), &a1, rays, &["--threads", "1"]);
+        let ours = relative_errors(&got, &want);
+        let noise = [relative_errors(&again, &want), relative_errors(&alt, &want)];
+        for q in [0.5, 0.9] {
+            let o = common::percentile(&ours, q);
+            let n = noise.iter().map(|e| common::percentile(e, q)).fold(0.0, f64::max);
+            eprintln!("blinds {name} -ab 1: q{q}: ours {o:.4}, real's own {n:.4}");
+            if o > 1.25 * n + 0.002 {
+                failures.push(format!("blinds {name}: quantile {q}: ours {o:.4}, real's own {n:.4}"));
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -48,12 +48,11 @@ fn check_geometry(doc: &Document, layer: Node) -> std::result::Result<(), XmlErr
             }
         }
     }
-    if let Some(g) = child(layer, "Geometry") {
-        if let Some(fmt) = g.attribute("format") {
-            if !fmt.eq_ignore_ascii_case("MGF") {
-                return Err(XmlError::at(doc, g, format!("Unrecognized geometry format '{fmt}'")));
-            }
-        }
+    if let Some(g) = child(layer, "Geometry")
+        && let Some(fmt) = g.attribute("format")
+        && !fmt.eq_ignore_ascii_case("MGF")
+    {
+        return Err(XmlError::at(doc, g, format!("Unrecognized geometry format '{fmt}'")));
     }
     Ok(())
 }
@@ -65,10 +64,10 @@ pub fn parse_bsdf(name: &str, text: &str) -> std::result::Result<Bsdf, XmlError>
     if root.tag_name().name() != "WindowElement" {
         return Err(XmlError::at(&doc, root, "top level node not 'WindowElement'"));
     }
-    if let Some(ft) = child(root, "FileType") {
-        if xml::text(ft) != "BSDF" {
-            return Err(XmlError::at(&doc, ft, "wrong FileType (must be 'BSDF')"));
-        }
+    if let Some(ft) = child(root, "FileType")
+        && xml::text(ft) != "BSDF"
+    {
+        return Err(XmlError::at(&doc, ft, "wrong FileType (must be 'BSDF')"));
     }
     let Some(layer) = child(root, "Optical").and_then(|o| child(o, "Layer")) else {
         return Err(XmlError::at(&doc, root, "no optical layers"));

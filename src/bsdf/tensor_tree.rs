@@ -11,7 +11,8 @@
 //! in Hilbert-curve order, to sample from.
 
 use std::f64::consts::PI;
-use std::sync::{Arc, Mutex};
+use std::collections::HashMap;
+use std::sync::{Arc, RwLock};
 
 use crate::bsdf::disk::{disk_to_square, square_to_disk};
 use crate::bsdf::sample::{hilbert_cell_bits, hilbert_index_bits};
@@ -73,12 +74,15 @@ pub struct TensorTree {
     /// Incident coordinates are quantised to this before looking up a
     /// distribution (1/256 or the smallest cell).
     quantum: f64,
-    cache: Mutex<Vec<Arc<TreeCdist>>>,
+    /// Distributions made so far, by side and quantised incident position
+    /// (Radiance searches a list by the incident cell; a distribution
+    /// depends only on the cell, so the position's quantum identifies it).
+    cache: RwLock<HashMap<(bool, u64, u64), Arc<TreeCdist>>>,
 }
 
 impl Clone for TensorTree {
     fn clone(&self) -> TensorTree {
-        TensorTree { ndim: self.ndim, side: self.side, root: self.root.clone(), quantum: self.quantum, cache: Mutex::new(Vec::new()) }
+        TensorTree { ndim: self.ndim, side: self.side, root: self.root.clone(), quantum: self.quantum, cache: RwLock::new(HashMap::new()) }
     }
 }
 
@@ -381,7 +385,7 @@ impl TensorTree {
         if r.next_token().is_some() {
             return Err("Extra characters at end of ScatteringData".into());
         }
-        Ok(TensorTree { ndim, side, root, quantum: 1.0 / 256.0, cache: Mutex::new(Vec::new()) })
+        Ok(TensorTree { ndim, side, root, quantum: 1.0 / 256.0, cache: RwLock::new(HashMap::new()) })
     }
 
     pub fn quantum(&self) -> f64 {
@@ -556,12 +560,12 @@ impl TensorTree {
         if c.iter().take(nic).any(|v| !(0.0..1.0).contains(v)) {
             return None;
         }
-        let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
-        if let Some(cd) = cache.iter().find(|cd| cd.side == mode && (0..nic).all(|i| cd.clim[i][0] <= c[i] && c[i] < cd.clim[i][1])) {
+        let key = (reverse, (c[0] / self.quantum) as u64, (c[1] / self.quantum) as u64);
+        if let Some(cd) = self.cache.read().unwrap_or_else(|p| p.into_inner()).get(&key) {
             return Some(cd.clone());
         }
         let cd = Arc::new(self.make_cdist(c, reverse, mode));
-        cache.push(cd.clone());
+        self.cache.write().unwrap_or_else(|p| p.into_inner()).insert(key, cd.clone());
         Some(cd)
     }
 

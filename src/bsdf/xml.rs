@@ -49,10 +49,10 @@ pub fn children<'a, 'i>(node: Node<'a, 'i>, name: &'a str) -> impl Iterator<Item
 pub fn text(node: Node) -> String {
     let mut s = String::new();
     for c in node.children() {
-        if c.is_text() {
-            if let Some(t) = c.text() {
-                s.push_str(t);
-            }
+        if c.is_text()
+            && let Some(t) = c.text()
+        {
+            s.push_str(t);
         }
     }
     s.trim().to_string()

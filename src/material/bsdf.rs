@@ -50,7 +50,7 @@ impl BsdfMaterial {
     pub fn decode(obj: ObjIndex, o: &Object, patterns: &mut Patterns) -> Result<BsdfMaterial> {
         let aperture = o.otype == ObjType::ABSDF;
         let first = usize::from(!aperture);
-        if o.sargs.len() < first + 5 || o.rargs.len() > 9 || o.rargs.len() % 3 != 0 {
+        if o.sargs.len() < first + 5 || o.rargs.len() > 9 || !o.rargs.len().is_multiple_of(3) {
             return Err(o.error("bad # arguments"));
         }
         let exprs: Vec<usize> = if aperture { vec![1, 2, 3] } else { vec![0, 2, 3, 4] };
