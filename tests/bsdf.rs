@@ -195,10 +195,9 @@ fn errors_name_file_line_and_object() {
 /// A file named by several materials is read once.
 #[test]
 fn a_file_is_read_once() {
-    let dir = data();
-    let _cwd = std::env::set_current_dir(&dir);
-    let a = radiance::bsdf::load_cached("glaze_q.xml").unwrap();
-    let b = radiance::bsdf::load_cached("glaze_q.xml").unwrap();
+    let name = data().join("glaze_q.xml").display().to_string();
+    let a = radiance::bsdf::load_cached(&name).unwrap();
+    let b = radiance::bsdf::load_cached(&name).unwrap();
     assert!(std::sync::Arc::ptr_eq(&a, &b));
     assert!(a.rf.is_some() && a.rb.is_some() && a.tf.is_some() && a.tb.is_some());
 }
@@ -323,6 +322,67 @@ fn radiance_s_blinds_match_real_rtrace() {
                 failures.push(format!("blinds {name}: quantile {q}: ours {o:.4}, real's own {n:.4}"));
             }
         }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The full Klems basis (145 patches), with a file made at test time by
+/// real bsdf2klems (too big to commit: 145² values a block) from the
+/// glazing's function, in the room of tests/data/bsdf: at `-ab 0`
+/// (deterministic) our values are real rtrace's to the printed digits.
+/// Skipped with a notice without real Radiance.
+#[test]
+fn full_klems_basis_matches_real_rtrace() {
+    let Some(real) = common::oracle() else {
+        eprintln!("notice: real Radiance not installed; the full Klems basis is not compared");
+        return;
+    };
+    let bin = real.rtrace.parent().unwrap().to_path_buf();
+    let raypath = real.env.iter().find(|(k, _)| k == "RAYPATH").map(|(_, v)| v.clone()).unwrap();
+    let dir = std::env::temp_dir().join(format!("bsdf-full-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    let make = Command::new(bin.join("bsdf2klems"))
+        .args([
+            "-p0",
+            "-n",
+            "4",
+            "+forward",
+            "+backward",
+            "-e",
+            "lobe(ix,iy,iz,ox,oy,oz,s)=exp(-((ix+ox)^2+(iy+oy)^2)/s)/(PI*s)",
+            "-e",
+            "f(ix,iy,iz,ox,oy,oz)=if(iz*oz, 0.06/PI+0.25*lobe(ix,iy,iz,ox,oy,oz,0.02), 0.08/PI+0.55*lobe(ix,iy,iz,ox,oy,oz,0.01))",
+            "f",
+        ])
+        .current_dir(&dir)
+        .env("PATH", &path)
+        .env("RAYPATH", &raypath)
+        .output()
+        .unwrap();
+    assert!(make.status.success(), "bsdf2klems: {}", String::from_utf8_lossy(&make.stderr));
+    let xml = String::from_utf8_lossy(&make.stdout).into_owned();
+    assert!(xml.contains("LBNL/Klems Full"));
+    std::fs::write(dir.join("glaze_f.xml"), xml).unwrap();
+    let room = std::fs::read_to_string(data().join("room.rad")).unwrap();
+    let window = std::fs::read_to_string(data().join("klems.rad")).unwrap().replace("glaze_q.xml", "glaze_f.xml");
+    std::fs::write(dir.join("scene.rad"), room + &window).unwrap();
+    let oct = Command::new(&real.oconv).arg("scene.rad").current_dir(&dir).output().unwrap();
+    assert!(oct.status.success());
+    std::fs::write(dir.join("f.oct"), &oct.stdout).unwrap();
+    let mut failures = Vec::new();
+    for (rays, i) in [("view", ""), ("points", "-I ")] {
+        let input = std::fs::read(data().join(format!("{rays}.rays"))).unwrap();
+        let mut args: Vec<String> = format!("{i}-h {D}").split(' ').map(String::from).collect();
+        args.push("f.oct".into());
+        let (want, err, code) = golden_cases::run_in(&dir, &real.rtrace, &args, &input, &raypath);
+        assert_eq!(code, Some(0), "real rtrace: {err}");
+        let mut ours = vec!["--threads".to_string(), "1".into()];
+        ours.extend(args.iter().cloned());
+        let (got, err, code) = golden_cases::run_in(&dir, &rtrace(), &ours, &input, &raypath);
+        assert_eq!(code, Some(0), "our rtrace: {err}");
+        failures.extend(golden_cases::disagreements(rays, &got, &want, RELATIVE).into_iter().take(5));
     }
     std::fs::remove_dir_all(&dir).ok();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
