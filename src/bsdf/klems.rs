@@ -206,7 +206,9 @@ impl KlemsMatrix {
                 hi = mid;
             }
         }
-        let span = (cd.table[hi] - cd.table[lo]) as f64;
+        // Unsigned, as Radiance subtracts (a table may dip where the least
+        // value taken out was a perturbed one).
+        let span = cd.table[hi].wrapping_sub(cd.table[lo]) as f64;
         let frac = (x * CDIST_MAX as f64 - cd.table[lo] as f64) / span;
         let basis = if cd.reverse { self.incoming() } else { self.outgoing() };
         basis.direction(lo, frac.clamp(0.0, 1.0 - 1e-16))

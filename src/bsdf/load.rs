@@ -250,16 +250,19 @@ fn read_block(doc: &Document, block: Node, bases: &[AngleBasis], rows_incident: 
     };
     let inc = basis("ColumnAngleBasis")?;
     let out = basis("RowAngleBasis")?;
-    let mut m = KlemsMatrix::new(inc, inc_orient, out, out_orient);
     let data = child(block, "ScatteringData");
     let text = data.map(xml::text).unwrap_or_default();
     if text.is_empty() {
         return Err(XmlError::at(doc, data.unwrap_or(block), "Missing BSDF ScatteringData"));
     }
-    let n = m.ninc * m.nout;
-    let Some(vals) = xml::numbers(&text, n) else {
-        return Err(XmlError::at(doc, data.unwrap_or(block), format!("Bad/missing BSDF ScatteringData (want {n} numbers)")));
+    // Each value takes a character at least: a basis too big for the text
+    // is refused before its matrix is made.
+    let n = inc.nangles.checked_mul(out.nangles).filter(|&n| n <= text.len());
+    let Some(vals) = n.and_then(|n| xml::numbers(&text, n)) else {
+        let want = inc.nangles.saturating_mul(out.nangles);
+        return Err(XmlError::at(doc, data.unwrap_or(block), format!("Bad/missing BSDF ScatteringData (want {want} numbers)")));
     };
+    let mut m = KlemsMatrix::new(inc, inc_orient, out, out_orient);
     for (k, v) in vals.into_iter().enumerate() {
         let v = if v < 0.0 { 0.0 } else { v } as f32;
         if rows_incident {
@@ -335,4 +338,77 @@ pub fn load_cached(name: &str) -> Result<Arc<Bsdf>> {
 /// How many files the cache holds (for tests of reading once).
 pub fn cached_count() -> usize {
     cache().lock().unwrap_or_else(|p| p.into_inner()).len()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A file with one block of `data` in a two-ring basis of its own (1 + 2
+    /// patches), incident data in `structure`.
+    fn file(structure: &str, wavelength: &str, direction: &str, data: &str) -> String {
+        format!(
+            "<?xml version='1.0'?><WindowElement xmlns='http://windows.lbl.gov'><FileType>BSDF</FileType><Optical><Layer>\
+             <DataDefinition><IncidentDataStructure>{structure}</IncidentDataStructure><AngleBasis>\
+             <AngleBasisName>Mine</AngleBasisName>\
+             <AngleBasisBlock><nPhis>1</nPhis><ThetaBounds><LowerTheta>0</LowerTheta><UpperTheta>30</UpperTheta></ThetaBounds></AngleBasisBlock>\
+             <AngleBasisBlock><nPhis>2</nPhis><ThetaBounds><LowerTheta>30</LowerTheta><UpperTheta>90</UpperTheta></ThetaBounds></AngleBasisBlock>\
+             </AngleBasis></DataDefinition>\
+             <WavelengthData><Wavelength>{wavelength}</Wavelength><WavelengthDataBlock>\
+             <WavelengthDataDirection>{direction}</WavelengthDataDirection>\
+             <ColumnAngleBasis>Mine</ColumnAngleBasis><RowAngleBasis>Mine</RowAngleBasis>\
+             <ScatteringData>{data}</ScatteringData></WavelengthDataBlock></WavelengthData></Layer></Optical></WindowElement>"
+        )
+    }
+
+    #[test]
+    fn own_basis_rows_and_columns() {
+        // Values 0.1 .. 0.9; the least (0.1, above 0.01/π) becomes diffuse.
+        let data = "0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9";
+        let rows = parse_bsdf("t", &file("Rows", "Visible", "Transmission Back", data)).unwrap();
+        let cols = parse_bsdf("t", &file("Columns", "Visible", "Transmission Back", data)).unwrap();
+        let (Some(r), Some(c)) = (rows.tf.as_ref(), cols.tf.as_ref()) else { panic!("no front transmission") };
+        let (Component::Klems(r), Component::Klems(c)) = (&r.comps[0], &c.comps[0]) else { panic!() };
+        assert_eq!(r.ninc, 3);
+        // Rows: a row is one incident patch; Columns: a row is one exiting patch.
+        assert_eq!(r.value(1, 0), c.value(0, 1));
+        assert!((rows.t_lamb_front - std::f64::consts::PI * 0.1).abs() < 1e-3);
+        assert_eq!(rows.t_lamb_back, rows.t_lamb_front);
+        assert!(rows.rf.is_none() && rows.tb.is_none());
+    }
+
+    #[test]
+    fn unknown_directions_are_skipped_and_colour_refused() {
+        let data = "0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9";
+        let sd = parse_bsdf("t", &file("Columns", "Visible", "Sideways", data)).unwrap();
+        assert!(sd.rf.is_none() && sd.rb.is_none() && sd.tf.is_none() && sd.tb.is_none());
+        let e = parse_bsdf("t", &file("Columns", "CIE-X", "Transmission Back", data)).unwrap_err();
+        assert!(e.message.contains("not built yet"), "{e:?}");
+        let e = parse_bsdf("t", &file("Diagonal", "Visible", "Transmission Back", data)).unwrap_err();
+        assert!(e.message.contains("unsupported IncidentDataStructure"), "{e:?}");
+        let e = parse_bsdf("t", &file("Columns", "Visible", "Transmission Back", "0.1 0.2")).unwrap_err();
+        assert!(e.message.contains("ScatteringData"), "{e:?}");
+    }
+
+    #[test]
+    fn theta_bounds_must_join() {
+        let text = file("Columns", "Visible", "Transmission Back", "1 1 1 1 1 1 1 1 1").replace("<LowerTheta>30</LowerTheta>", "<LowerTheta>31</LowerTheta>");
+        let e = parse_bsdf("t", &text).unwrap_err();
+        assert!(e.message.contains("Theta values disagree"), "{e:?}");
+    }
+
+    #[test]
+    fn tensor_tree_files_load() {
+        let text = "<WindowElement><Optical><Layer><DataDefinition><IncidentDataStructure>TensorTree3</IncidentDataStructure></DataDefinition>\
+            <WavelengthData><Wavelength>Visible</Wavelength><WavelengthDataBlock><WavelengthDataDirection>Reflection Back</WavelengthDataDirection>\
+            <AngleBasis>LBNL/Shirley-Chiu</AngleBasis><ScatteringData>{ {0.2} {0.2} {0.2} {0.2} {0.5} {0.5} {0.5} {0.5} }</ScatteringData>\
+            </WavelengthDataBlock></WavelengthData></Layer></Optical></WindowElement>";
+        let sd = parse_bsdf("t", text).unwrap();
+        // The used half (incident position below ½) is all 0.2: diffuse.
+        assert!((sd.r_lamb_front - 0.2 * std::f64::consts::PI).abs() < 1e-6);
+        let bad = text.replace("LBNL/Shirley-Chiu", "LBNL/Klems Full");
+        assert!(parse_bsdf("t", &bad).unwrap_err().message.contains("Unsupported angle basis"));
+        let colour = text.replace("<Wavelength>Visible", "<Wavelength>CIE-u");
+        assert!(parse_bsdf("t", &colour).unwrap_err().message.contains("not built yet"));
+    }
 }

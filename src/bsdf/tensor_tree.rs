@@ -637,7 +637,7 @@ impl TensorTree {
                 hi = mid;
             }
         }
-        let span = (cd.entries[hi].1 - cd.entries[lo].1) as f64;
+        let span = cd.entries[hi].1.wrapping_sub(cd.entries[lo].1) as f64;
         let t = (x * CUML_MAX as f64 - cd.entries[lo].1 as f64) / span;
         let h = (t * cd.entries[hi].0 as f64 + (1.0 - t) * cd.entries[lo].0 as f64) * (1u64 << 32) as f64;
         let cell = hilbert_cell_bits(h as u64, 32);
