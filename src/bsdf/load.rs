@@ -82,17 +82,8 @@ pub fn parse_bsdf(name: &str, text: &str) -> std::result::Result<Bsdf, XmlError>
     let mut sd = Bsdf { name: name.to_string(), ..Bsdf::default() };
     if structure.eq_ignore_ascii_case("TensorTree3") || structure.eq_ignore_ascii_case("TensorTree4") {
         let ndim = if structure.eq_ignore_ascii_case("TensorTree3") { 3 } else { 4 };
-        for wd in children(layer, "WavelengthData") {
-            let wl = child_text(wd, "Wavelength");
-            if wl.eq_ignore_ascii_case("CIE-u") || wl.eq_ignore_ascii_case("CIE-v") {
-                return Err(XmlError::at(&doc, wd, format!("colour BSDF data (Wavelength {wl}) is not built yet")));
-            }
-            if !wl.eq_ignore_ascii_case("Visible") {
-                continue;
-            }
-            for block in children(wd, "WavelengthDataBlock") {
-                read_tree_block(&doc, block, ndim, &mut sd)?;
-            }
+        for block in visible_blocks(&doc, layer, ["CIE-u", "CIE-v"])? {
+            read_tree_block(&doc, block, ndim, &mut sd)?;
         }
         finish(&mut sd);
         return Ok(sd);
@@ -110,20 +101,28 @@ pub fn parse_bsdf(name: &str, text: &str) -> std::result::Result<Bsdf, XmlError>
             read_angle_basis(&doc, ab, &mut bases)?;
         }
     }
-    for wd in children(layer, "WavelengthData") {
-        let wl = child_text(wd, "Wavelength");
-        if wl.eq_ignore_ascii_case("CIE-X") || wl.eq_ignore_ascii_case("CIE-Z") {
-            return Err(XmlError::at(&doc, wd, format!("colour BSDF data (Wavelength {wl}) is not built yet")));
-        }
-        if !wl.eq_ignore_ascii_case("Visible") {
-            continue;
-        }
-        for block in children(wd, "WavelengthDataBlock") {
-            read_block(&doc, block, &bases, rows_incident, &mut sd)?;
-        }
+    for block in visible_blocks(&doc, layer, ["CIE-X", "CIE-Z"])? {
+        read_block(&doc, block, &bases, rows_incident, &mut sd)?;
     }
     finish(&mut sd);
     Ok(sd)
+}
+
+/// The data blocks of the layer's visible (CIE Y) data, in order; other
+/// spectra are skipped as Radiance skips them, except the colour channels
+/// `colour` of this kind of data, which are refused (not built).
+fn visible_blocks<'a, 'i>(doc: &Document, layer: Node<'a, 'i>, colour: [&str; 2]) -> std::result::Result<Vec<Node<'a, 'i>>, XmlError> {
+    let mut blocks = Vec::new();
+    for wd in children(layer, "WavelengthData") {
+        let wl = child_text(wd, "Wavelength");
+        if colour.iter().any(|c| wl.eq_ignore_ascii_case(c)) {
+            return Err(XmlError::at(doc, wd, format!("colour BSDF data (Wavelength {wl}) is not built yet")));
+        }
+        if wl.eq_ignore_ascii_case("Visible") {
+            blocks.extend(children(wd, "WavelengthDataBlock"));
+        }
+    }
+    Ok(blocks)
 }
 
 /// Separate the diffuse parts and drop what is left of insignificant
