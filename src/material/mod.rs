@@ -4,6 +4,7 @@ pub mod aniso;
 pub mod antimatter;
 pub mod ashikhmin;
 pub mod brdf;
+pub mod bsdf;
 pub mod brtdfunc;
 pub mod dielectric;
 pub mod emitter;
@@ -18,6 +19,7 @@ pub use aniso::{Aniso, AnisoKind};
 pub use antimatter::Antimatter;
 pub use ashikhmin::Ashikhmin;
 pub use brdf::{Brdf, BrdfKind};
+pub use bsdf::BsdfMaterial;
 pub use brtdfunc::BrtdFunc;
 pub use dielectric::Dielectric;
 pub use emitter::{Alternate, Emitter, EmitterKind};
@@ -48,6 +50,7 @@ pub enum Model {
     Wgmd(Wgmd),
     Antimatter(Antimatter),
     Mist(Mist),
+    Bsdf(BsdfMaterial),
 }
 
 /// A material ready to shade: the object that defines it (named by `-oM`),
@@ -75,6 +78,7 @@ impl Material {
             Model::BrtdFunc(m) => m.shade(tracer, r, self.omod),
             Model::Prism(m) => m.shade(tracer, r, self.omod),
             Model::Wgmd(m) => m.shade(tracer, r, self.omod),
+            Model::Bsdf(m) => m.shade(tracer, r, self.omod),
             // Its own modifiers are never applied: it shades with mod1 or
             // lets the ray through.
             Model::Antimatter(m) => m.shade(tracer, r),
@@ -100,6 +104,9 @@ impl Material {
             Model::Glass(_) | Model::Dielectric(_) | Model::BrtdFunc(_) | Model::Mist(_) => false,
             // Antimatter lets rays through, or shades them with mod1.
             Model::Antimatter(_) => false,
+            // BSDF stops shadow rays only where its thickness is 0 (an
+            // expression) and aBSDF passes its through component.
+            Model::Bsdf(_) => false,
         }
     }
 

@@ -521,6 +521,7 @@ impl Preparer<'_> {
                 Model::Wgmd(w)
             }
             ObjType::Prism1 | ObjType::Prism2 => Model::Prism(crate::material::Prism::decode(obj, o, &mut self.patterns)?),
+            ObjType::BSDF | ObjType::ABSDF => Model::Bsdf(crate::material::BsdfMaterial::decode(obj, o, &mut self.patterns)?),
             ObjType::Antimatter => {
                 let (names, scene) = (self.names, self.scene);
                 let lastmod = |name: &str| names.table.last_before(&scene.objects, obj, name);
