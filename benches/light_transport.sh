@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Speed of the light transport of virtual sources, prisms, antimatter and
-# mist: ours against real Radiance 6 in the same run, on the same octrees
+# Speed of the light transport of virtual sources, prisms, antimatter,
+# mist and BSDF files: ours against real Radiance 6 in the same run, on the same octrees
 # (real oconv's), best of REPS runs (default 1). Writes
 # docs/light-transport-benchmark.md.
 #
@@ -12,8 +12,11 @@
 #               mean relative error against that folder's converged
 #               reference (points.ref), as tests/shared_renders.rs measures.
 #   fog         radiance-scenes/fog, view rays tests/data/mist/room_view.rays
-#               at -ab 1 -aa 0 -ad 32 -as 0 -av .1 .1 .1 (the Monte Carlo
-#               case of tests/mist.rs); error: the ratio of the mean values.
+#               at -ab 1 -aa 0 -ad 512 -as 0 -av .1 .1 .1 (tests/mist.rs's
+#               Monte Carlo case with more divisions); the ratio of the means.
+#   bsdf_klems, bsdf_ttree  radiance-scenes' offices behind a Klems and a
+#               tensor-tree window, -I -ab 2 at rtrace's defaults on their
+#               irradiance.rays (four times over); the ratio of the means.
 # rpict rows (real rpict, one process, against ours), Radiance's rifs in
 # ../shared/radiance-tests/renders at the options rad gives their views
 # (tests/data/pictures/views.txt) at SIZE x SIZE (64; mist.rif 24: real
@@ -67,20 +70,27 @@ print(" | ".join(out))
 PY
 )
 rows+="| lightshelf, rtrace -I -ab 2 | $(wc -l < "$data/points.rays") points | $t_real | $t_ours | $(ratio "$t_real" "$t_ours") | real / ours error (median / mean): $errs |"$'\n'
-# --- rtrace: the room in fog
-dir="$repo/radiance-scenes/fog"
-(cd "$dir" && "$bin/oconv" -f fog.rad > "$work/fog.oct")
-opts="-ab 1 -aa 0 -ad 32 -as 0 -av .1 .1 .1"
-rays="$repo/tests/data/mist/room_view.rays"
-t_real=$(timed "$work/real.out" sh -c "'$bin/rtrace' -n 2 -h $opts '$work/fog.oct' < '$rays'")
-t_ours=$(timed "$work/ours.out" sh -c "'$target/rtrace' -h $opts '$work/fog.oct' < '$rays'")
-means=$(python3 - "$work/real.out" "$work/ours.out" <<'PY'
+# --- rtrace rows without a converged reference: the mean of ours over real's
+mean_ratio() {
+  python3 - "$1" "$2" <<'PY'
 import sys
 m = [sum(sum(map(float, l.split()[:3])) for l in open(f) if l.strip()) for f in sys.argv[1:]]
 print("%.4f" % (m[1] / m[0]))
 PY
-)
-rows+="| fog, rtrace -ab 1 | $(wc -l < "$rays") view rays | $t_real | $t_ours | $(ratio "$t_real" "$t_ours") | mean ours / real $means |"$'\n'
+}
+rt_row() { # label dir radfile raysfile repeat opts...
+  local label="$1" dir="$2" rad="$3" rays="$4" repeat="$5"
+  shift 5
+  (cd "$dir" && PATH="$bin:$PATH" RAYPATH=".:$lib" "$bin/oconv" -f "$rad" > "$work/row.oct")
+  for _ in $(seq "$repeat"); do cat "$rays"; done > "$work/row.rays"
+  local t_real t_ours
+  t_real=$(cd "$dir" && RAYPATH=".:$lib" timed "$work/real.out" sh -c "'$bin/rtrace' -n 2 -h $* '$work/row.oct' < '$work/row.rays'")
+  t_ours=$(cd "$dir" && RAYPATH=".:$lib" timed "$work/ours.out" sh -c "'$target/rtrace' -h $* '$work/row.oct' < '$work/row.rays'")
+  rows+="| $label, rtrace $* | $(wc -l < "$work/row.rays") rays | $t_real | $t_ours | $(ratio "$t_real" "$t_ours") | mean ours / real $(mean_ratio "$work/real.out" "$work/ours.out") |"$'\n'
+}
+rt_row fog "$repo/radiance-scenes/fog" fog.rad "$repo/tests/data/mist/room_view.rays" 1 -ab 1 -aa 0 -ad 512 -as 0 -av .1 .1 .1
+rt_row bsdf_klems "$repo/radiance-scenes/bsdf_klems" bsdf_klems.rad "$repo/radiance-scenes/bsdf_klems/irradiance.rays" 4 -I -ab 2
+rt_row bsdf_ttree "$repo/radiance-scenes/bsdf_ttree" bsdf_ttree.rad "$repo/radiance-scenes/bsdf_ttree/irradiance.rays" 4 -I -ab 2
 # --- rpict: Radiance's rifs
 blocks() { # A.hdr B.hdr: median block difference
   python3 - "$1" "$2" <<'PY'
@@ -143,7 +153,7 @@ else
 fi
 
 cat > "$repo/docs/light-transport-benchmark.md" <<DOC
-# Virtual sources, prisms, antimatter and mist: ours against real Radiance
+# Virtual sources, prisms, antimatter, mist and BSDFs: ours against real Radiance
 
 Made by \`benches/light_transport.sh\` on $(date +%Y-%m-%d) (2 cores), best of
 $reps run(s); load average when the run ended: $(cut -d' ' -f1-3 /proc/loadavg).

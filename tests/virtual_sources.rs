@@ -9,6 +9,14 @@
 //! default `-dt` at one thread (whose statistics are then real's) agree to
 //! the printed digits.
 
+#[path = "oracle/common.rs"]
+#[allow(dead_code)]
+mod common;
+#[path = "oracle/golden_cases.rs"]
+#[allow(dead_code)]
+mod golden_cases;
+
+use golden_cases::disagreements;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -52,18 +60,6 @@ fn our_path() -> std::ffi::OsString {
     std::env::join_paths(std::iter::once(bin).chain(std::env::split_paths(&rest))).unwrap()
 }
 
-fn disagreements(name: &str, ours: &[f64], real: &[f64]) -> Vec<String> {
-    if ours.len() != real.len() {
-        return vec![format!("{name}: {} values, real rtrace gave {}", ours.len(), real.len())];
-    }
-    ours.iter()
-        .zip(real)
-        .enumerate()
-        .filter(|(_, (a, b))| (*a - *b).abs() > RELATIVE * b.abs().max(1e-3))
-        .map(|(k, (a, b))| format!("{name}: ray {} channel {}: ours {a:e}, real {b:e}", k / 3 + 1, k % 3))
-        .collect()
-}
-
 const CASES: [&str; 5] = ["lamp", "facing", "shelf", "spot", "prism"];
 
 #[test]
@@ -73,10 +69,10 @@ fn virtual_sources_match_real_rtrace() {
         let dir = here().join(case);
         for (k, opts) in runs().iter().enumerate() {
             for (irradiance, input, ext) in [(false, "rays.txt", "txt"), (true, "irradiance.rays", "irr")] {
-                let golden = numbers(&std::fs::read_to_string(dir.join(format!("golden/{}.{ext}", k + 1))).unwrap());
+                let golden = std::fs::read_to_string(dir.join(format!("golden/{}.{ext}", k + 1))).unwrap();
                 let (stdout, _) = rtrace(&dir, opts, irradiance, input);
                 let name = format!("{case} [{opts}]{}", if irradiance { " -I" } else { "" });
-                failures.extend(disagreements(&name, &numbers(&stdout), &golden));
+                failures.extend(disagreements(&name, &stdout, &golden, RELATIVE));
             }
         }
     }
