@@ -21,6 +21,7 @@ pub mod obj2rad;
 pub mod oconv;
 pub mod options;
 pub mod pattern;
+pub mod pmap;
 pub mod render;
 pub mod rpict;
 pub mod rtrace;

@@ -54,7 +54,7 @@ fn our_rtrace(words: &[&str]) -> std::process::Output {
 }
 
 /// Options we reject on purpose (features not built): photon maps.
-const NOT_BUILT: &[&str] = &["-ap"];
+const NOT_BUILT: &[&str] = &[];
 
 #[test]
 fn option_table_matches_real_rtrace() {

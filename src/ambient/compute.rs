@@ -137,8 +137,38 @@ impl Tracer<'_> {
     }
 
     /// The ambient term for diffuse coefficient `coef` at ray `r`'s hit
-    /// point, for shading normal `normal` (`multambient`).
+    /// point, for shading normal `normal` (`multambient`). With photon
+    /// maps (pmapamb.c): below the primary hit (or at once with `-ab` < 0)
+    /// the global map's irradiance is the whole term; at primary hits (or
+    /// everywhere, with no global map) the caustic map's is added to it.
     pub(crate) fn ambient_term(&mut self, coef: Color, r: &Ray, normal: Vec3) -> Color {
+        let rs = self.rs;
+        let pm = &rs.photon_maps;
+        if !pm.enabled() {
+            return self.usual_ambient_term(coef, r, normal);
+        }
+        if let Some(m) = pm.ambient_map() {
+            if self.ambient_depth > 0 || pm.preview {
+                return coef * self.photon_irradiance(m, r, false);
+            }
+        }
+        let caustic = match &pm.caustic {
+            Some(c) if self.ambient_depth == 0 || pm.ambient_map().is_none() => coef * self.photon_irradiance(c, r, true),
+            _ => Color::ZERO,
+        };
+        self.usual_ambient_term(coef, r, normal) + caustic
+    }
+
+    /// A photon map's irradiance at the ray's hit point and normal.
+    fn photon_irradiance(&mut self, m: &crate::pmap::density::LoadedMap, r: &Ray, caustic: bool) -> Color {
+        let (p, n) = (r.point, r.normal);
+        let mut random = || self.uniform();
+        let e = m.irradiance([p.x, p.y, p.z], [n.x, n.y, n.z], caustic && m.kind() == crate::pmap::PmapType::Contrib, &mut random);
+        Color::new(e[0] as f64, e[1] as f64, e[2] as f64)
+    }
+
+    /// `multambient` without photon maps.
+    fn usual_ambient_term(&mut self, coef: Color, r: &Ray, normal: Vec3) -> Color {
         let rs = self.rs;
         let o = &rs.options;
         if o.ambient_divisions <= 0 || self.ambient_depth >= o.ambient_bounces.max(0) as u32 {

@@ -69,7 +69,16 @@ impl Emitter {
 
     /// Shade a ray that hit this emitter (`m_light`).
     pub fn shade(&self, tracer: &mut Tracer, r: &mut Ray, omod: Option<ObjIndex>) -> bool {
-        // Ambient and specular samples must not count sources twice.
+        // Ambient and specular samples must not count sources twice; nor
+        // must rays that reach a source through glass when photon maps
+        // carry that light (`srcRayInPmap`).
+        if tracer.rs.photon_maps.holds_transmitted_source_rays()
+            && r.crtype & (rtype::AMBIENT | rtype::SHADOW) != 0
+            && r.rtype & (rtype::TRANS | rtype::REFRACTED) != 0
+        {
+            r.coef = Color::ZERO;
+            return true;
+        }
         if r.crtype & (rtype::AMBIENT | rtype::SPECULAR) != 0
             && !(r.crtype & rtype::SHADOW != 0 || r.rod < 0.0 || self.distant_glow(r.t))
         {

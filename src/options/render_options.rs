@@ -72,20 +72,54 @@ pub fn parse_render_option(
             Ok(Some(1))
         }
         (b'a', b'm') => {
-            if float(&mut opts.photon_max_radius).is_err() {
+            if float(&mut opts.photon_max_radius).is_err() || opts.photon_max_radius <= 0.0 {
                 return Err(Error::user("invalid max photon search radius"));
             }
             Ok(Some(1))
         }
-        (b'a', b'p') if b.len() == 3 => Err(Error::unsupported(
-            "photon maps (-ap) are not supported",
-        )),
+        (b'a', b'p') => photon_map_option(words, at, opts),
         (b'm', b'e') => color(&mut opts.mist_extinction),
         (b'm', b'a') => color(&mut opts.mist_albedo),
         (b'm', b'g') => float(&mut opts.mist_eccentricity),
         (b'm', b's') => float(&mut opts.mist_sampling_distance),
         _ => Ok(None),
     }
+}
+
+/// `-ap file [bwidth1 [bwidth2]]` (pmapopt.c): asking for a photon map
+/// makes `-ab 0` (so far) 1; a missing bandwidth is warned and defaults to
+/// 40; a zero bandwidth, or a second not above the first, is a command
+/// line error; more than six maps are refused.
+fn photon_map_option(words: &[String], at: usize, opts: &mut RenderOptions) -> Result<Option<usize>> {
+    use crate::pmap::maps::{PmapParam, DEFAULT_GATHER};
+    use super::args::{command_line_error, values_ok};
+    expect(words, at, 3, "s")?;
+    opts.ambient_bounces += (opts.ambient_bounces == 0) as i32;
+    if opts.photon_maps.len() >= 6 {
+        return Err(Error::user("too many photon maps"));
+    }
+    let file = words[at + 1].clone();
+    if !values_ok(words, at, "si") {
+        crate::error::warning(format!("missing photon lookup bandwidth, defaulting to {DEFAULT_GATHER}"));
+        opts.photon_maps.push(PmapParam { file, min_gather: DEFAULT_GATHER, max_gather: DEFAULT_GATHER });
+        return Ok(Some(1));
+    }
+    let min = atoi(&words[at + 2]);
+    if min == 0 {
+        return Err(command_line_error(&words[at]));
+    }
+    // A negative count wraps as Radiance's unsigned does: refuse it instead.
+    let min = usize::try_from(min).map_err(|_| command_line_error(&words[at]))?;
+    if !values_ok(words, at, "sii") {
+        opts.photon_maps.push(PmapParam { file, min_gather: min, max_gather: min });
+        return Ok(Some(2));
+    }
+    let max = atoi(&words[at + 3]);
+    if max <= 0 || min >= max as usize {
+        return Err(command_line_error(&words[at]));
+    }
+    opts.photon_maps.push(PmapParam { file, min_gather: min, max_gather: max as usize });
+    Ok(Some(3))
 }
 
 /// `-?i name`, `-?e name`, `-?I file`, `-?E file` (third letter of the

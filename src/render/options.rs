@@ -54,8 +54,10 @@ pub struct RenderOptions {
     /// `-lr`, `-lw`: reflection limit (≤ 0: Russian roulette) and minimum weight.
     pub limit_reflection: i32,
     pub limit_weight: f64,
-    /// `-am`: photon map search radius (photon maps are not built; kept for -defaults).
+    /// `-am`: fixed maximum photon search radius (0: adaptive).
     pub photon_max_radius: f64,
+    /// `-ap file [bwidth1 [bwidth2]]`, in order.
+    pub photon_maps: Vec<crate::pmap::maps::PmapParam>,
     /// `--no-gradients`: interpolate cached ambient values without their
     /// gradient terms (same records, placement and radii).
     pub no_gradients: bool,
@@ -93,6 +95,7 @@ impl RenderOptions {
             limit_reflection: -10,
             limit_weight: 1e-4,
             photon_max_radius: 0.0,
+            photon_maps: Vec::new(),
             no_gradients: false,
         }
     }

@@ -63,7 +63,15 @@ impl Renderer {
 pub fn open_tracer(octree_path: &str, options: &RenderOptions) -> Result<Renderer> {
     let oct = crate::io::octree::read_octree_scene(octree_path)?;
     let cube = (oct.cube.origin, oct.cube.size);
-    let rs = RenderScene::new(oct.scene, options.clone(), oct.header, cube)?;
+    let mut rs = RenderScene::new(oct.scene, options.clone(), oct.header, cube)?;
+    if !options.photon_maps.is_empty() {
+        rs.photon_maps = crate::pmap::maps::PhotonMaps::load(
+            &options.photon_maps,
+            Some(octree_path),
+            options.photon_max_radius,
+            options.ambient_bounces,
+        )?;
+    }
     let mut renderer = Renderer::new(rs);
     if let Some(path) = &options.ambient_file {
         if renderer.scene.ambient.enabled() && options.ambient_bounces > 0 {

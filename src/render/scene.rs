@@ -64,6 +64,8 @@ pub struct RenderScene {
     pub source_planes: Vec<Option<(crate::Vec3, f64)>>,
     /// The octree's cube (origin, size).
     pub cube: (crate::Vec3, f64),
+    /// The photon maps `-ap` loaded (none: the usual calculation).
+    pub photon_maps: crate::pmap::maps::PhotonMaps,
     /// This scene among all made by the process (from 1), so that a
     /// thread's per-scene state is never used for another.
     pub id: u64,
@@ -218,6 +220,7 @@ impl RenderScene {
             patterns,
             plain_emitters: Vec::new(),
             source_planes: Vec::new(),
+            photon_maps: Default::default(),
             cube,
             id: LAST_SCENE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
             shadow_cache: std::sync::OnceLock::new(),
@@ -237,7 +240,11 @@ impl RenderScene {
             .collect();
         rs.has_refractors = (0..rs.scene.len())
             .any(|o| rs.surface_shader(o).is_some_and(|m| matches!(m.model, Model::Dielectric(_))));
-        crate::render::virtual_sources::mark_virtuals(&mut rs);
+        // Photon maps hold the light mirrors and prisms redirect: no
+        // virtual sources (source.c, `photonMapping`).
+        if rs.options.photon_maps.is_empty() {
+            crate::render::virtual_sources::mark_virtuals(&mut rs);
+        }
         Ok(rs)
     }
 

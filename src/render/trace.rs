@@ -114,6 +114,13 @@ impl<'a> Tracer<'a> {
         if r.crtype & rtype::SHADOW != 0 {
             return Some(r);
         }
+        // Below an ambient ray the photon maps hold the rest of the path:
+        // only plain transfers continue (all stop with a caustic map).
+        if parent.crtype & rtype::AMBIENT != 0 && self.rs.photon_maps.enabled() {
+            if self.rs.photon_maps.caustic.is_some() || rt != rtype::TRANS {
+                return None;
+            }
+        }
         let maxdepth = self.rs.options.limit_reflection;
         let minweight = self.rs.options.limit_weight;
         if maxdepth <= 0 && coef.is_some() {

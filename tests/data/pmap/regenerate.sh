@@ -1,0 +1,43 @@
+#!/bin/sh
+# Regenerate the photon-map golden data with REAL Radiance 6 (mkpmap,
+# rtrace): eval "$(bash /work/shared/tools/radiance-oracle --env)" first.
+# The maps are random; the rtrace outputs at -ab -1 are deterministic for a
+# given map (tests/pmap.rs compares ours against them).
+set -e
+cd "$(dirname "$0")"
+: "${RADIANCE_BIN:?set RADIANCE_BIN to real Radiance 6's bin directory}"
+export RAYPATH=.:$RADIANCE_LIB
+rm -f global.pm global2.pm caustic.pm precomp.pm
+(export PATH="$RADIANCE_BIN:$PATH"; $RADIANCE_BIN/oconv -f room.rad > room.oct)
+$RADIANCE_BIN/mkpmap -apg global.pm 2000 -apc caustic.pm 1000 -apr 11 room.oct
+$RADIANCE_BIN/mkpmap -app precomp.pm 4000 40 -apP 0.25 -apr 12 room.oct
+$RADIANCE_BIN/mkpmap -apg global2.pm 2000 -apr 13 room.oct
+touch global.pm caustic.pm precomp.pm global2.pm
+run() { out=$1; shift; $RADIANCE_BIN/rtrace -h "$@" room.oct < points.txt > "$out"; }
+rm -f det_*.txt noise_*.txt
+# Deterministic for a fixed map (-ab -1: the maps' irradiance at the
+# primary hits; -lr 6: no Russian roulette in the glass and mirror paths).
+while read -r name opts; do
+    run "det_$name.txt" $opts
+done <<'CASES'
+global_bw50 -ab -1 -lr 6 -ap global.pm 50
+global_bw50_am -ab -1 -lr 6 -ap global.pm 50 -am 0.2
+global2_bw50 -ab -1 -lr 6 -ap global2.pm 50
+global_bw40_irr -ab -1 -lr 6 -I -ap global.pm 40
+precomp -ab -1 -lr 6 -ap precomp.pm
+caustic -ab -1 -lr 6 -ap caustic.pm 20
+global_caustic -ab -1 -lr 6 -ap global.pm 40 -ap caustic.pm 20
+CASES
+# Random (final gathering through the ambient calculation): recorded
+# twice, so the tests measure real's own run-to-run noise (real rtrace -u+
+# seeds its generator with the time in seconds: hence the sleeps).
+while read -r name opts; do
+    run "noise_${name}_r1.txt" $opts
+    sleep 1.1
+    run "noise_${name}_r2.txt" $opts
+    sleep 1.1
+done <<'CASES'
+global_ab1 -ab 1 -aa 0 -ad 256 -lr 6 -ap global.pm 50
+caustic_ab1 -ab 1 -aa 0 -ad 256 -lr 6 -ap caustic.pm 20
+global_caustic_ab1 -ab 1 -aa 0 -ad 256 -lr 6 -ap global.pm 50 -ap caustic.pm 20
+CASES

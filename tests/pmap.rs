@@ -1,0 +1,176 @@
+//! Photon maps: real mkpmap's files read and written back byte for byte,
+//! and our rtrace's `-ap` answers against real rtrace's on the same maps
+//! (tests/data/pmap, made by regenerate.sh there with real Radiance 6).
+//! At `-ab -1` a fixed map's lookups are deterministic in real rtrace, so
+//! the comparison is to the printed digits (relative 2e-6, the last digit
+//! of `%e`).
+
+use radiance::pmap::file::{encode_photon_map, parse_photon_map};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn data() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pmap")
+}
+
+const MAPS: &[&str] = &["global.pm", "global2.pm", "caustic.pm", "precomp.pm"];
+
+#[test]
+fn real_maps_read_and_write_back_byte_for_byte() {
+    for name in MAPS {
+        let bytes = std::fs::read(data().join(name)).unwrap();
+        let map = parse_photon_map(&bytes, name).unwrap();
+        assert!(map.photons.len() > 500, "{name}: {} photons", map.photons.len());
+        assert!(map.command.starts_with("mkpmap "), "{name}: {}", map.command);
+        assert!(encode_photon_map(&map) == bytes, "{name}: rewritten bytes differ");
+    }
+}
+
+/// A fresh folder with the octree and then the maps (so the maps are newer,
+/// as real rtrace requires).
+fn workdir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("pmap-test-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(data().join("room.oct"), dir.join("room.oct")).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    for f in MAPS.iter().chain(&["points.txt"]) {
+        std::fs::copy(data().join(f), dir.join(f)).unwrap();
+    }
+    dir
+}
+
+fn rtrace(dir: &Path, args: &[&str]) -> std::process::Output {
+    let input = std::fs::File::open(dir.join("points.txt")).unwrap();
+    Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        .args(args)
+        .arg("room.oct")
+        .current_dir(dir)
+        .env("RAYPATH", ".")
+        .stdin(input)
+        .output()
+        .unwrap()
+}
+
+fn numbers(text: &str) -> Vec<f64> {
+    text.split_whitespace().map(|w| w.parse().unwrap()).collect()
+}
+
+/// The cases of a `while read name opts ... CASES` block of regenerate.sh:
+/// `which` is "det" or "noise".
+fn cases(which: &str) -> Vec<(String, String)> {
+    let script = std::fs::read_to_string(data().join("regenerate.sh")).unwrap();
+    let marker = if which == "det" { "run \"det_" } else { "run \"noise_" };
+    let at = script.find(marker).unwrap();
+    let block = &script[at..];
+    let start = block.find("<<'CASES'\n").unwrap() + "<<'CASES'\n".len();
+    let end = block[start..].find("CASES\n").unwrap();
+    block[start..start + end]
+        .lines()
+        .map(|l| {
+            let (name, opts) = l.split_once(' ').unwrap();
+            (name.to_string(), opts.to_string())
+        })
+        .collect()
+}
+
+fn ours(dir: &Path, opts: &str, threads: &str) -> Vec<f64> {
+    let mut args: Vec<&str> = vec!["-h", "--threads", threads];
+    args.extend(opts.split(' '));
+    let out = rtrace(dir, &args);
+    assert!(out.status.success(), "{opts}: {}", String::from_utf8_lossy(&out.stderr));
+    numbers(&String::from_utf8_lossy(&out.stdout))
+}
+
+#[test]
+fn rtrace_with_real_maps_gives_real_rtraces_numbers() {
+    let dir = workdir("rtrace");
+    let mut failures = Vec::new();
+    let det = cases("det");
+    assert!(det.len() >= 7);
+    for (name, opts) in &det {
+        let want = numbers(&std::fs::read_to_string(data().join(format!("det_{name}.txt"))).unwrap());
+        // One thread follows real's sequence of adaptive search radii; two
+        // share it in another order, which these maps' lookups never feel.
+        for threads in ["1", "2"] {
+            let got = ours(&dir, opts, threads);
+            assert_eq!(got.len(), want.len(), "{opts}");
+            for (i, (g, w)) in got.iter().zip(&want).enumerate() {
+                if (g - w).abs() > 2e-6 * w.abs().max(1e-30) {
+                    failures.push(format!("{opts} --threads {threads}: value {i}: ours {g:e}, real {w:e}"));
+                }
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Mean relative difference of two runs' values.
+fn mean_rel(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len()) as f64;
+    a.iter().zip(b).map(|(x, y)| (x - y).abs() / y.abs().max(1e-9)).sum::<f64>() / n
+}
+
+#[test]
+fn final_gathering_is_within_real_rtraces_own_noise() {
+    let dir = workdir("noise");
+    let mut report = Vec::new();
+    let mut failures = Vec::new();
+    for (name, opts) in cases("noise") {
+        let r1 = numbers(&std::fs::read_to_string(data().join(format!("noise_{name}_r1.txt"))).unwrap());
+        let r2 = numbers(&std::fs::read_to_string(data().join(format!("noise_{name}_r2.txt"))).unwrap());
+        let got = ours(&dir, &opts, "2");
+        assert_eq!(got.len(), r1.len(), "{opts}");
+        let real_noise = mean_rel(&r2, &r1);
+        let ours_1 = mean_rel(&got, &r1);
+        let ours_2 = mean_rel(&got, &r2);
+        report.push(format!("{name}: real vs real {real_noise:.4}, ours vs real {ours_1:.4} / {ours_2:.4}"));
+        // Ours against either real run may differ by both runs' noise.
+        if ours_1.min(ours_2) > 2.0 * real_noise + 0.002 {
+            failures.push(report.last().unwrap().clone());
+        }
+    }
+    println!("{}", report.join("\n"));
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn bad_maps_and_options_fail_with_one_line_naming_the_file() {
+    let dir = workdir("errors");
+    let global = std::fs::read(dir.join("global.pm")).unwrap();
+    std::fs::write(dir.join("cut.pm"), &global[..global.len() / 2]).unwrap();
+    std::fs::write(dir.join("empty.pm"), b"").unwrap();
+    std::fs::copy(dir.join("room.oct"), dir.join("octree.pm")).unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["-ap", "missing.pm", "10"], "can't open photon map file missing.pm"),
+        (&["-ap", "cut.pm", "10"], "error reading photon map file cut.pm: truncated"),
+        (&["-ap", "empty.pm", "10"], "photon map file empty.pm has no header"),
+        (&["-ap", "octree.pm", "10"], "photon map file octree.pm has unknown format Radiance_octree"),
+        (&["-ap", "global.pm", "10", "20"], "global.pm: bias compensation"),
+        (&["-ap", "global.pm", "0"], "command line error at '-ap'"),
+        (&["-am", "0", "-ap", "global.pm", "10"], "invalid max photon search radius"),
+    ];
+    for (args, want) in cases {
+        let out = rtrace(&dir, args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    // A map older than the octree is stale, as real rtrace says.
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    std::fs::copy(dir.join("room.oct"), dir.join("new.oct")).unwrap();
+    let input = std::fs::File::open(dir.join("points.txt")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        .args(["-ap", "global.pm", "10", "new.oct"])
+        .current_dir(&dir)
+        .stdin(input)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("photon map in file global.pm may be stale"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
