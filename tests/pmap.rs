@@ -144,7 +144,7 @@ fn bad_maps_and_options_fail_with_one_line_naming_the_file() {
     std::fs::write(dir.join("empty.pm"), b"").unwrap();
     std::fs::copy(dir.join("room.oct"), dir.join("octree.pm")).unwrap();
     let cases: &[(&[&str], &str)] = &[
-        (&["-ap", "missing.pm", "10"], "can't open photon map file missing.pm"),
+        (&["-ap", "missing.pm", "10"], "can't open photon map file missing.pm: No such file or directory"),
         (&["-ap", "cut.pm", "10"], "error reading photon map file cut.pm: truncated"),
         (&["-ap", "empty.pm", "10"], "photon map file empty.pm has no header"),
         (&["-ap", "octree.pm", "10"], "photon map file octree.pm has unknown format Radiance_octree"),
@@ -172,5 +172,76 @@ fn bad_maps_and_options_fail_with_one_line_naming_the_file() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("photon map in file global.pm may be stale"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Real Radiance's bin folder, when installed (live comparisons skip
+/// with a notice otherwise).
+fn oracle() -> Option<PathBuf> {
+    let bin = std::env::var_os("RADIANCE_BIN")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("/root/.cache/radiance-oracle/1.3.1/pyradiance/bin"));
+    bin.join("mkpmap").exists().then_some(bin)
+}
+
+fn run_ok(cmd: &mut Command) -> Vec<u8> {
+    let out = cmd.output().unwrap();
+    assert!(out.status.success(), "{cmd:?}: {}", String::from_utf8_lossy(&out.stderr));
+    out.stdout
+}
+
+/// The light pipe (radiance-scenes/lightpipe): real mkpmap's global and
+/// caustic maps, read by our rtrace and rpict and by real ones, at -ab -1
+/// (deterministic): rtrace's numbers to the printed digits, rpict's
+/// picture byte for byte.
+#[test]
+fn lightpipe_with_real_mkpmap_maps_matches_real_rtrace_and_rpict() {
+    let Some(bin) = oracle() else {
+        eprintln!("lightpipe_with_real_mkpmap_maps: real Radiance not installed, skipped");
+        return;
+    };
+    let lib = std::env::var_os("RADIANCE_LIB").map(PathBuf::from).unwrap_or_else(|| bin.join("../lib"));
+    let raypath = format!(".:{}", lib.display());
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("radiance-scenes/lightpipe");
+    let dir = std::env::temp_dir().join(format!("pmap-lightpipe-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let oct = run_ok(Command::new(bin.join("oconv")).arg(scene.join("lightpipe.rad")));
+    std::fs::write(dir.join("lp.oct"), oct).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    run_ok(Command::new(bin.join("mkpmap")).env("RAYPATH", &raypath).args(["-apg", "g.pm", "20000", "-apc", "c.pm", "10000", "lp.oct"]).current_dir(&dir));
+    let rays = std::fs::read(scene.join("points.rays")).unwrap();
+    let with_input = |mut c: Command| {
+        use std::io::Write;
+        let mut child = c
+            .current_dir(&dir)
+            .env("RAYPATH", &raypath)
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        child.stdin.take().unwrap().write_all(&rays).unwrap();
+        let out = child.wait_with_output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        numbers(&String::from_utf8_lossy(&out.stdout))
+    };
+    for opts in ["-ab -1 -lr 6 -ap g.pm 50", "-ab -1 -lr 6 -ap g.pm 40 -ap c.pm 30", "-ab -1 -lr 6 -ap g.pm 50 -am 0.1"] {
+        let words: Vec<&str> = opts.split(' ').collect();
+        let mut real = Command::new(bin.join("rtrace"));
+        real.arg("-h").args(&words).arg("lp.oct");
+        let mut ours = Command::new(env!("CARGO_BIN_EXE_rtrace"));
+        ours.arg("-h").args(&words).arg("lp.oct");
+        let (want, got) = (with_input(real), with_input(ours));
+        assert_eq!(want.len(), got.len());
+        for (i, (g, w)) in got.iter().zip(&want).enumerate() {
+            assert!((g - w).abs() <= 2e-6 * w.abs().max(1e-30), "{opts}: value {i}: ours {g:e}, real {w:e}");
+        }
+    }
+    let view = "-vp 0.3 0.3 1.6 -vd 1 1 -0.2 -vu 0 0 1 -vh 70 -vv 55 -x 48 -y 36 -ps 1 -pj 0 -ab -1 -lr 6 -ap g.pm 40 -ap c.pm 30 lp.oct";
+    let words: Vec<&str> = view.split(' ').collect();
+    let real = run_ok(Command::new(bin.join("rpict")).env("RAYPATH", &raypath).args(&words).current_dir(&dir));
+    let ours = run_ok(Command::new(env!("CARGO_BIN_EXE_rpict")).env("RAYPATH", &raypath).args(&words).current_dir(&dir));
+    assert!(real == ours, "rpict -ap pictures differ");
     let _ = std::fs::remove_dir_all(&dir);
 }

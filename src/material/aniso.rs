@@ -118,6 +118,9 @@ mod sp {
 
 /// The material as seen from one hit (aniso.c's ANISODAT).
 struct AnisoHit {
+    /// The ray descends from an ambient ray whose specular light the
+    /// photon maps hold (`ambRayInPmap`): diffuse direct light only.
+    diffuse_only: bool,
     flags: u32,
     mcolor: Color,
     scolor: Color,
@@ -150,6 +153,9 @@ impl DirectCoefficient for AnisoHit {
         }
         if ldot < -FTINY && self.tdiff > FTINY {
             c += self.mcolor * (-ldot * omega * self.tdiff * (1.0 / PI));
+        }
+        if self.diffuse_only {
+            return c;
         }
         if ldot > FTINY && self.flags & sp::REFL != 0 {
             let f = if self.flags & sp::FLAT != 0 { self.flat_widening * omega * (0.25 / PI) } else { 0.0 };
@@ -212,6 +218,7 @@ impl Aniso {
         }
         let (pnorm, pdot) = r.perturbed_normal();
         let mut nd = AnisoHit {
+            diffuse_only: tracer.ambient_ray_in_pmap(r),
             flags: 0,
             mcolor: self.color * r.pcol,
             scolor: Color::ZERO,

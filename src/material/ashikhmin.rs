@@ -65,6 +65,9 @@ fn schlick(cos: f64) -> f64 {
 
 /// The material as seen from one hit (ashikhmin.c's ASHIKDAT).
 struct AshikHit {
+    /// The ray descends from an ambient ray whose specular light the
+    /// photon maps hold (`ambRayInPmap`): diffuse direct light only.
+    diffuse_only: bool,
     /// Has a specular part (SPA_REFL).
     reflects: bool,
     /// The specular part is below `-st` (SPA_RBLT): no sampling, it goes
@@ -89,7 +92,7 @@ impl DirectCoefficient for AshikHit {
             return Color::ZERO;
         }
         let mut c = self.mcolor * (ldot * omega * (1.0 / PI) * (1.0 - schlick(ldot)));
-        if !self.reflects {
+        if !self.reflects || self.diffuse_only {
             return c;
         }
         let (h, _) = normalize(l - self.rdir);
@@ -114,6 +117,7 @@ impl Ashikhmin {
         }
         let (pnorm, pdot) = r.perturbed_normal();
         let mut nd = AshikHit {
+            diffuse_only: tracer.ambient_ray_in_pmap(r),
             reflects: false,
             below_threshold: false,
             mcolor: self.diffuse * r.pcol,
@@ -214,6 +218,7 @@ mod tests {
 
     fn hit(u_power: f64, v_power: f64) -> AshikHit {
         AshikHit {
+            diffuse_only: false,
             reflects: true,
             below_threshold: false,
             mcolor: Color::splat(0.5),

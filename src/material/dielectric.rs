@@ -52,6 +52,9 @@ impl Dielectric {
 
     /// Shade a ray that hit the boundary (`m_dielectric`).
     pub fn shade(&self, tracer: &mut Tracer, r: &mut Ray, omod: Option<ObjIndex>) -> bool {
+        if tracer.ambient_ray_in_pmap(r) {
+            return true; // the photon maps carry what it refracts
+        }
         tracer.raytexture(r, omod);
         let has_texture = r.has_texture();
         let (mut dnorm, mut cos1) = if has_texture { r.perturbed_normal() } else { (r.normal, r.rod) };

@@ -28,6 +28,9 @@ impl Glass {
 
     /// Shade a ray that hit a glass pane (`m_glass`).
     pub fn shade(&self, tracer: &mut Tracer, r: &mut Ray, omod: Option<ObjIndex>) -> bool {
+        if tracer.ambient_ray_in_pmap(r) {
+            return true; // the photon maps carry what it passes
+        }
         if !tracer.options().backface_visible && r.rod <= 0.0 {
             tracer.raytrans(r);
             return true;

@@ -71,6 +71,9 @@ mod sp {
 
 /// The material as seen from one hit (normal.c's NORMDAT).
 struct NormalHit {
+    /// The ray descends from an ambient ray whose specular light the
+    /// photon maps hold (`ambRayInPmap`): diffuse direct light only.
+    diffuse_only: bool,
     flags: u32,
     /// Material colour × pattern colour.
     mcolor: Color,
@@ -117,6 +120,9 @@ impl DirectCoefficient for NormalHit {
         if ldot < -FTINY && ltdiff > FTINY {
             c += self.mcolor * (-ldot * omega * ltdiff / PI);
         }
+        if self.diffuse_only {
+            return c;
+        }
         if ldot > FTINY && self.flags & (sp::REFL | sp::PURE) == sp::REFL {
             // Gaussian highlight, roughness widened by flat sources (§3.1).
             let mut a2 = self.alpha2;
@@ -159,6 +165,7 @@ impl Normal {
             tracer.raytexture(r, omod);
         }
         let mut nd = NormalHit {
+            diffuse_only: tracer.ambient_ray_in_pmap(r),
             flags: 0,
             mcolor: self.color,
             scolor: Color::ZERO,

@@ -49,7 +49,7 @@ pub struct PhotonMapFile {
 
 /// Read a photon map file (`loadPhotonMap`); every failure names the file.
 pub fn read_photon_map(path: &str) -> Result<PhotonMapFile> {
-    let data = std::fs::read(path).map_err(|_| Error::system(format!("can't open photon map file {path}")))?;
+    let data = std::fs::read(path).map_err(|e| Error::io(&format!("can't open photon map file {path}"), &e))?;
     parse_photon_map(&data, path)
 }
 

@@ -108,6 +108,6 @@ mod tests {
     fn a_missing_map_is_named() {
         let p = PmapParam { file: "/nonexistent/x.pm".into(), min_gather: 40, max_gather: 40 };
         let e = PhotonMaps::load(&[p], None, 0.0, 1).err().unwrap();
-        assert_eq!(e.message, "can't open photon map file /nonexistent/x.pm");
+        assert_eq!(e.message, "can't open photon map file /nonexistent/x.pm: No such file or directory");
     }
 }

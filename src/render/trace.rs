@@ -140,6 +140,14 @@ impl<'a> Tracer<'a> {
         if r.weight >= minweight && r.level <= maxdepth.abs() { Some(r) } else { None }
     }
 
+    /// Does ray `r` descend from an ambient ray below which the photon maps
+    /// hold the light (`ambRayInPmap`: at once with `-ab` < 0, else past
+    /// the first reflection)? Materials then skip their specular parts.
+    pub fn ambient_ray_in_pmap(&self, r: &Ray) -> bool {
+        let pm = &self.rs.photon_maps;
+        r.crtype & rtype::AMBIENT != 0 && pm.enabled() && (pm.preview || r.level > 1)
+    }
+
     /// Trace a ray and compute its value (`raytrace`).
     pub fn rayvalue(&mut self, r: &mut Ray) {
         if r.eval_source {
