@@ -5,10 +5,12 @@
 //! ([`maps`]). Writing maps (mkpmap's photon emission and tracing) is not
 //! built yet.
 
+pub mod build;
 pub mod density;
 pub mod file;
 pub mod kdtree;
 pub mod maps;
+pub mod random;
 
 pub use file::{read_photon_map, PhotonMapFile};
 
