@@ -15,6 +15,7 @@ pub mod io;
 pub mod light;
 pub mod lookamb;
 pub mod mesh;
+pub mod mkpmap;
 pub mod material;
 pub mod obj2mesh;
 pub mod obj2rad;

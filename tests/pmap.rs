@@ -245,3 +245,84 @@ fn lightpipe_with_real_mkpmap_maps_matches_real_rtrace_and_rpict() {
     assert!(real == ours, "rpict -ap pictures differ");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Total stored flux of a map: photons × mean of the average flux.
+fn total_flux(count: f64, avg: [f64; 3]) -> f64 {
+    count * (avg[0] + avg[1] + avg[2]) / 3.0
+}
+
+/// (photons, total flux) of the global and caustic maps a header file of
+/// regenerate.sh lists (getinfo's NumPhotons and AvgFlux lines).
+fn header_totals(text: &str) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut count = 0.0;
+    for line in text.lines() {
+        let l = line.trim();
+        if let Some(v) = l.strip_prefix("NumPhotons\t= ") {
+            count = v.trim().parse().unwrap();
+        } else if let Some(v) = l.strip_prefix("AvgFlux\t\t= ") {
+            let nums: Vec<f64> = v.trim_matches(['[', ']']).split(", ").map(|x| x.parse().unwrap()).collect();
+            out.push((count, total_flux(count, [nums[0], nums[1], nums[2]])));
+        }
+    }
+    out
+}
+
+/// Our mkpmap's maps of the test room (the command lines of
+/// regenerate.sh) read by our rtrace, against real mkpmap's maps of two
+/// seeds read by real rtrace: the stored flux agrees within 3% (real's
+/// seeds differ by about 1%), and at the 300 points the mean relative
+/// difference from either real map is within 1.25 times the two real maps'
+/// own difference, with a mean bias within 4% (real's own: under 1%).
+#[test]
+fn our_mkpmap_maps_are_within_real_mkpmaps_own_noise() {
+    let dir = workdir("mkpmap");
+    std::fs::copy(data().join("many_points.txt"), dir.join("many_points.txt")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_mkpmap"))
+        .args(["-apg", "g.pm", "20000", "-apc", "c.pm", "10000", "-apr", "1", "room.oct"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let real1 = header_totals(&std::fs::read_to_string(data().join("mk_header_seed1.txt")).unwrap());
+    let real2 = header_totals(&std::fs::read_to_string(data().join("mk_header_seed2.txt")).unwrap());
+    for (k, name) in ["g.pm", "c.pm"].iter().enumerate() {
+        let m = parse_photon_map(&std::fs::read(dir.join(name)).unwrap(), name).unwrap();
+        let ours = total_flux(m.photons.len() as f64, m.avg_flux.map(|v| v as f64));
+        let real = 0.5 * (real1[k].1 + real2[k].1);
+        println!("{name}: {} photons, flux {ours:.4}; real {} / {} photons, flux {:.4} / {:.4}", m.photons.len(), real1[k].0, real2[k].0, real1[k].1, real2[k].1);
+        assert!((ours - real).abs() < 0.03 * real, "{name}: stored flux {ours} against real {real}");
+    }
+    let run = |map: &str| -> Vec<f64> {
+        let input = std::fs::File::open(dir.join("many_points.txt")).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+            .args(["-h", "-ab", "-1", "-lr", "6", "-ap", map, "50", "room.oct"])
+            .current_dir(&dir)
+            .env("RAYPATH", ".")
+            .stdin(input)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        numbers(&String::from_utf8_lossy(&out.stdout))
+    };
+    let grey = |v: Vec<f64>| -> Vec<f64> { v.chunks(3).map(|c| (c[0] + c[1] + c[2]) / 3.0).collect() };
+    for (map, golden) in [("g.pm", "mk_global"), ("c.pm", "mk_caustic")] {
+        let ours = grey(run(map));
+        let r1 = grey(numbers(&std::fs::read_to_string(data().join(format!("{golden}_seed1.txt"))).unwrap()));
+        let r2 = grey(numbers(&std::fs::read_to_string(data().join(format!("{golden}_seed2.txt"))).unwrap()));
+        let stats = |a: &[f64], b: &[f64]| {
+            let pairs: Vec<(f64, f64)> = a.iter().zip(b).filter(|(_, y)| **y > 1e-3).map(|(x, y)| (*x, *y)).collect();
+            let n = pairs.len() as f64;
+            let mean_abs = pairs.iter().map(|(x, y)| ((x - y) / y).abs()).sum::<f64>() / n;
+            let bias = pairs.iter().map(|(x, y)| (x - y) / y).sum::<f64>() / n;
+            (mean_abs, bias)
+        };
+        let (real_noise, real_bias) = stats(&r2, &r1);
+        let (o1, b1) = stats(&ours, &r1);
+        let (o2, b2) = stats(&ours, &r2);
+        println!("{map}: real seed 2 vs 1: {real_noise:.4} (bias {real_bias:+.4}); ours vs real 1: {o1:.4} ({b1:+.4}), vs real 2: {o2:.4} ({b2:+.4})");
+        assert!(o1 <= 1.25 * real_noise && o2 <= 1.25 * real_noise, "{map}: ours {o1:.4}/{o2:.4} against real's own {real_noise:.4}");
+        assert!(b1.abs() < 0.04 && b2.abs() < 0.04, "{map}: bias {b1:+.4}/{b2:+.4}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,16 +1,20 @@
 //! Radiance 6's photon maps (Schregle's pmap*.c): the map file
 //! ([`file`]), its photons in a balanced kd-tree and their nearest-neighbour
 //! lookups ([`kdtree`]), the density estimates rtrace and rpict make of
-//! them ([`density`]), and the set of maps a render loads with `-ap`
-//! ([`maps`]). Writing maps (mkpmap's photon emission and tracing) is not
-//! built yet.
+//! them ([`density`]), the set of maps a render loads with `-ap`
+//! ([`maps`]), and making maps as mkpmap does: emission from the sources
+//! ([`emit`]), tracing through the materials ([`scatter`]), the two-pass
+//! distribution ([`distribute`]) and the kd-tree build ([`build`]).
 
 pub mod build;
 pub mod density;
+pub mod distribute;
+pub mod emit;
 pub mod file;
 pub mod kdtree;
 pub mod maps;
 pub mod random;
+pub mod scatter;
 
 pub use file::{read_photon_map, PhotonMapFile};
 

@@ -58,6 +58,8 @@ pub struct RenderOptions {
     pub photon_max_radius: f64,
     /// `-ap file [bwidth1 [bwidth2]]`, in order.
     pub photon_maps: Vec<crate::pmap::maps::PmapParam>,
+    /// mkpmap: the scene is prepared for photon tracing (no virtual sources).
+    pub photon_tracing: bool,
     /// `--no-gradients`: interpolate cached ambient values without their
     /// gradient terms (same records, placement and radii).
     pub no_gradients: bool,
@@ -96,6 +98,7 @@ impl RenderOptions {
             limit_weight: 1e-4,
             photon_max_radius: 0.0,
             photon_maps: Vec::new(),
+            photon_tracing: false,
             no_gradients: false,
         }
     }

@@ -242,7 +242,7 @@ impl RenderScene {
             .any(|o| rs.surface_shader(o).is_some_and(|m| matches!(m.model, Model::Dielectric(_))));
         // Photon maps hold the light mirrors and prisms redirect: no
         // virtual sources (source.c, `photonMapping`).
-        if rs.options.photon_maps.is_empty() {
+        if rs.options.photon_maps.is_empty() && !rs.options.photon_tracing {
             crate::render::virtual_sources::mark_virtuals(&mut rs);
         }
         Ok(rs)

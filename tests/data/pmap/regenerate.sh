@@ -41,3 +41,15 @@ global_ab1 -ab 1 -aa 0 -ad 256 -lr 6 -ap global.pm 50
 caustic_ab1 -ab 1 -aa 0 -ad 256 -lr 6 -ap caustic.pm 20
 global_caustic_ab1 -ab 1 -aa 0 -ad 256 -lr 6 -ap global.pm 50 -ap caustic.pm 20
 CASES
+# Real mkpmap's maps from two seeds, read by real rtrace at the 300 points
+# of many_points.txt (-ab -1: global irradiance plus direct): their
+# difference is the maps' own noise, which ours must stay within
+# (tests/pmap.rs makes our maps with the same command lines).
+for seed in 1 2; do
+    rm -f mk_g$seed.pm mk_c$seed.pm
+    $RADIANCE_BIN/mkpmap -apg mk_g$seed.pm 20000 -apc mk_c$seed.pm 10000 -apr $seed room.oct
+    $RADIANCE_BIN/rtrace -h -ab -1 -lr 6 -ap mk_g$seed.pm 50 room.oct < many_points.txt > mk_global_seed$seed.txt
+    $RADIANCE_BIN/rtrace -h -ab -1 -lr 6 -ap mk_c$seed.pm 50 room.oct < many_points.txt > mk_caustic_seed$seed.txt
+    $RADIANCE_BIN/getinfo mk_g$seed.pm mk_c$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > mk_header_seed$seed.txt
+    rm -f mk_g$seed.pm mk_c$seed.pm
+done

@@ -1,0 +1,367 @@
+//! mkpmap: make photon maps for an octree (Radiance 6's mkpmap.c command
+//! line): `-apg`, `-apc`, `-app`, `-apd` maps, with `-apD`, `-apM`, `-apm`/
+//! `-lr`, `-apr`, `-apP`, `-ae/-ai/-aE/-aI`, `-bv`, `-dp`, `-ds`, `-fo`,
+//! `-ld`, `-n`, `-t`, `-v`; the rest fails loudly naming itself (volume and
+//! contribution maps, photon ports, sensors, regions of interest,
+//! participating media, a diagnostics file).
+
+use crate::options::args::{atof, atoi, command_line_error, values_ok};
+use crate::options::expand::expand_at;
+use crate::pmap::distribute::{distribute, MapRequest, Settings};
+use crate::pmap::file::encode_photon_map;
+use crate::pmap::PmapType;
+use crate::render::options::ModifierList;
+use crate::render::RenderOptions;
+use crate::{Error, Result};
+
+/// Radiance's process limit for `-n` (`PMAP_MAXPROC`, kd-tree build).
+const MAX_PROC: usize = 32;
+
+/// A parsed command line.
+#[derive(Clone, Debug)]
+pub struct Command {
+    pub maps: Vec<MapRequest>,
+    pub settings: Settings,
+    pub clobber: bool,
+    pub octree: String,
+    pub ambient: ModifierList,
+}
+
+/// `parseMultiplier`: a count with an optional k/M/G suffix (one-character
+/// words are refused, as Radiance's are).
+fn multiplier(word: &str) -> Result<u64> {
+    if word.len() <= 1 {
+        return Ok(0);
+    }
+    let last = word.chars().last().unwrap_or('0');
+    let (num, mult) = if last.is_ascii_digit() {
+        (word, 1.0)
+    } else {
+        let m = match last.to_ascii_uppercase() {
+            'G' => 1e9,
+            'M' => 1e6,
+            'K' => 1e3,
+            _ => return Err(Error::user("unknown multiplier")),
+        };
+        (&word[..word.len() - 1], m)
+    };
+    let (v, _) = crate::io::cformat::c_strtod(num.as_bytes());
+    Ok((mult * v).max(0.0) as u64)
+}
+
+/// The `-defaults` text (mkpmap's printdefaults).
+pub fn defaults() -> String {
+    let s = Settings::default();
+    let mut t = String::new();
+    t += "-ae  mod\t\t\t\t# exclude modifier\n-aE  file\t\t\t\t# exclude modifiers from file\n";
+    t += "-ai  mod\t\t\t\t# include modifier\n-aI  file\t\t\t\t# include modifiers from file\n";
+    t += "-api xmin ymin zmin xmax ymax zmax\t# rectangular region of interest\n";
+    t += "-apI xpos ypos zpos radius\t\t# spherical region of interest\n";
+    t += "-apg file nPhotons\t\t\t# global photon map\n-apc file nPhotons\t\t\t# caustic photon map\n";
+    t += "-apd file nPhotons\t\t\t# direct photon map\n-app file nPhotons bwidth\t\t# precomputed global photon map\n";
+    t += "-apv file nPhotons\t\t\t# volume photon map\n-apC file nPhotons\t\t\t# contribution photon map\n";
+    t += &format!("-apD {:.6}\t\t\t\t# predistribution factor\n", s.pre_distrib);
+    t += &format!("-apM {}\t\t\t\t\t# max predistrib passes\n", s.max_pre_passes);
+    t += &format!("-apm {}\t\t\t\t# limit photon bounces\n", s.max_bounce);
+    t += "-apo+ mod\t\t\t\t# photon port modifier\n-apO+ file\t\t\t\t# photon ports from file\n";
+    t += &format!("-apP {:.6}\t\t\t\t# precomputation factor\n", s.final_gather);
+    t += &format!("-apr {}\t\t\t\t\t# random seed\n", s.seed);
+    t += "-aps mod\t\t\t\t# antimatter sensor modifier\n-apS file\t\t\t\t# antimatter sensors from file\n";
+    t += "-bv+\t\t\t\t\t# back face visibility on\n";
+    t += &format!("-dp  {:.1}\t\t\t\t# PDF samples / sr\n", s.pdf_samples);
+    t += &format!("-ds  {:.6}\t\t\t\t# source partition size ratio\n", s.srcsizerat);
+    t += "-e   (null)\t\t\t\t# diagnostics output file\n";
+    t += "-fo-\t\t\t\t\t# do not overwrite\n";
+    t += &format!("-ld {:.1}\t\t\t\t\t# limit photon distance\n", s.max_dist);
+    t += &format!("-lr {}\t\t\t\t# limit photon bounces\n", s.max_bounce);
+    t += "-ma  0.00 0.00 0.00\t\t\t# scattering albedo\n";
+    t += "-me  0.00e+00 0.00e+00 0.00e+00\t\t# extinction coefficient\n";
+    t += "-mg  0.00\t\t\t\t# scattering eccentricity\n";
+    t += "-n   1\t\t\t\t\t# number of parallel processes\n";
+    t += "-t   0        \t\t\t\t# time between reports\n";
+    t += "-v-\t\t\t\t\t# terse console output\n";
+    t
+}
+
+impl Default for Settings {
+    fn default() -> Settings {
+        Settings {
+            seed: 0,
+            threads: 1,
+            pre_distrib: 0.25,
+            max_pre_passes: 4,
+            max_bounce: 5000,
+            max_dist: 0.0,
+            pdf_samples: 1000.0,
+            srcsizerat: 0.01,
+            final_gather: 0.25,
+            backface_visible: true,
+        }
+    }
+}
+
+/// What the command line asks for: a run, or text to print and stop.
+pub enum Parsed {
+    Run(Command),
+    Print(String),
+}
+
+/// Parse mkpmap's command line (`args[0]` is the program).
+pub fn parse(args: &[String]) -> Result<Parsed> {
+    let mut words: Vec<String> = args.to_vec();
+    let mut s = Settings::default();
+    let mut maps: Vec<MapRequest> = Vec::new();
+    let mut clobber = false;
+    let mut ambient = ModifierList::None;
+    let mut i = 1;
+    while i < words.len() {
+        expand_at(&mut words, i)?;
+        if i >= words.len() {
+            break;
+        }
+        let w = words[i].clone();
+        if w == "-version" {
+            return Ok(Parsed::Print(format!("{}\n", crate::VERSION)));
+        }
+        if w == "-defaults" || w == "-help" {
+            return Ok(Parsed::Print(defaults()));
+        }
+        if i == words.len() - 1 {
+            return finish(maps, s, clobber, w, ambient);
+        }
+        let b = w.as_bytes();
+        let bad = || command_line_error(&w);
+        let check = |len: usize, types: &str| -> Result<()> {
+            if w.len() != len || !values_ok(&words, i, types) { Err(command_line_error(&w)) } else { Ok(()) }
+        };
+        let unsupported = |what: &str| Err(Error::unsupported(format!("mkpmap: {w}: {what} are not built yet")));
+        let flag = |cur: bool, at: usize| -> Result<bool> {
+            match b.get(at) {
+                None => Ok(!cur),
+                Some(b'+' | b'1') if b.len() == at + 1 => Ok(true),
+                Some(b'-' | b'0') if b.len() == at + 1 => Ok(false),
+                _ => Err(command_line_error(&w)),
+            }
+        };
+        if b.len() < 2 || b[0] != b'-' {
+            return Err(bad());
+        }
+        match (b[1], b.get(2).copied(), b.get(3).copied()) {
+            (b'a', Some(c @ (b'i' | b'I' | b'e' | b'E')), _) => {
+                crate::options::render_options::modifier_list_option(&words, i, "ambient", &mut ambient)?;
+                let _ = c;
+                i += 1;
+            }
+            (b'a', Some(b'p'), Some(t @ (b'g' | b'c' | b'd' | b'p' | b'v' | b'C'))) => {
+                let kind = match t {
+                    b'g' => PmapType::Global,
+                    b'c' => PmapType::Caustic,
+                    b'd' => PmapType::Direct,
+                    b'p' => PmapType::PreComp,
+                    b'v' => PmapType::Volume,
+                    _ => PmapType::Contrib,
+                };
+                check(4, if kind == PmapType::PreComp { "ssi" } else { "ss" })?;
+                let target = multiplier(&words[i + 2])?;
+                if target == 0 {
+                    return Err(bad());
+                }
+                let mut gather = 0;
+                if kind == PmapType::PreComp {
+                    gather = atoi(&words[i + 3]);
+                    if gather == 0 {
+                        return Err(bad());
+                    }
+                }
+                match kind {
+                    PmapType::Volume => return unsupported("volume photon maps (participating media)"),
+                    PmapType::Contrib => return unsupported("contribution photon maps"),
+                    _ => {}
+                }
+                let req = MapRequest { kind, file: words[i + 1].clone(), target, gather: gather.max(0) as usize };
+                maps.retain(|m| m.kind != kind);
+                maps.push(req);
+                i += if kind == PmapType::PreComp { 3 } else { 2 };
+            }
+            (b'a', Some(b'p'), Some(b'D')) => {
+                check(4, "f")?;
+                s.pre_distrib = atof(&words[i + 1]);
+                if s.pre_distrib <= 0.0 {
+                    return Err(Error::user("predistrib factor must be > 0"));
+                }
+                i += 1;
+            }
+            (b'a', Some(b'p'), Some(b'M')) => {
+                check(4, "i")?;
+                let v = atoi(&words[i + 1]);
+                if v <= 0 {
+                    return Err(Error::user("max predistrib passes must be > 0"));
+                }
+                s.max_pre_passes = v as u32;
+                i += 1;
+            }
+            (b'a', Some(b'p'), Some(b'm')) | (b'l', Some(b'r'), None) => {
+                check(if b[1] == b'a' { 4 } else { 3 }, "i")?;
+                let v = atoi(&words[i + 1]);
+                if v <= 0 {
+                    return Err(Error::user("max photon bounces must be > 0"));
+                }
+                s.max_bounce = v;
+                i += 1;
+            }
+            (b'a', Some(b'p'), Some(b'P')) => {
+                check(4, "f")?;
+                s.final_gather = atof(&words[i + 1]);
+                if s.final_gather <= 0.0 || s.final_gather > 1.0 {
+                    return Err(Error::user("global photon precomputation ratio must be in range ]0, 1]"));
+                }
+                i += 1;
+            }
+            (b'a', Some(b'p'), Some(b'r')) => {
+                check(4, "i")?;
+                s.seed = atoi(&words[i + 1]) as u16;
+                i += 1;
+            }
+            (b'a', Some(b'p'), Some(b'o' | b'O')) => return unsupported("photon ports"),
+            (b'a', Some(b'p'), Some(b's' | b'S')) => return unsupported("antimatter photon sensors"),
+            (b'a', Some(b'p'), Some(b'i' | b'I')) => return unsupported("photon regions of interest"),
+            (b'b', Some(b'v'), _) => {
+                s.backface_visible = flag(s.backface_visible, 3)?;
+            }
+            (b'd', Some(b'p'), None) => {
+                check(3, "f")?;
+                s.pdf_samples = atof(&words[i + 1]);
+                i += 1;
+            }
+            (b'd', Some(b's'), None) => {
+                check(3, "f")?;
+                s.srcsizerat = atof(&words[i + 1]);
+                if s.srcsizerat <= 0.0 {
+                    return unsupported("source partition ratios of 0 or less");
+                }
+                i += 1;
+            }
+            (b'e', None, _) => return unsupported("diagnostics files"),
+            (b'f', Some(b'o'), _) => clobber = flag(clobber, 3)?,
+            (b'l', Some(b'd'), None) => {
+                check(3, "f")?;
+                s.max_dist = atof(&words[i + 1]);
+                if s.max_dist <= 0.0 {
+                    return Err(Error::user("max photon distance must be > 0"));
+                }
+                i += 1;
+            }
+            (b'm', Some(b'e' | b'a'), None) => {
+                check(3, "fff")?;
+                if (1..=3).any(|k| atof(&words[i + k]) != 0.0) {
+                    return unsupported("participating media (-me/-ma)");
+                }
+                i += 3;
+            }
+            (b'm', Some(b'g'), None) => {
+                check(3, "f")?;
+                i += 1;
+            }
+            (b'n', None, _) => {
+                check(2, "i")?;
+                let n = atoi(&words[i + 1]).max(1) as usize;
+                s.threads = if n > MAX_PROC {
+                    crate::error::warning(format!("too many parallel processes, clamping to {MAX_PROC}\n"));
+                    MAX_PROC
+                } else {
+                    n
+                };
+                i += 1;
+            }
+            (b't', None, _) => {
+                check(2, "i")?;
+                i += 1;
+            }
+            (b'v', _, _) => {
+                flag(false, 2)?;
+            }
+            _ => return Err(bad()),
+        }
+        i += 1;
+    }
+    Err(Error::user("missing octree argument"))
+}
+
+fn finish(maps: Vec<MapRequest>, settings: Settings, clobber: bool, octree: String, ambient: ModifierList) -> Result<Parsed> {
+    // Radiance keeps one map of each type, in type order.
+    let mut maps = maps;
+    maps.sort_by_key(|m| m.kind);
+    Ok(Parsed::Run(Command { maps, settings, clobber, octree, ambient }))
+}
+
+/// Run mkpmap with `args` (argv, program first).
+pub fn run(args: &[String]) -> Result<Option<String>> {
+    let cmd = match parse(args)? {
+        Parsed::Print(t) => return Ok(Some(t)),
+        Parsed::Run(c) => c,
+    };
+    if cmd.maps.is_empty() {
+        return Err(Error::user("no photon maps specified"));
+    }
+    for m in &cmd.maps {
+        if !cmd.clobber && std::path::Path::new(&m.file).exists() {
+            return Err(Error::user(format!("photon map file {} exists, not overwritten", m.file)));
+        }
+    }
+    let oct = crate::io::octree::read_octree_scene(&cmd.octree)?;
+    let cube = (oct.cube.origin, oct.cube.size);
+    let options = RenderOptions {
+        backface_visible: cmd.settings.backface_visible,
+        ambient_modifiers: cmd.ambient.clone(),
+        photon_tracing: true,
+        ..RenderOptions::rtrace_defaults()
+    };
+    let rs = crate::render::scene::RenderScene::new(oct.scene, options, oct.header, cube)?;
+    let command = crate::io::header::command_line(args);
+    let maps = distribute(&rs, &cmd.maps, &cmd.settings, &command)?;
+    for (req, map) in cmd.maps.iter().zip(&maps) {
+        std::fs::write(&req.file, encode_photon_map(map))
+            .map_err(|e| Error::io(&format!("can't open photon map file {}", req.file), &e))?;
+    }
+    Ok(None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn words(s: &str) -> Vec<String> {
+        s.split(' ').map(String::from).collect()
+    }
+
+    #[test]
+    fn counts_take_radiances_multipliers() {
+        assert_eq!(multiplier("20k").unwrap(), 20000);
+        assert_eq!(multiplier("1.5M").unwrap(), 1500000);
+        assert_eq!(multiplier("100").unwrap(), 100);
+        assert_eq!(multiplier("5").unwrap(), 0); // one character: refused
+        assert!(multiplier("10x").is_err());
+    }
+
+    #[test]
+    fn the_command_line_is_read_as_mkpmaps() {
+        let Parsed::Run(c) = parse(&words("mkpmap -apg g.pm 10k -app p.pm 2k 50 -apc c.pm 1000 -apr 7 -n 2 x.oct")).unwrap() else {
+            panic!()
+        };
+        assert_eq!(c.octree, "x.oct");
+        let kinds: Vec<PmapType> = c.maps.iter().map(|m| m.kind).collect();
+        assert_eq!(kinds, [PmapType::Global, PmapType::PreComp, PmapType::Caustic]);
+        assert_eq!(c.maps[1].gather, 50);
+        assert_eq!((c.settings.seed, c.settings.threads), (7, 2));
+        for (line, want) in [
+            ("mkpmap -apg g.pm 5 x.oct", "command line error at '-apg'"),
+            ("mkpmap -apv v.pm 100 x.oct", "mkpmap: -apv: volume photon maps (participating media) are not built yet"),
+            ("mkpmap -apo port x.oct", "mkpmap: -apo: photon ports are not built yet"),
+            ("mkpmap -apg g.pm 100", "missing octree argument"),
+            ("mkpmap -apD 0 x.oct", "predistrib factor must be > 0"),
+        ] {
+            let e = parse(&words(line)).err().unwrap();
+            assert_eq!(e.message, want, "{line}");
+        }
+    }
+}

@@ -1,0 +1,303 @@
+//! Photon emission from light sources (pmapsrc.c): each source is split
+//! into partitions of about `-ds` × the scene cube's size (flat sources by
+//! halving their longer side, spheres into θ × φ zones, distant sources into
+//! cells of the scene cube's six faces); a partition's flux is integrated
+//! (in closed form for a plain emitter facing its aperture, else from a
+//! sampled emission distribution), and photons leave it in proportion.
+//! Photon ports and patterned emitters are not built: they are refused.
+
+use super::random::Rand48;
+use crate::color::mean;
+use crate::light::source::{LightSource, SourceFlags};
+use crate::{Color, Error, Result, Vec3, FTINY};
+use std::f64::consts::PI;
+
+/// A flat partition: centre and half size in units of the source's U and V.
+#[derive(Clone, Copy, Debug)]
+struct FlatCell {
+    c: [f64; 2],
+    s: [f64; 2],
+}
+
+#[derive(Clone, Debug)]
+enum Shape {
+    Flat(Vec<FlatCell>),
+    Sphere { num_theta: u32, num_phi: u32 },
+    Distant { per_dim: u64 },
+}
+
+/// One source ready to emit.
+#[derive(Clone, Debug)]
+pub struct SourceEmitter {
+    pub src_index: usize,
+    center: Vec3,
+    axes: [Vec3; 3],
+    radius: f64,
+    distant: bool,
+    solid_angle: f64,
+    spot: Option<(Vec3, f64)>,
+    color: Color,
+    /// A glow's reach limits its photons' travel.
+    pub reach: f64,
+    shape: Shape,
+    num_partitions: u64,
+    part_area: f64,
+    cube: (Vec3, f64),
+}
+
+/// The frame a photon leaves from and the emission distribution there.
+#[derive(Clone, Debug, Default)]
+pub struct Emission {
+    org: Vec3,
+    ws: Vec3,
+    uh: Vec3,
+    vh: Vec3,
+    wh: Vec3,
+    cos_theta_max: f64,
+    /// The partition's flux.
+    pub flux: Color,
+    samples: Vec<(Color, f64, u32, u32)>,
+    cdf: f64,
+    num_theta: u32,
+    num_phi: u32,
+}
+
+/// A photon as it leaves its source: origin, direction, colour (mean 1),
+/// travel limit (0: none).
+pub struct Emitted {
+    pub org: Vec3,
+    pub dir: Vec3,
+    pub color: Color,
+    pub rmax: f64,
+}
+
+/// An axis perpendicular to `w`: the first of x, y, z whose cross product
+/// with it is not degenerate (Radiance's loop over unit vectors).
+fn perpendicular(w: Vec3) -> (Vec3, Vec3) {
+    for i in 0..3 {
+        let mut e = Vec3::ZERO;
+        e[i] = 1.0;
+        let u = e.cross(w);
+        let len = u.length();
+        if len >= FTINY {
+            let u = u / len;
+            return (u, w.cross(u));
+        }
+    }
+    (Vec3::X, Vec3::Y)
+}
+
+impl SourceEmitter {
+    /// `color`: the emitting material's radiance; `patterned`: it has a
+    /// modifier (refused); `srcsizerat`: `-ds`.
+    pub fn new(src_index: usize, src: &LightSource, color: Color, reach: f64, name: &str, srcsizerat: f64, cube: (Vec3, f64)) -> Result<SourceEmitter> {
+        let unsupported = |what: &str| Err(Error::unsupported(format!("mkpmap: light source {name}: {what} are not built yet")));
+        if src.flags.contains(SourceFlags::CYLINDER) {
+            return unsupported("cylinder sources");
+        }
+        let cusize = cube.1;
+        let distant = src.flags.contains(SourceFlags::DISTANT);
+        let (shape, num_partitions, part_area) = if distant {
+            let per_dim = (1.0 / srcsizerat) as u64;
+            let n = per_dim * per_dim;
+            (Shape::Distant { per_dim }, n * 6, cusize * cusize / n as f64)
+        } else if src.flags.contains(SourceFlags::FLAT) {
+            let pa = (srcsizerat * cusize).powi(2);
+            let du2 = src.axes[0].length_squared() / pa;
+            let dv2 = src.axes[1].length_squared() / pa;
+            let mut cells = Vec::new();
+            flat_cells(&mut cells, [0.0, 0.0], [1.0, 1.0], du2, dv2);
+            let n = cells.len() as u64;
+            (Shape::Flat(cells), n, src.area / n as f64)
+        } else {
+            let area = 4.0 * PI * src.radius * src.radius;
+            let n = area / (srcsizerat * cusize).powi(2);
+            let num_theta = ((2.0 * n / PI).sqrt() + 0.5).max(1.0) as u32;
+            let num_phi = (0.5 * PI * num_theta as f64 + 0.5) as u32;
+            let n = num_theta as u64 * num_phi as u64;
+            (Shape::Sphere { num_theta, num_phi }, n, area / n as f64)
+        };
+        Ok(SourceEmitter {
+            src_index,
+            center: src.center,
+            axes: src.axes,
+            radius: src.radius,
+            distant,
+            solid_angle: src.area,
+            spot: src.spot.as_ref().map(|s| (s.aim, s.solid_angle)),
+            color,
+            reach,
+            shape,
+            num_partitions,
+            part_area,
+            cube,
+        })
+    }
+
+    pub fn partitions(&self) -> u64 {
+        self.num_partitions
+    }
+
+    /// A random origin in partition `part` and its frame (`photonOrigin`).
+    fn origin(&self, part: u64, rng: &mut Rand48, e: &mut Emission) {
+        let (us, ws);
+        match &self.shape {
+            Shape::Flat(cells) => {
+                let c = cells[part as usize];
+                let a = c.c[0] + (1.0 - 2.0 * rng.next()) * c.s[0];
+                let b = c.c[1] + (1.0 - 2.0 * rng.next()) * c.s[1];
+                e.org = self.center + self.axes[0] * a + self.axes[1] * b;
+                us = self.axes[0].normalize_or_zero();
+                ws = self.axes[2];
+            }
+            Shape::Sphere { num_theta, num_phi } => {
+                let t = (part / *num_phi as u64) as f64;
+                let p = (part % *num_phi as u64) as f64;
+                let cos_t = 1.0 - 2.0 * (t + rng.next()) / *num_theta as f64;
+                let sin_t = (1.0 - cos_t * cos_t).sqrt();
+                let phi = 2.0 * PI * (p + rng.next()) / *num_phi as f64;
+                ws = Vec3::new(phi.cos() * sin_t, phi.sin() * sin_t, cos_t);
+                us = perpendicular(ws).0;
+                e.org = self.center + ws * self.radius;
+            }
+            Shape::Distant { per_dim } => {
+                let per_face = per_dim * per_dim;
+                let face = (part / per_face) as usize;
+                let mut w = Vec3::ZERO;
+                w[face >> 1] = if face & 1 == 1 { 1.0 } else { -1.0 };
+                let axis = face >> 1;
+                let mut v = Vec3::ZERO;
+                v[(axis + if w[axis] > 0.0 { 2 } else { 1 }) % 3] = 1.0;
+                let u = v.cross(w);
+                let i = part % per_face;
+                let du = ((i / per_dim) as f64 + rng.next()) / *per_dim as f64 - 0.5;
+                let dv = ((i % per_dim) as f64 + rng.next()) / *per_dim as f64 - 0.5;
+                let (org, size) = self.cube;
+                e.org = org + (Vec3::splat(0.5) + u * du + v * dv + w * 0.5) * size;
+                e.ws = w;
+                e.wh = self.center;
+                let (uh, vh) = perpendicular(e.wh);
+                (e.uh, e.vh) = (uh, vh);
+                e.cos_theta_max = (1.0 - self.solid_angle / (2.0 * PI)).clamp(-1.0, 1.0);
+                return;
+            }
+        }
+        e.ws = ws;
+        let vs = ws.cross(us);
+        match self.spot {
+            Some((aim, size)) => {
+                e.wh = aim;
+                (e.uh, e.vh) = perpendicular(aim);
+                e.cos_theta_max = 1.0 - size / (2.0 * PI);
+            }
+            None => {
+                (e.uh, e.vh, e.wh) = (us, vs, ws);
+                e.cos_theta_max = 0.0;
+            }
+        }
+    }
+
+    /// The emission distribution of partition `part` (`initPhotonEmission`).
+    pub fn init(&self, part: u64, part_rng: &mut Rand48, emit_rng: &mut Rand48, pdf_samples: f64, e: &mut Emission) {
+        self.origin(part, part_rng, e);
+        e.flux = Color::ZERO;
+        e.cdf = 0.0;
+        e.samples.clear();
+        let cos_t = e.ws.dot(e.wh);
+        if cos_t <= 0.0 && (1.0 - cos_t * cos_t).sqrt() <= e.cos_theta_max + FTINY {
+            return;
+        }
+        let closed_form = cos_t >= 1.0 - FTINY || (self.distant && cos_t.acos() + e.cos_theta_max.acos() <= 0.5 * PI);
+        if closed_form {
+            let c = e.cos_theta_max.max(0.0);
+            e.flux = self.color * (PI * cos_t * (1.0 - c * c) * self.part_area);
+            return;
+        }
+        let theta_scale = 1.0 - e.cos_theta_max;
+        let du = (pdf_samples * 2.0 * theta_scale).sqrt();
+        e.num_theta = (du + 0.5).max(1.0) as u32;
+        e.num_phi = (PI * du + 0.5).max(1.0) as u32;
+        let d_omega = 2.0 * PI * theta_scale / (e.num_theta as f64 * e.num_phi as f64);
+        let step = theta_scale / e.num_theta as f64;
+        for t in 0..e.num_theta {
+            for p in 0..e.num_phi {
+                let cos_t = 1.0 - (t as f64 + emit_rng.next()) * step;
+                let sin_t = (1.0 - cos_t * cos_t).sqrt();
+                let phi = 2.0 * PI * (p as f64 + emit_rng.next()) / e.num_phi as f64;
+                let dir = e.uh * (phi.cos() * sin_t) + e.vh * (phi.sin() * sin_t) + e.wh * cos_t;
+                let rod = dir.dot(e.ws);
+                if rod <= 0.0 {
+                    continue;
+                }
+                let c = self.color * rod;
+                if mean(c) != 0.0 {
+                    e.cdf += mean(c);
+                    e.samples.push((c, e.cdf, t, p));
+                    e.flux += c;
+                }
+            }
+        }
+        e.flux *= d_omega * self.part_area;
+    }
+
+    /// One photon from partition `part` with distribution `e` (`emitPhoton`).
+    pub fn emit(&self, part: u64, e: &mut Emission, part_rng: &mut Rand48, emit_rng: &mut Rand48, max_dist: f64) -> Emitted {
+        // A fresh origin in the partition breaks up clustering.
+        let saved = (e.ws, e.uh, e.vh, e.wh, e.cos_theta_max);
+        self.origin(part, part_rng, e);
+        let _ = saved;
+        let rmax = if self.reach > FTINY && !self.distant { self.reach } else { max_dist };
+        let (cos_t, sin_t, phi, color);
+        if e.samples.is_empty() {
+            let c = e.cos_theta_max.max(0.0);
+            let cos2 = 1.0 - emit_rng.next() * (1.0 - c * c);
+            cos_t = cos2.sqrt();
+            sin_t = (1.0 - cos2).sqrt();
+            phi = 2.0 * PI * emit_rng.next();
+            color = self.color;
+        } else {
+            let du = emit_rng.next() * e.cdf;
+            let (mut lo, mut hi) = (1usize, e.samples.len());
+            while hi > lo {
+                let i = (lo + hi) >> 1;
+                let s = &e.samples[i - 1];
+                if s.1 >= du {
+                    hi = i;
+                }
+                if s.1 < du {
+                    lo = i + 1;
+                }
+            }
+            let s = e.samples[((lo + hi) >> 1) - 1];
+            cos_t = 1.0 - (s.2 as f64 + emit_rng.next()) * (1.0 - e.cos_theta_max) / e.num_theta as f64;
+            sin_t = (1.0 - cos_t * cos_t).sqrt();
+            phi = 2.0 * PI * (s.3 as f64 + emit_rng.next()) / e.num_phi as f64;
+            color = s.0;
+        }
+        let m = mean(color);
+        let color = if m != 0.0 { color / m } else { color };
+        let mut dir = e.uh * (phi.cos() * sin_t) + e.vh * (phi.sin() * sin_t) + e.wh * cos_t;
+        if self.distant {
+            dir = -dir;
+        }
+        Emitted { org: e.org, dir, color, rmax }
+    }
+}
+
+/// Halve the longer side while the cell's area is above the target.
+fn flat_cells(out: &mut Vec<FlatCell>, c: [f64; 2], s: [f64; 2], du2: f64, dv2: f64) {
+    if du2 * dv2 <= 1.0 {
+        out.push(FlatCell { c, s });
+        return;
+    }
+    let axis = if du2 > dv2 { 0 } else { 1 };
+    let mut half = s;
+    half[axis] *= 0.5;
+    let (du2, dv2) = if axis == 0 { (du2 * 0.25, dv2) } else { (du2, dv2 * 0.25) };
+    let mut lo = c;
+    lo[axis] -= half[axis];
+    let mut hi = c;
+    hi[axis] += half[axis];
+    flat_cells(out, lo, half, du2, dv2);
+    flat_cells(out, hi, half, du2, dv2);
+}

@@ -1,0 +1,385 @@
+//! Photon tracing through the scene's materials (pmap.c `tracePhoton`,
+//! pmapmat.c's per-material photon functions), in one place: a photon
+//! finds its next surface through the [`Tracer`] (the renderer's own
+//! intersection and patterns), is stored where the surface is diffuse, and
+//! is then reflected, transmitted or absorbed by Russian roulette on the
+//! material's albedo. Plastic, metal, trans, mirror, glass and the
+//! emitters (which absorb) are built; a photon meeting any other material
+//! stops the run with an error naming it.
+
+use super::random::Rand48;
+use super::{Photon, PmapType};
+use crate::ambient::compute::AmbientSet;
+use crate::color::mean;
+use crate::io::picture::rgbe_f32;
+use crate::material::{Model, NormalKind};
+use crate::render::ray::{rtype, Ray, Target};
+use crate::render::trace::Tracer;
+use crate::{Color, Error, Result, Vec3, FTINY};
+use std::f64::consts::PI;
+
+/// Ray types of scattered photons (pmapmat.h).
+const DIFFREFL: u32 = rtype::REFLECTED | rtype::RAMBIENT;
+const DIFFTRANS: u32 = rtype::REFLECTED | rtype::TAMBIENT | rtype::TRANS;
+const SPECREFL: u32 = rtype::REFLECTED | rtype::RSPECULAR;
+const SPECTRANS: u32 = rtype::REFLECTED | rtype::TSPECULAR | rtype::TRANS;
+
+/// Tries at sampling a rough specular direction (`MAXITER`).
+const MAX_ITER: usize = 10;
+
+/// The photons one map collects as they are traced (the photon heap).
+#[derive(Clone, Debug)]
+pub struct Heap {
+    pub kind: PmapType,
+    /// Photons wanted (this thread's share).
+    pub target: u64,
+    /// Probability of keeping a photon (`distribRatio`).
+    pub ratio: f64,
+    pub rng: Rand48,
+    pub photons: Vec<Photon>,
+}
+
+/// The generators a thread's photons draw from (pmaprand.c).
+#[derive(Clone, Debug)]
+pub struct Rngs {
+    pub part: Rand48,
+    pub emit: Rand48,
+    pub count: Rand48,
+    pub scatter: Rand48,
+    pub roulette: Rand48,
+}
+
+/// Everything tracing needs.
+pub struct PhotonTracer<'a> {
+    pub tracer: Tracer<'a>,
+    pub rngs: Rngs,
+    pub heaps: Vec<Heap>,
+    pub max_bounce: i32,
+    pub ambient_set: &'a AmbientSet,
+    pub backface_visible: bool,
+}
+
+/// A photon in flight: its ray and colour (mean 1).
+struct InFlight {
+    ray: Ray,
+    color: Color,
+}
+
+/// Normalise a colour to mean 1 (`colorNorm`).
+fn color_norm(c: Color) -> Color {
+    let m = mean(c);
+    if m == 0.0 { c } else { c / m }
+}
+
+/// An axis perpendicular to `n` and the third of the frame.
+fn frame(n: Vec3) -> (Vec3, Vec3) {
+    for i in 0..3 {
+        let mut e = Vec3::ZERO;
+        e[i] = 1.0;
+        let u = e.cross(n);
+        let l = u.length();
+        if l >= FTINY {
+            let u = u / l;
+            return (u, n.cross(u));
+        }
+    }
+    (Vec3::X, Vec3::Y)
+}
+
+impl PhotonTracer<'_> {
+    /// Trace one emitted photon until it is absorbed or leaves the scene.
+    pub fn trace(&mut self, org: Vec3, dir: Vec3, color: Color, rmax: f64, src: usize) -> Result<()> {
+        let mut ray = Ray::primary(org, dir.normalize_or_zero(), rmax);
+        ray.source = Some(src);
+        let mut p = Some(InFlight { ray, color });
+        while let Some(InFlight { mut ray, color }) = p.take() {
+            if ray.level > self.max_bounce {
+                return Ok(());
+            }
+            if !self.tracer.local_hit(&mut ray) {
+                return Ok(());
+            }
+            let Target::Surface(obj) = ray.target else { return Ok(()) };
+            let rs = self.tracer.rs;
+            let o = &rs.scene.objects[obj];
+            if o.modifier.is_none() {
+                p = self.next(&ray, rtype::TRANS, ray.dir, color, None);
+                continue;
+            }
+            let Some(mat) = rs.surface_shader(obj) else {
+                p = self.next(&ray, rtype::TRANS, ray.dir, color, None);
+                continue;
+            };
+            p = match &mat.model {
+                Model::Normal(n) => self.normal(&mut ray, obj, color, n, mat.omod),
+                Model::Mirror(m) => self.mirror(&mut ray, color, m.color, mat.omod),
+                Model::Glass(g) => self.glass(&mut ray, color, g.transmissivity, g.index, mat.omod),
+                Model::Emitter(_) => None,
+                _ => {
+                    let m = &rs.scene.objects[mat.obj];
+                    return Err(Error::unsupported(format!(
+                        "mkpmap: {} \"{}\" (the material of \"{}\"): photon scattering by {} is not built yet",
+                        m.otype.name(),
+                        m.name,
+                        o.name,
+                        m.otype.name()
+                    )));
+                }
+            };
+        }
+        Ok(())
+    }
+
+    /// The next photon ray from `ray`'s hit (`photonRay`): type `rt`,
+    /// direction `dir`, colour attenuated by `atten` and renormalised.
+    fn next(&mut self, ray: &Ray, rt: u32, dir: Vec3, color: Color, atten: Option<Color>) -> Option<InFlight> {
+        let mut out = ray.spawn(rt, None)?;
+        if rt == rtype::TRANS {
+            out.rtype |= ray.rtype;
+        }
+        out.aim(dir.normalize_or_zero());
+        out.rmax = if ray.rmax > FTINY { ray.rmax - ray.t } else { 0.0 };
+        if ray.rmax > FTINY && out.rmax <= FTINY {
+            return None; // travelled its limit
+        }
+        let color = match atten {
+            Some(a) => color_norm(color * a),
+            None => color,
+        };
+        Some(InFlight { ray: out, color })
+    }
+
+    /// Store the photon at `ray`'s hit in the maps that take it (`addPhotons`).
+    fn store(&mut self, ray: &Ray, obj: usize, color: Color) {
+        let rs = self.tracer.rs;
+        let direct_mod = rs.scene.objects[obj].modifier;
+        if direct_mod.is_some_and(|m| rs.scene.objects[m].otype.is_emitter()) {
+            return;
+        }
+        if !self.ambient_set.allows(direct_mod) {
+            return;
+        }
+        let caustic = ray.rtype & rtype::SPECULAR != 0;
+        for h in &mut self.heaps {
+            let wanted = match h.kind {
+                PmapType::Direct => ray.level == 0,
+                PmapType::Global | PmapType::PreComp => ray.level > 0,
+                PmapType::Caustic => ray.level > 0 && caustic,
+                _ => false,
+            };
+            if !wanted || h.rng.next() > h.ratio {
+                continue;
+            }
+            let flux = color / if h.ratio != 0.0 { h.ratio } else { 1.0 };
+            let p = ray.point;
+            let n = ray.normal;
+            h.photons.push(Photon {
+                pos: [p.x as f32, p.y as f32, p.z as f32],
+                norm: [(127.0 * n.x) as i8, (127.0 * n.y) as i8, (127.0 * n.z) as i8],
+                flags: (caustic as u8) << 2,
+                flux: rgbe_f32([flux.x as f32, flux.y as f32, flux.z as f32]),
+                primary: 0,
+            });
+        }
+    }
+
+    /// A cosine-weighted direction about `n` (`diffPhotonScatter`).
+    fn diffuse_dir(&mut self, n: Vec3) -> Vec3 {
+        let cos2 = self.rngs.scatter.next();
+        let (cos_t, sin_t) = (cos2.sqrt(), (1.0 - cos2).sqrt());
+        let phi = 2.0 * PI * self.rngs.scatter.next();
+        let (u, v) = frame(n);
+        (u * (phi.cos() * sin_t) + v * (phi.sin() * sin_t) + n * cos_t).normalize_or_zero()
+    }
+
+    /// plastic, metal, trans (`normalPhotonScatter`).
+    fn normal(&mut self, ray: &mut Ray, obj: usize, color: Color, m: &crate::material::Normal, omod: Option<usize>) -> Option<InFlight> {
+        let trans_kind = m.kind == NormalKind::Trans;
+        if ray.rod < 0.0 {
+            if !self.backface_visible && !trans_kind {
+                return None;
+            }
+            self.tracer.raytexture(ray, omod);
+            ray.flip_surface();
+        } else {
+            self.tracer.raytexture(ray, omod);
+        }
+        let mut alpha2 = m.rough * m.rough;
+        let pure = alpha2 <= FTINY;
+        let has_texture = ray.has_texture();
+        let (pnorm, pdot) = if has_texture { ray.perturbed_normal() } else { (ray.normal, ray.rod) };
+        let pdot = pdot.max(0.001);
+        let mcolor = m.color * ray.pcol;
+        let mut rspec = m.spec;
+        let fresnel = if pure && rspec > FTINY {
+            let f = (-5.85 * ray.rod).exp() - 0.00287989916;
+            rspec += f * (1.0 - rspec);
+            f
+        } else {
+            0.0
+        };
+        let (trans, tspec, tdiff) = if trans_kind {
+            let t = m.trans * (1.0 - rspec);
+            let ts = t * m.tspec;
+            (t, ts, t - ts)
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        let scolor = if rspec > FTINY {
+            if m.kind != NormalKind::Metal {
+                Color::splat(rspec)
+            } else if fresnel > FTINY {
+                let d = rspec * (1.0 - fresnel);
+                Color::splat(fresnel) + mcolor * d
+            } else {
+                mcolor * rspec
+            }
+        } else {
+            Color::ZERO
+        };
+        let rdiff = 1.0 - trans - rspec;
+        let avg = mean(mcolor);
+        let (prdiff, ptdiff, prspec, ptspec) = (avg * rdiff, avg * tdiff, mean(scolor), avg * tspec);
+        if prdiff > FTINY || ptdiff > FTINY {
+            self.store(ray, obj, color);
+        }
+        let xi = self.rngs.roulette.next();
+        let mut albedo = prdiff + ptdiff + prspec + ptspec;
+        if xi > albedo {
+            return None;
+        }
+        albedo -= prspec;
+        if xi > albedo {
+            let dir = if pure {
+                let mut v = ray.dir + pnorm * (2.0 * pdot);
+                if has_texture && v.dot(ray.normal) <= FTINY {
+                    v = ray.dir + ray.normal * (2.0 * ray.rod);
+                }
+                v
+            } else {
+                self.rough_reflection(ray, pnorm, alpha2)?
+            };
+            return self.next(ray, SPECREFL, dir, color, Some(scolor));
+        }
+        albedo -= ptspec;
+        if xi > albedo {
+            let prdir = ray.dir; // a texture's bend is not applied (Phong smoothing aside)
+            let dir = if pure {
+                prdir
+            } else {
+                alpha2 = alpha2.max(0.0);
+                self.rough_transmission(ray, pnorm, prdir, alpha2)?
+            };
+            return self.next(ray, SPECTRANS, dir, color, Some(mcolor));
+        }
+        albedo -= prdiff;
+        if xi > albedo {
+            let n = if has_texture { pnorm } else { ray.normal };
+            let dir = self.diffuse_dir(n);
+            return self.next(ray, DIFFREFL, dir, color, Some(mcolor));
+        }
+        ray.flip_surface();
+        let n = if has_texture { -pnorm } else { ray.normal };
+        let dir = self.diffuse_dir(n);
+        self.next(ray, DIFFTRANS, dir, color, Some(mcolor))
+    }
+
+    /// A Gaussian-rough reflection about `pnorm` (`isoSpecPhotonScatter`).
+    fn rough_reflection(&mut self, ray: &Ray, pnorm: Vec3, alpha2: f64) -> Option<Vec3> {
+        let (u, v) = frame(pnorm);
+        for _ in 0..MAX_ITER {
+            let phi = 2.0 * PI * self.rngs.scatter.next();
+            let d2 = self.rngs.scatter.next();
+            let d = if d2 <= FTINY { 1.0 } else { (alpha2 * -d2.ln()).sqrt() };
+            let h = pnorm + (u * phi.cos() + v * phi.sin()) * d;
+            let k = -2.0 * h.dot(ray.dir) / (1.0 + d * d);
+            let dir = ray.dir + h * k;
+            if dir.dot(ray.normal) > FTINY {
+                return Some(dir);
+            }
+        }
+        None
+    }
+
+    /// A Gaussian-rough transmission about `prdir`.
+    fn rough_transmission(&mut self, ray: &Ray, pnorm: Vec3, prdir: Vec3, alpha2: f64) -> Option<Vec3> {
+        let (u, v) = frame(pnorm);
+        for _ in 0..MAX_ITER {
+            let phi = 2.0 * PI * self.rngs.scatter.next();
+            let d2 = self.rngs.scatter.next();
+            let d = if d2 <= FTINY { 1.0 } else { (-d2.ln() * alpha2).sqrt() };
+            let dir = prdir + (u * phi.cos() + v * phi.sin()) * d;
+            if dir.dot(ray.normal) < -FTINY {
+                return Some(dir.normalize_or_zero());
+            }
+        }
+        None
+    }
+
+    /// mirror (`mirrorPhotonScatter`): the back is black.
+    fn mirror(&mut self, ray: &mut Ray, color: Color, mcolor: Color, omod: Option<usize>) -> Option<InFlight> {
+        if ray.rod < 0.0 {
+            return None;
+        }
+        self.tracer.raytexture(ray, omod);
+        let mcolor = mcolor * ray.pcol;
+        if self.rngs.roulette.next() > mean(mcolor) {
+            return None;
+        }
+        let mut dir = ray.dir + ray.normal * (2.0 * ray.rod);
+        if ray.has_texture() {
+            let (pn, pdot) = ray.perturbed_normal();
+            let d = ray.dir + pn * (2.0 * pdot);
+            if d.dot(ray.normal) > FTINY {
+                dir = d;
+            }
+        }
+        self.next(ray, SPECREFL, dir, color, Some(mcolor))
+    }
+
+    /// glass (`glassPhotonScatter`).
+    fn glass(&mut self, ray: &mut Ray, color: Color, t: Color, index: f64, omod: Option<usize>) -> Option<InFlight> {
+        self.tracer.raytexture(ray, omod);
+        if ray.rod < 0.0 {
+            ray.flip_surface();
+        }
+        let has_texture = ray.has_texture();
+        let (pnorm, pdot) = if has_texture { ray.perturbed_normal() } else { (ray.normal, ray.rod) };
+        let n = index;
+        let mcolor = t * ray.pcol;
+        let cos2 = ((1.0 - 1.0 / (n * n)) + (pdot / n).powi(2)).sqrt();
+        let mcolor = Color::new(mcolor.x.powf(1.0 / cos2), mcolor.y.powf(1.0 / cos2), mcolor.z.powf(1.0 / cos2));
+        let r1e = ((pdot - n * cos2) / (pdot + n * cos2)).powi(2);
+        let r1m = ((1.0 / pdot - n / cos2) / (1.0 / pdot + n / cos2)).powi(2);
+        let per = |d: f64| {
+            let d2 = d * d;
+            let (r1ed2, r1md2) = (r1e * r1e * d2, r1m * r1m * d2);
+            let tr = 0.5 * d * ((1.0 - r1e).powi(2) / (1.0 - r1ed2) + (1.0 - r1m).powi(2) / (1.0 - r1md2));
+            let rf = 0.5 * (r1e * (1.0 + (1.0 - 2.0 * r1e) * d2) / (1.0 - r1ed2) + r1m * (1.0 + (1.0 - 2.0 * r1m) * d2) / (1.0 - r1md2));
+            (tr, rf)
+        };
+        let (tx, rx) = per(mcolor.x);
+        let (ty, ry) = per(mcolor.y);
+        let (tz, rz) = per(mcolor.z);
+        let ptrans = (tx + ty + tz) / 3.0;
+        let mut albedo = (rx + ry + rz) / 3.0 + ptrans;
+        let xi = self.rngs.roulette.next();
+        if xi > albedo {
+            return None;
+        }
+        albedo -= ptrans;
+        if xi > albedo {
+            let mut dir = ray.dir;
+            if has_texture {
+                let d = ray.dir + ray.pert * (2.0 * (1.0 - n));
+                if d.length() > 0.0 {
+                    dir = d;
+                }
+            }
+            self.next(ray, SPECTRANS, dir, color, Some(mcolor))
+        } else {
+            let dir = ray.dir + pnorm * (2.0 * pdot);
+            self.next(ray, SPECREFL, dir, color, Some(mcolor))
+        }
+    }
+}
