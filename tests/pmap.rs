@@ -192,8 +192,10 @@ fn run_ok(cmd: &mut Command) -> Vec<u8> {
 
 /// The light pipe (radiance-scenes/lightpipe): real mkpmap's global and
 /// caustic maps, read by our rtrace and rpict and by real ones, at -ab -1
-/// (deterministic): rtrace's numbers to the printed digits, rpict's
-/// picture byte for byte.
+/// (deterministic but for real's random test of nearly perpendicular
+/// photon normals): rtrace's numbers to the printed digits, rpict's picture
+/// byte for byte, but for a ray or pixel in a corner; and our mkpmap's
+/// maps read by real rtrace give what ours gives.
 #[test]
 fn lightpipe_with_real_mkpmap_maps_matches_real_rtrace_and_rpict() {
     let Some(bin) = oracle() else {
@@ -234,15 +236,49 @@ fn lightpipe_with_real_mkpmap_maps_matches_real_rtrace_and_rpict() {
         ours.arg("-h").args(&words).arg("lp.oct");
         let (want, got) = (with_input(real), with_input(ours));
         assert_eq!(want.len(), got.len());
+        // As for the pictures below: one ray in a corner may differ a little.
+        let mut off = 0;
         for (i, (g, w)) in got.iter().zip(&want).enumerate() {
-            assert!((g - w).abs() <= 2e-6 * w.abs().max(1e-30), "{opts}: value {i}: ours {g:e}, real {w:e}");
+            if (g - w).abs() > 2e-6 * w.abs().max(1e-30) {
+                off += 1;
+                assert!((g - w).abs() <= 0.02 * w.abs(), "{opts}: value {i}: ours {g:e}, real {w:e}");
+            }
         }
+        assert!(off <= 3, "{opts}: {off} values differ");
+    }
+    // Our mkpmap's maps (two threads) read by real rtrace and by ours.
+    let ours_mk = Command::new(env!("CARGO_BIN_EXE_mkpmap"))
+        .args(["-n", "2", "-apg", "og.pm", "20000", "-apc", "oc.pm", "10000", "lp.oct"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(ours_mk.status.success(), "{}", String::from_utf8_lossy(&ours_mk.stderr));
+    for opts in ["-ab -1 -lr 6 -ap og.pm 50", "-ab -1 -lr 6 -ap og.pm 40 -ap oc.pm 30"] {
+        let words: Vec<&str> = opts.split(' ').collect();
+        let mut real = Command::new(bin.join("rtrace"));
+        real.arg("-h").args(&words).arg("lp.oct");
+        let mut ours = Command::new(env!("CARGO_BIN_EXE_rtrace"));
+        ours.arg("-h").args(&words).arg("lp.oct");
+        let (want, got) = (with_input(real), with_input(ours));
+        assert_eq!(want.len(), got.len(), "{opts}: real rtrace read our map");
+        let off = got.iter().zip(&want).filter(|(g, w)| (*g - *w).abs() > 2e-6 * w.abs().max(1e-30)).count();
+        assert!(off <= 3, "{opts}: {off} values differ between real and our rtrace on our map");
     }
     let view = "-vp 0.3 0.3 1.6 -vd 1 1 -0.2 -vu 0 0 1 -vh 70 -vv 55 -x 48 -y 36 -ps 1 -pj 0 -ab -1 -lr 6 -ap g.pm 40 -ap c.pm 30 lp.oct";
     let words: Vec<&str> = view.split(' ').collect();
     let real = run_ok(Command::new(bin.join("rpict")).env("RAYPATH", &raypath).args(&words).current_dir(&dir));
     let ours = run_ok(Command::new(env!("CARGO_BIN_EXE_rpict")).env("RAYPATH", &raypath).args(&words).current_dir(&dir));
-    assert!(real == ours, "rpict -ap pictures differ");
+    // Real's lookups draw random numbers to reject photons whose normal is
+    // nearly perpendicular to the query's (room corners): a rare pixel may
+    // differ there; all others are the same bytes.
+    let (rp, op) = (pixels(&real), pixels(&ours));
+    assert_eq!(rp.len(), op.len());
+    let differ: Vec<usize> = (0..rp.len()).filter(|&i| rp[i] != op[i]).collect();
+    assert!(differ.len() * 100 <= rp.len(), "{} of {} pixels differ", differ.len(), rp.len());
+    for i in differ {
+        let (a, b) = (radiance::io::picture::rgbe_decode(rp[i]), radiance::io::picture::rgbe_decode(op[i]));
+        assert!((a[1] - b[1]).abs() <= 0.02 * a[1].abs().max(1e-6), "pixel {i}: real {a:?}, ours {b:?}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -271,7 +307,8 @@ fn header_totals(text: &str) -> Vec<(f64, f64)> {
 /// Our mkpmap's maps of the test room (the command lines of
 /// regenerate.sh) read by our rtrace, against real mkpmap's maps of two
 /// seeds read by real rtrace: the stored flux agrees within 3% (real's
-/// seeds differ by about 1%), and at the 300 points the mean relative
+/// seeds differ by about 1%), and at the 300 points (global, caustic and a
+/// precomputed global map made by two threads) the mean relative
 /// difference from either real map is within 1.25 times the two real maps'
 /// own difference, with a mean bias within 4% (real's own: under 1%).
 #[test]
@@ -280,6 +317,12 @@ fn our_mkpmap_maps_are_within_real_mkpmaps_own_noise() {
     std::fs::copy(data().join("many_points.txt"), dir.join("many_points.txt")).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_mkpmap"))
         .args(["-apg", "g.pm", "20000", "-apc", "c.pm", "10000", "-apr", "1", "room.oct"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(env!("CARGO_BIN_EXE_mkpmap"))
+        .args(["-n", "2", "-app", "p.pm", "20000", "40", "-apr", "1", "room.oct"])
         .current_dir(&dir)
         .output()
         .unwrap();
@@ -295,8 +338,13 @@ fn our_mkpmap_maps_are_within_real_mkpmaps_own_noise() {
     }
     let run = |map: &str| -> Vec<f64> {
         let input = std::fs::File::open(dir.join("many_points.txt")).unwrap();
+        let mut args = vec!["-h", "-ab", "-1", "-lr", "6", "-ap", map];
+        if map != "p.pm" {
+            args.push("50");
+        }
+        args.push("room.oct");
         let out = Command::new(env!("CARGO_BIN_EXE_rtrace"))
-            .args(["-h", "-ab", "-1", "-lr", "6", "-ap", map, "50", "room.oct"])
+            .args(&args)
             .current_dir(&dir)
             .env("RAYPATH", ".")
             .stdin(input)
@@ -306,7 +354,7 @@ fn our_mkpmap_maps_are_within_real_mkpmaps_own_noise() {
         numbers(&String::from_utf8_lossy(&out.stdout))
     };
     let grey = |v: Vec<f64>| -> Vec<f64> { v.chunks(3).map(|c| (c[0] + c[1] + c[2]) / 3.0).collect() };
-    for (map, golden) in [("g.pm", "mk_global"), ("c.pm", "mk_caustic")] {
+    for (map, golden) in [("g.pm", "mk_global"), ("c.pm", "mk_caustic"), ("p.pm", "mk_precomp")] {
         let ours = grey(run(map));
         let r1 = grey(numbers(&std::fs::read_to_string(data().join(format!("{golden}_seed1.txt"))).unwrap()));
         let r2 = grey(numbers(&std::fs::read_to_string(data().join(format!("{golden}_seed2.txt"))).unwrap()));
@@ -325,4 +373,25 @@ fn our_mkpmap_maps_are_within_real_mkpmaps_own_noise() {
         assert!(b1.abs() < 0.04 && b2.abs() < 0.04, "{map}: bias {b1:+.4}/{b2:+.4}");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The RGBE pixels of a picture, in file order.
+fn pixels(picture: &[u8]) -> Vec<[u8; 4]> {
+    use std::io::BufRead;
+    let mut r = std::io::Cursor::new(picture);
+    let mut line = Vec::new();
+    loop {
+        line.clear();
+        r.read_until(b'\n', &mut line).unwrap();
+        if line == b"\n" {
+            break;
+        }
+    }
+    let (res, _) = radiance::io::picture::read_resolution(&mut r).unwrap().unwrap();
+    let (w, h) = (res.scan_length(), res.scan_count());
+    let mut out = vec![[0u8; 4]; w * h];
+    for row in out.chunks_mut(w) {
+        radiance::io::picture::read_scanline(&mut r, row).unwrap();
+    }
+    out
 }

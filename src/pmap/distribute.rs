@@ -254,7 +254,8 @@ fn precompute(map: PhotonMapFile, gather: usize, s: &Settings, command: &str) ->
     let num = (s.final_gather * n as f64) as usize;
     let mut rng = Rand48::seeded(MAP_STATE, s.seed);
     let mut normal_rng = Rand48::seeded(SCATTER_STATE, s.seed);
-    let source = LoadedMap::new(map, String::new(), gather.min(n.saturating_sub(1)).max(1), 0.0);
+    // The photons as a global map: density estimates, not nearest photons.
+    let source = LoadedMap::new(PhotonMapFile { kind: PmapType::Global, ..map }, String::new(), gather.min(n.saturating_sub(1)).max(1), 0.0);
     let mut out = Vec::with_capacity(num);
     for i in 0..num {
         let idx = ((i as f64 + rng.next()) / s.final_gather) as usize;

@@ -46,10 +46,12 @@ CASES
 # difference is the maps' own noise, which ours must stay within
 # (tests/pmap.rs makes our maps with the same command lines).
 for seed in 1 2; do
-    rm -f mk_g$seed.pm mk_c$seed.pm
+    rm -f mk_g$seed.pm mk_c$seed.pm mk_p$seed.pm
     $RADIANCE_BIN/mkpmap -apg mk_g$seed.pm 20000 -apc mk_c$seed.pm 10000 -apr $seed room.oct
+    $RADIANCE_BIN/mkpmap -app mk_p$seed.pm 20000 40 -apr $seed room.oct
+    $RADIANCE_BIN/rtrace -h -ab -1 -lr 6 -ap mk_p$seed.pm room.oct < many_points.txt > mk_precomp_seed$seed.txt
     $RADIANCE_BIN/rtrace -h -ab -1 -lr 6 -ap mk_g$seed.pm 50 room.oct < many_points.txt > mk_global_seed$seed.txt
     $RADIANCE_BIN/rtrace -h -ab -1 -lr 6 -ap mk_c$seed.pm 50 room.oct < many_points.txt > mk_caustic_seed$seed.txt
     $RADIANCE_BIN/getinfo mk_g$seed.pm mk_c$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > mk_header_seed$seed.txt
-    rm -f mk_g$seed.pm mk_c$seed.pm
+    rm -f mk_g$seed.pm mk_c$seed.pm mk_p$seed.pm
 done
