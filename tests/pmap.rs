@@ -13,7 +13,7 @@ fn data() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pmap")
 }
 
-const MAPS: &[&str] = &["global.pm", "global2.pm", "caustic.pm", "precomp.pm"];
+const MAPS: &[&str] = &["global.pm", "global2.pm", "caustic.pm", "precomp.pm", "direct.pm"];
 
 #[test]
 fn real_maps_read_and_write_back_byte_for_byte() {
@@ -87,7 +87,7 @@ fn rtrace_with_real_maps_gives_real_rtraces_numbers() {
     let dir = workdir("rtrace");
     let mut failures = Vec::new();
     let det = cases("det");
-    assert!(det.len() >= 7);
+    assert!(det.len() >= 8);
     for (name, opts) in &det {
         let want = numbers(&std::fs::read_to_string(data().join(format!("det_{name}.txt"))).unwrap());
         // One thread follows real's sequence of adaptive search radii; two

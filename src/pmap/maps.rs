@@ -27,6 +27,8 @@ pub struct PhotonMaps {
     pub global: Option<LoadedMap>,
     pub precomp: Option<LoadedMap>,
     pub caustic: Option<LoadedMap>,
+    /// Direct photons replace the direct calculation (for validation).
+    pub direct: Option<LoadedMap>,
     /// `-ab` < 0: global irradiance straight at primary hits.
     pub preview: bool,
 }
@@ -68,7 +70,6 @@ impl PhotonMaps {
             let refuse = |what: &str| Err(Error::unsupported(format!("photon map file {}: {what} are not built yet", p.file)));
             match kind {
                 PmapType::Volume => return refuse("volume photon maps (participating media)"),
-                PmapType::Direct => return refuse("direct photon maps"),
                 PmapType::Contrib => return refuse("contribution photon maps"),
                 _ => {}
             }
@@ -89,6 +90,7 @@ impl PhotonMaps {
             let slot = match kind {
                 PmapType::Global => &mut maps.global,
                 PmapType::PreComp => &mut maps.precomp,
+                PmapType::Direct => &mut maps.direct,
                 _ => &mut maps.caustic,
             };
             if slot.is_some() {

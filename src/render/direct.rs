@@ -143,6 +143,18 @@ impl Tracer<'_> {
     /// Add the direct contribution of all light sources to `r`, weighting
     /// each sample by the material's coefficient function.
     pub fn direct(&mut self, r: &mut Ray, material: &dyn DirectCoefficient) {
+        if let Some(m) = &self.rs.photon_maps.direct {
+            // A direct photon map replaces the calculation: the material's
+            // coefficient toward its normal over the hemisphere, times the
+            // photons' irradiance (source.c `multDirectPmap`). As in
+            // Radiance, this replaces what the ray had gathered so far.
+            let coef = material.coefficient(r.normal, std::f64::consts::PI);
+            let (p, n) = (r.point, r.normal);
+            let mut random = || self.uniform();
+            let e = m.irradiance([p.x, p.y, p.z], [n.x, n.y, n.z], false, &mut random);
+            r.value = coef * crate::Color::new(e[0] as f64, e[1] as f64, e[2] as f64);
+            return;
+        }
         let depth = self.buffers.depth;
         if self.buffers.levels.len() <= depth {
             self.buffers.levels.push(Default::default());
