@@ -228,15 +228,16 @@ fn lightpipe_with_real_mkpmap_maps_matches_real_rtrace_and_rpict() {
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         numbers(&String::from_utf8_lossy(&out.stdout))
     };
-    for opts in ["-ab -1 -lr 6 -ap g.pm 50", "-ab -1 -lr 6 -ap g.pm 40 -ap c.pm 30", "-ab -1 -lr 6 -ap g.pm 50 -am 0.1"] {
+    // Real's and our rtrace with `opts`: all values to the printed digits
+    // but (as for the pictures below) up to three rays in corners, within 2%.
+    let compare = |opts: &str| {
         let words: Vec<&str> = opts.split(' ').collect();
         let mut real = Command::new(bin.join("rtrace"));
         real.arg("-h").args(&words).arg("lp.oct");
         let mut ours = Command::new(env!("CARGO_BIN_EXE_rtrace"));
         ours.arg("-h").args(&words).arg("lp.oct");
         let (want, got) = (with_input(real), with_input(ours));
-        assert_eq!(want.len(), got.len());
-        // As for the pictures below: one ray in a corner may differ a little.
+        assert_eq!(want.len(), got.len(), "{opts}");
         let mut off = 0;
         for (i, (g, w)) in got.iter().zip(&want).enumerate() {
             if (g - w).abs() > 2e-6 * w.abs().max(1e-30) {
@@ -245,6 +246,9 @@ fn lightpipe_with_real_mkpmap_maps_matches_real_rtrace_and_rpict() {
             }
         }
         assert!(off <= 3, "{opts}: {off} values differ");
+    };
+    for opts in ["-ab -1 -lr 6 -ap g.pm 50", "-ab -1 -lr 6 -ap g.pm 40 -ap c.pm 30", "-ab -1 -lr 6 -ap g.pm 50 -am 0.1"] {
+        compare(opts);
     }
     // Our mkpmap's maps (two threads) read by real rtrace and by ours.
     let ours_mk = Command::new(env!("CARGO_BIN_EXE_mkpmap"))
@@ -254,15 +258,7 @@ fn lightpipe_with_real_mkpmap_maps_matches_real_rtrace_and_rpict() {
         .unwrap();
     assert!(ours_mk.status.success(), "{}", String::from_utf8_lossy(&ours_mk.stderr));
     for opts in ["-ab -1 -lr 6 -ap og.pm 50", "-ab -1 -lr 6 -ap og.pm 40 -ap oc.pm 30"] {
-        let words: Vec<&str> = opts.split(' ').collect();
-        let mut real = Command::new(bin.join("rtrace"));
-        real.arg("-h").args(&words).arg("lp.oct");
-        let mut ours = Command::new(env!("CARGO_BIN_EXE_rtrace"));
-        ours.arg("-h").args(&words).arg("lp.oct");
-        let (want, got) = (with_input(real), with_input(ours));
-        assert_eq!(want.len(), got.len(), "{opts}: real rtrace read our map");
-        let off = got.iter().zip(&want).filter(|(g, w)| (*g - *w).abs() > 2e-6 * w.abs().max(1e-30)).count();
-        assert!(off <= 3, "{opts}: {off} values differ between real and our rtrace on our map");
+        compare(opts);
     }
     let view = "-vp 0.3 0.3 1.6 -vd 1 1 -0.2 -vu 0 0 1 -vh 70 -vv 55 -x 48 -y 36 -ps 1 -pj 0 -ab -1 -lr 6 -ap g.pm 40 -ap c.pm 30 lp.oct";
     let words: Vec<&str> = view.split(' ').collect();

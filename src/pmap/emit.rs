@@ -6,6 +6,7 @@
 //! sampled emission distribution), and photons leave it in proportion.
 //! Photon ports and patterned emitters are not built: they are refused.
 
+use super::perpendicular;
 use super::random::Rand48;
 use crate::color::mean;
 use crate::light::source::{LightSource, SourceFlags};
@@ -69,22 +70,6 @@ pub struct Emitted {
     pub dir: Vec3,
     pub color: Color,
     pub rmax: f64,
-}
-
-/// An axis perpendicular to `w`: the first of x, y, z whose cross product
-/// with it is not degenerate (Radiance's loop over unit vectors).
-fn perpendicular(w: Vec3) -> (Vec3, Vec3) {
-    for i in 0..3 {
-        let mut e = Vec3::ZERO;
-        e[i] = 1.0;
-        let u = e.cross(w);
-        let len = u.length();
-        if len >= FTINY {
-            let u = u / len;
-            return (u, w.cross(u));
-        }
-    }
-    (Vec3::X, Vec3::Y)
 }
 
 impl SourceEmitter {

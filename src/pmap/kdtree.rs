@@ -65,120 +65,108 @@ fn dist2(a: &[f32; 3], b: &[f32; 3]) -> f32 {
     d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
 }
 
-/// Find up to `q.k` nearest photons within `max_dist2` (squared; lowered
-/// as the queue fills) into `queue` (`kdT_FindNearest` from the root).
-pub fn find_nearest(photons: &[Photon], q: &mut Query, max_dist2: &mut f32, queue: &mut SearchQueue) {
-    queue.tail = 0;
-    if !photons.is_empty() {
-        nearest(photons, q, max_dist2, queue, 1);
-    }
-}
-
-fn nearest(photons: &[Photon], q: &mut Query, max_dist2: &mut f32, sq: &mut SearchQueue, node: usize) {
+/// Visit the nodes whose subtree may hold a photon within `max_dist2` of
+/// `pos`, as Radiance does: the nearer child's subtree first, the other if
+/// its splitting plane is within the (current) radius, then the node.
+fn walk(photons: &[Photon], pos: &[f32; 3], max_dist2: &mut f32, node: usize, visit: &mut dyn FnMut(usize, &mut f32)) {
     let n = photons.len();
     let p = &photons[node - 1];
     let axis = p.axis();
-    let d = q.pos[axis] - p.pos[axis];
+    let d = pos[axis] - p.pos[axis];
     let d2 = d * d;
     let (left, right) = (node << 1, (node << 1) + 1);
     if d < 0.0 {
         if left <= n {
-            nearest(photons, q, max_dist2, sq, left);
+            walk(photons, pos, max_dist2, left, visit);
         }
         if d2 < *max_dist2 && left < n {
-            nearest(photons, q, max_dist2, sq, right);
+            walk(photons, pos, max_dist2, right, visit);
         }
     } else {
         if left < n {
-            nearest(photons, q, max_dist2, sq, right);
+            walk(photons, pos, max_dist2, right, visit);
         }
         if d2 < *max_dist2 && left <= n {
-            nearest(photons, q, max_dist2, sq, left);
+            walk(photons, pos, max_dist2, left, visit);
         }
     }
-    if let Some(norm) = &q.norm {
-        if !faces(norm, p, q.random) {
+    visit(node - 1, max_dist2);
+}
+
+/// Find up to `q.k` nearest photons within `max_dist2` (squared; lowered
+/// as the queue fills) into `queue` (`kdT_FindNearest` from the root).
+pub fn find_nearest(photons: &[Photon], q: &mut Query, max_dist2: &mut f32, sq: &mut SearchQueue) {
+    sq.tail = 0;
+    if photons.is_empty() {
+        return;
+    }
+    let pos = q.pos;
+    walk(photons, &pos, max_dist2, 1, &mut |i, max_dist2| {
+        let p = &photons[i];
+        if let Some(norm) = &q.norm {
+            if !faces(norm, p, q.random) {
+                return;
+            }
+        }
+        if q.caustic_only && !p.caustic() {
             return;
         }
-    }
-    if q.caustic_only && !p.caustic() {
-        return;
-    }
-    let d2 = dist2(&q.pos, &p.pos);
-    if d2 >= *max_dist2 {
-        return;
-    }
-    let size = sq.len(q.k);
-    let found = Found { idx: (node - 1) as u32, dist2: d2 };
-    let heap = &mut sq.nodes;
-    if sq.tail < size {
-        // Not full: append and sift up.
-        sq.tail += 1;
-        let mut i = sq.tail;
-        while i > 1 && heap[(i >> 1) - 1].dist2 <= d2 {
-            heap[i - 1] = heap[(i >> 1) - 1];
-            i >>= 1;
+        let d2 = dist2(&q.pos, &p.pos);
+        if d2 >= *max_dist2 {
+            return;
         }
-        heap[i - 1] = found;
-        if sq.tail >= size {
+        let size = sq.len(q.k);
+        let found = Found { idx: i as u32, dist2: d2 };
+        let heap = &mut sq.nodes;
+        if sq.tail < size {
+            // Not full: append and sift up.
+            sq.tail += 1;
+            let mut i = sq.tail;
+            while i > 1 && heap[(i >> 1) - 1].dist2 <= d2 {
+                heap[i - 1] = heap[(i >> 1) - 1];
+                i >>= 1;
+            }
+            heap[i - 1] = found;
+            if sq.tail >= size {
+                *max_dist2 = heap[0].dist2;
+            }
+        } else {
+            // Full: replace the furthest and sift down.
+            let mut i = 1;
+            while i <= size >> 1 {
+                let mut j = i << 1;
+                if j < size && heap[j - 1].dist2 < heap[j].dist2 {
+                    j += 1;
+                }
+                if d2 >= heap[j - 1].dist2 {
+                    break;
+                }
+                heap[i - 1] = heap[j - 1];
+                i = j;
+            }
+            heap[i - 1] = found;
             *max_dist2 = heap[0].dist2;
         }
-    } else {
-        // Full: replace the furthest and sift down.
-        let mut i = 1;
-        while i <= size >> 1 {
-            let mut j = i << 1;
-            if j < size && heap[j - 1].dist2 < heap[j].dist2 {
-                j += 1;
-            }
-            if d2 >= heap[j - 1].dist2 {
-                break;
-            }
-            heap[i - 1] = heap[j - 1];
-            i = j;
-        }
-        heap[i - 1] = found;
-        *max_dist2 = heap[0].dist2;
-    }
+    });
 }
 
 /// The single nearest photon facing the query within `max_dist2`
 /// (`kdT_Find1Nearest`), or None.
 pub fn find_one(photons: &[Photon], q: &mut Query, max_dist2: &mut f32) -> Option<usize> {
     let mut best = None;
-    if !photons.is_empty() {
-        one(photons, q, max_dist2, &mut best, 1);
+    if photons.is_empty() {
+        return best;
     }
+    let pos = q.pos;
+    walk(photons, &pos, max_dist2, 1, &mut |i, max_dist2| {
+        let p = &photons[i];
+        let d2 = dist2(&q.pos, &p.pos);
+        if d2 < *max_dist2 && q.norm.as_ref().is_none_or(|norm| faces(norm, p, q.random)) {
+            *max_dist2 = d2;
+            best = Some(i);
+        }
+    });
     best
-}
-
-fn one(photons: &[Photon], q: &mut Query, max_dist2: &mut f32, best: &mut Option<usize>, node: usize) {
-    let n = photons.len();
-    let p = &photons[node - 1];
-    let axis = p.axis();
-    let d = q.pos[axis] - p.pos[axis];
-    let d2 = d * d;
-    let (left, right) = (node << 1, (node << 1) + 1);
-    if d < 0.0 {
-        if left <= n {
-            one(photons, q, max_dist2, best, left);
-        }
-        if d2 < *max_dist2 && left < n {
-            one(photons, q, max_dist2, best, right);
-        }
-    } else {
-        if left < n {
-            one(photons, q, max_dist2, best, right);
-        }
-        if d2 < *max_dist2 && left <= n {
-            one(photons, q, max_dist2, best, left);
-        }
-    }
-    let d2 = dist2(&q.pos, &p.pos);
-    if d2 < *max_dist2 && q.norm.as_ref().is_none_or(|norm| faces(norm, p, q.random)) {
-        *max_dist2 = d2;
-        *best = Some(node - 1);
-    }
 }
 
 #[cfg(test)]

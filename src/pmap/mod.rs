@@ -94,3 +94,20 @@ impl Photon {
         crate::io::picture::rgbe_decode(self.flux)
     }
 }
+
+/// Two unit axes completing a frame about unit `w`: u from the first of
+/// x, y, z whose cross product with `w` does not vanish, then w × u
+/// (Radiance's loop over unit vectors before `fcross`).
+pub(crate) fn perpendicular(w: crate::Vec3) -> (crate::Vec3, crate::Vec3) {
+    for i in 0..3 {
+        let mut e = crate::Vec3::ZERO;
+        e[i] = 1.0;
+        let u = e.cross(w);
+        let len = u.length();
+        if len >= crate::FTINY {
+            let u = u / len;
+            return (u, w.cross(u));
+        }
+    }
+    (crate::Vec3::X, crate::Vec3::Y)
+}

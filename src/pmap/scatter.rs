@@ -7,6 +7,7 @@
 //! emitters (which absorb) are built; a photon meeting any other material
 //! stops the run with an error naming it.
 
+use super::perpendicular as frame;
 use super::random::Rand48;
 use super::{Photon, PmapType};
 use crate::ambient::compute::AmbientSet;
@@ -69,21 +70,6 @@ struct InFlight {
 fn color_norm(c: Color) -> Color {
     let m = mean(c);
     if m == 0.0 { c } else { c / m }
-}
-
-/// An axis perpendicular to `n` and the third of the frame.
-fn frame(n: Vec3) -> (Vec3, Vec3) {
-    for i in 0..3 {
-        let mut e = Vec3::ZERO;
-        e[i] = 1.0;
-        let u = e.cross(n);
-        let l = u.length();
-        if l >= FTINY {
-            let u = u / l;
-            return (u, n.cross(u));
-        }
-    }
-    (Vec3::X, Vec3::Y)
 }
 
 impl PhotonTracer<'_> {
