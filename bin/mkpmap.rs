@@ -2,7 +2,8 @@
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    radiance::error::set_progname(args.first().map(String::as_str).unwrap_or("mkpmap"));
+    // Real mkpmap's messages name no program.
+    radiance::error::set_progname("");
     let result = radiance::mkpmap::run(&args).map(|text| {
         if let Some(t) = text {
             print!("{t}");

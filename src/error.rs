@@ -109,7 +109,7 @@ pub fn warnings_enabled() -> bool {
 /// Print `prog: warning - message` unless warnings are off.
 pub fn warning(message: impl fmt::Display) {
     if warnings_enabled() {
-        eprintln!("{}: warning - {message}", progname());
+        eprintln!("{}warning - {message}", prefix());
     }
 }
 
@@ -122,8 +122,17 @@ pub fn report(err: &Error) -> i32 {
         Kind::Internal => "internal",
         Kind::User | Kind::Unsupported => "fatal",
     };
-    eprintln!("{}: {kind} - {}", progname(), err.message);
+    eprintln!("{}{kind} - {}", prefix(), err.message);
     err.exit_code()
+}
+
+/// `prog: ` before a message, or nothing for a tool that names none (real
+/// mkpmap prints its messages bare).
+fn prefix() -> String {
+    match progname() {
+        "" => String::new(),
+        p => format!("{p}: "),
+    }
 }
 
 /// Run a tool's body and exit with its code; a closed pipe ends quietly.

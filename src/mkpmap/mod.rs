@@ -134,7 +134,7 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
         let check = |len: usize, types: &str| -> Result<()> {
             if w.len() != len || !values_ok(&words, i, types) { Err(command_line_error(&w)) } else { Ok(()) }
         };
-        let unsupported = |what: &str| Err(Error::unsupported(format!("mkpmap: {w}: {what} are not built yet")));
+        let unsupported = |what: &str| Err(Error::unsupported(format!("mkpmap {w}: {what} are not built yet")));
         let flag = |cur: bool, at: usize| -> Result<bool> {
             match b.get(at) {
                 None => Ok(!cur),
@@ -162,15 +162,16 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
                     _ => PmapType::Contrib,
                 };
                 check(4, if kind == PmapType::PreComp { "ssi" } else { "ss" })?;
+                // Radiance names the word it stopped at.
                 let target = multiplier(&words[i + 2])?;
                 if target == 0 {
-                    return Err(bad());
+                    return Err(command_line_error(&words[i + 2]));
                 }
                 let mut gather = 0;
                 if kind == PmapType::PreComp {
                     gather = atoi(&words[i + 3]);
                     if gather == 0 {
-                        return Err(bad());
+                        return Err(command_line_error(&words[i + 3]));
                     }
                 }
                 match kind {
@@ -354,9 +355,9 @@ mod tests {
         assert_eq!(c.maps[1].gather, 50);
         assert_eq!((c.settings.seed, c.settings.threads), (7, 2));
         for (line, want) in [
-            ("mkpmap -apg g.pm 5 x.oct", "command line error at '-apg'"),
-            ("mkpmap -apv v.pm 100 x.oct", "mkpmap: -apv: volume photon maps (participating media) are not built yet"),
-            ("mkpmap -apo port x.oct", "mkpmap: -apo: photon ports are not built yet"),
+            ("mkpmap -apg g.pm 5 x.oct", "command line error at '5'"),
+            ("mkpmap -apv v.pm 100 x.oct", "mkpmap -apv: volume photon maps (participating media) are not built yet"),
+            ("mkpmap -apo port x.oct", "mkpmap -apo: photon ports are not built yet"),
             ("mkpmap -apg g.pm 100", "missing octree argument"),
             ("mkpmap -apD 0 x.oct", "predistrib factor must be > 0"),
         ] {
