@@ -391,3 +391,36 @@ fn pixels(picture: &[u8]) -> Vec<[u8; 4]> {
     }
     out
 }
+
+/// mkpmap's failures: one fatal line (after real's warning), exit 1,
+/// nothing written; a material photons cannot meet yet is named.
+#[test]
+fn mkpmap_fails_loudly_naming_what_is_missing() {
+    let dir = std::env::temp_dir().join(format!("pmap-mkfail-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenes = [
+        ("nolight", "void plastic w 0 0 5 .5 .5 .5 0 0\nw sphere s 0 0 4 0 0 0 1\n", "fatal - no light sources in distribPhotons"),
+        (
+            "diel",
+            "void dielectric d 0 0 5 .9 .9 .9 1.5 0\nvoid light l 0 0 3 10 10 10\nl sphere lamp 0 0 4 0 0 3 .2\nd sphere s 0 0 4 0 0 0 1\n\
+             void plastic w 0 0 5 .5 .5 .5 0 0\nw polygon f 0 0 12 -5 -5 -1 5 -5 -1 5 5 -1 -5 5 -1\n",
+            "fatal - mkpmap: dielectric \"d\" (the material of \"s\"): photon scattering by dielectric is not built yet",
+        ),
+    ];
+    for (name, text, want) in scenes {
+        std::fs::write(dir.join(format!("{name}.rad")), text).unwrap();
+        let oct = run_ok(Command::new(env!("CARGO_BIN_EXE_oconv")).arg(format!("{name}.rad")).current_dir(&dir));
+        std::fs::write(dir.join(format!("{name}.oct")), oct).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_mkpmap"))
+            .args(["-apg", "x.pm", "1k", &format!("{name}.oct")])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+        assert_eq!(err.lines().last(), Some(want), "{name}: {err}");
+        assert!(!dir.join("x.pm").exists(), "{name}: a map was written");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

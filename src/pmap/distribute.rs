@@ -96,6 +96,7 @@ pub fn distribute(rs: &RenderScene, requests: &[MapRequest], s: &Settings, comma
     }
     let emitters = emitters(rs, s.srcsizerat)?;
     if emitters.is_empty() {
+        crate::error::warning("no light sources found");
         return Err(Error::user("no light sources in distribPhotons"));
     }
     let threads = s.threads.max(1);
