@@ -354,13 +354,7 @@ fn our_mkpmap_maps_are_within_real_mkpmaps_own_noise() {
         let ours = grey(run(map));
         let r1 = grey(numbers(&std::fs::read_to_string(data().join(format!("{golden}_seed1.txt"))).unwrap()));
         let r2 = grey(numbers(&std::fs::read_to_string(data().join(format!("{golden}_seed2.txt"))).unwrap()));
-        let stats = |a: &[f64], b: &[f64]| {
-            let pairs: Vec<(f64, f64)> = a.iter().zip(b).filter(|(_, y)| **y > 1e-3).map(|(x, y)| (*x, *y)).collect();
-            let n = pairs.len() as f64;
-            let mean_abs = pairs.iter().map(|(x, y)| ((x - y) / y).abs()).sum::<f64>() / n;
-            let bias = pairs.iter().map(|(x, y)| (x - y) / y).sum::<f64>() / n;
-            (mean_abs, bias)
-        };
+        let stats = noise_stats;
         let (real_noise, real_bias) = stats(&r2, &r1);
         let (o1, b1) = stats(&ours, &r1);
         let (o2, b2) = stats(&ours, &r2);
@@ -423,4 +417,59 @@ fn mkpmap_fails_loudly_naming_what_is_missing() {
         assert!(!dir.join("x.pm").exists(), "{name}: a map was written");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Photon ports: our mkpmap through the window of tests/data/pmap/window.rad
+/// (sky and sun, `-apo winglass`), read by our rtrace, against real
+/// mkpmap's maps of two seeds read by real rtrace: stored flux within 3%
+/// (real's seeds differ by 1.5%), the mean relative difference at 200
+/// points within 1.25 times real's own (16%), the mean bias within 4%
+/// beyond real's own.
+#[test]
+fn photon_ports_are_within_real_mkpmaps_own_noise() {
+    let dir = workdir("ports");
+    for f in ["window.oct", "window_points.txt"] {
+        std::fs::copy(data().join(f), dir.join(f)).unwrap();
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_mkpmap"))
+        .args(["-n", "2", "-ds", "0.05", "-apg", "w.pm", "20000", "-apo", "winglass", "-apr", "1", "window.oct"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let m = parse_photon_map(&std::fs::read(dir.join("w.pm")).unwrap(), "w.pm").unwrap();
+    let ours = total_flux(m.photons.len() as f64, m.avg_flux.map(|v| v as f64));
+    let r1 = header_totals(&std::fs::read_to_string(data().join("win_header_seed1.txt")).unwrap())[0].1;
+    let r2 = header_totals(&std::fs::read_to_string(data().join("win_header_seed2.txt")).unwrap())[0].1;
+    println!("w.pm: flux {ours:.1}, real {r1:.1} / {r2:.1}");
+    assert!((ours - 0.5 * (r1 + r2)).abs() < 0.03 * r1, "stored flux {ours} against real {r1}/{r2}");
+    let input = std::fs::File::open(dir.join("window_points.txt")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        .args(["-h", "-ab", "-1", "-lr", "6", "-ap", "w.pm", "50", "window.oct"])
+        .current_dir(&dir)
+        .stdin(input)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let grey = |v: Vec<f64>| -> Vec<f64> { v.chunks(3).map(|c| (c[0] + c[1] + c[2]) / 3.0).collect() };
+    let got = grey(numbers(&String::from_utf8_lossy(&out.stdout)));
+    let real1 = grey(numbers(&std::fs::read_to_string(data().join("win_global_seed1.txt")).unwrap()));
+    let real2 = grey(numbers(&std::fs::read_to_string(data().join("win_global_seed2.txt")).unwrap()));
+    let (noise, real_bias) = noise_stats(&real2, &real1);
+    let (o1, b1) = noise_stats(&got, &real1);
+    let (o2, b2) = noise_stats(&got, &real2);
+    println!("w.pm: real seed 2 vs 1: {noise:.4} (bias {real_bias:+.4}); ours vs real 1: {o1:.4} ({b1:+.4}), vs real 2: {o2:.4} ({b2:+.4})");
+    assert!(o1 <= 1.25 * noise && o2 <= 1.25 * noise, "ours {o1:.4}/{o2:.4} against real's own {noise:.4}");
+    assert!(b1.abs().min(b2.abs()) < real_bias.abs() + 0.04, "bias {b1:+.4}/{b2:+.4} against real's own {real_bias:+.4}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Mean relative difference and mean signed relative difference of `a`
+/// from `b`, over the points where `b` is not black.
+fn noise_stats(a: &[f64], b: &[f64]) -> (f64, f64) {
+    let pairs: Vec<(f64, f64)> = a.iter().zip(b).filter(|(_, y)| **y > 1e-3).map(|(x, y)| (*x, *y)).collect();
+    let n = pairs.len() as f64;
+    let mean_abs = pairs.iter().map(|(x, y)| ((x - y) / y).abs()).sum::<f64>() / n;
+    let bias = pairs.iter().map(|(x, y)| (x - y) / y).sum::<f64>() / n;
+    (mean_abs, bias)
 }

@@ -500,6 +500,17 @@ fn dist2_line(p: Vec3, a: Vec3, b: Vec3) -> f64 {
     d1 - 0.25 * d2 * d2 / d
 }
 
+/// The source record of a photon port (a polygon or ring that emits, in
+/// mkpmap, the photons of the distant sources behind it: pmapsrc.c
+/// `getPhotonPorts` through `setsource`).
+pub fn port_source(o: &Object) -> Result<LightSource> {
+    match o.otype {
+        ObjType::Polygon => polygon_source(o, None),
+        ObjType::Ring => ring_source(o, None),
+        _ => Err(o.error("illegal photon port")),
+    }
+}
+
 fn polygon_source(o: &Object, rand: PerpRand<'_, '_>) -> Result<LightSource> {
     let f = Face::new(o)?;
     if f.area == 0.0 {

@@ -1,13 +1,13 @@
 //! mkpmap: make photon maps for an octree (Radiance 6's mkpmap.c command
 //! line): `-apg`, `-apc`, `-app`, `-apd` maps, with `-apD`, `-apM`, `-apm`/
 //! `-lr`, `-apr`, `-apP`, `-ae/-ai/-aE/-aI`, `-bv`, `-dp`, `-ds`, `-fo`,
-//! `-ld`, `-n`, `-t`, `-v`; the rest fails loudly naming itself (volume and
-//! contribution maps, photon ports, sensors, regions of interest,
-//! participating media, a diagnostics file).
+//! `-ld`, `-n`, `-t`, `-v`, photon ports `-apo`/`-apO`; the rest fails
+//! loudly naming itself (volume and contribution maps, sensors, regions of
+//! interest, participating media, a diagnostics file).
 
 use crate::options::args::{atof, atoi, command_line_error, values_ok};
 use crate::options::expand::expand_at;
-use crate::pmap::distribute::{distribute, MapRequest, Settings};
+use crate::pmap::distribute::{distribute, MapRequest, PortSpec, Settings};
 use crate::pmap::file::encode_photon_map;
 use crate::pmap::PmapType;
 use crate::render::options::ModifierList;
@@ -25,6 +25,8 @@ pub struct Command {
     pub clobber: bool,
     pub octree: String,
     pub ambient: ModifierList,
+    /// `-apo`/`-apO`: port modifier names and their orientation flags.
+    pub ports: Vec<(String, u8)>,
 }
 
 /// `parseMultiplier`: a count with an optional k/M/G suffix (one-character
@@ -113,6 +115,7 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
     let mut maps: Vec<MapRequest> = Vec::new();
     let mut clobber = false;
     let mut ambient = ModifierList::None;
+    let mut ports = Vec::new();
     let mut i = 1;
     while i < words.len() {
         expand_at(&mut words, i)?;
@@ -127,7 +130,7 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
             return Ok(Parsed::Print(defaults()));
         }
         if i == words.len() - 1 {
-            return finish(maps, s, clobber, w, ambient);
+            return finish(maps, s, clobber, w, ambient, ports);
         }
         let b = w.as_bytes();
         let bad = || command_line_error(&w);
@@ -223,7 +226,25 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
                 s.seed = atoi(&words[i + 1]) as u16;
                 i += 1;
             }
-            (b'a', Some(b'p'), Some(b'o' | b'O')) => return unsupported("photon ports"),
+            (b'a', Some(b'p'), Some(o @ (b'o' | b'O'))) => {
+                // -apo[+|-|0] mod: forward (the default), backward or both.
+                check(if b.len() > 4 { 5 } else { 4 }, "s")?;
+                let flags = match b.get(4) {
+                    None | Some(b'+') => 1,
+                    Some(b'-') => 2,
+                    Some(b'0') => 3,
+                    _ => return Err(bad()),
+                };
+                if o == b'O' {
+                    let file = &words[i + 1];
+                    let names = crate::options::expand::word_file(file)
+                        .ok_or_else(|| Error::system(format!("cannot open photon port file {file}")))?;
+                    ports.extend(names.into_iter().map(|n| (n, flags)));
+                } else {
+                    ports.push((words[i + 1].clone(), flags));
+                }
+                i += 1;
+            }
             (b'a', Some(b'p'), Some(b's' | b'S')) => return unsupported("antimatter photon sensors"),
             (b'a', Some(b'p'), Some(b'i' | b'I')) => return unsupported("photon regions of interest"),
             (b'b', Some(b'v'), _) => {
@@ -288,11 +309,37 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
     Err(Error::user("missing octree argument"))
 }
 
-fn finish(maps: Vec<MapRequest>, settings: Settings, clobber: bool, octree: String, ambient: ModifierList) -> Result<Parsed> {
+fn finish(maps: Vec<MapRequest>, settings: Settings, clobber: bool, octree: String, ambient: ModifierList, ports: Vec<(String, u8)>) -> Result<Parsed> {
     // Radiance keeps one map of each type, in type order.
     let mut maps = maps;
     maps.sort_by_key(|m| m.kind);
-    Ok(Parsed::Run(Command { maps, settings, clobber, octree, ambient }))
+    Ok(Parsed::Run(Command { maps, settings, clobber, octree, ambient, ports }))
+}
+
+/// The surfaces whose material is a port modifier (`getPhotonPorts`):
+/// surfaces with a material that does not emit.
+fn find_ports(rs: &crate::render::scene::RenderScene, names: &[(String, u8)]) -> Result<Vec<PortSpec>> {
+    if names.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut out = Vec::new();
+    for (i, o) in rs.scene.objects.iter().enumerate() {
+        if o.otype.class() != crate::scene::Class::Surface {
+            continue;
+        }
+        let Some(m) = rs.surface_material(i) else { continue };
+        let mat = &rs.scene.objects[m];
+        if mat.otype.is_emitter() {
+            continue;
+        }
+        if let Some((_, flags)) = names.iter().find(|(n, _)| **n == *mat.name) {
+            out.push(PortSpec { obj: i, flags: *flags });
+        }
+    }
+    if out.is_empty() {
+        return Err(Error::user("no valid photon ports found"));
+    }
+    Ok(out)
 }
 
 /// Run mkpmap with `args` (argv, program first).
@@ -319,7 +366,8 @@ pub fn run(args: &[String]) -> Result<Option<String>> {
     };
     let rs = crate::render::scene::RenderScene::new(oct.scene, options, oct.header, cube)?;
     let command = crate::io::header::command_line(args);
-    let maps = distribute(&rs, &cmd.maps, &cmd.settings, &command)?;
+    let ports = find_ports(&rs, &cmd.ports)?;
+    let maps = distribute(&rs, &cmd.maps, &cmd.settings, &ports, &command)?;
     for (req, map) in cmd.maps.iter().zip(&maps) {
         std::fs::write(&req.file, encode_photon_map(map))
             .map_err(|e| Error::io(&format!("can't open photon map file {}", req.file), &e))?;
@@ -357,7 +405,7 @@ mod tests {
         for (line, want) in [
             ("mkpmap -apg g.pm 5 x.oct", "command line error at '5'"),
             ("mkpmap -apv v.pm 100 x.oct", "mkpmap -apv: volume photon maps (participating media) are not built yet"),
-            ("mkpmap -apo port x.oct", "mkpmap -apo: photon ports are not built yet"),
+            ("mkpmap -apo- port -apOx f x.oct", "command line error at '-apOx'"),
             ("mkpmap -apg g.pm 100", "missing octree argument"),
             ("mkpmap -apD 0 x.oct", "predistrib factor must be > 0"),
         ] {

@@ -10,7 +10,7 @@
 
 use super::build::build_map;
 use super::density::LoadedMap;
-use super::emit::{Emission, SourceEmitter};
+use super::emit::{Emission, Port, SourceEmitter};
 use super::file::PhotonMapFile;
 use super::random::Rand48;
 use super::scatter::{Heap, PhotonTracer, Rngs};
@@ -61,40 +61,72 @@ struct ThreadResult {
     emitted: u64,
 }
 
-/// The sources ready to emit.
-fn emitters(rs: &RenderScene, srcsizerat: f64) -> Result<Vec<SourceEmitter>> {
+/// A photon port as mkpmap's options name it: the surface and its
+/// orientation flags (1 forward, 2 backward, 3 both).
+#[derive(Clone, Debug)]
+pub struct PortSpec {
+    pub obj: usize,
+    pub flags: u8,
+}
+
+/// A port's object with its vertices (a polygon's arguments go once its
+/// shape is made; the shape keeps them).
+fn port_object(rs: &RenderScene, obj: usize) -> crate::scene::Object {
+    let mut o = rs.scene.objects[obj].clone();
+    if o.otype == crate::scene::ObjType::Polygon && o.rargs.is_empty() {
+        if let Some(crate::geometry::Shape::Polygon(p)) = rs.bvh.shape(obj) {
+            o.rargs = p.vertices.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
+        }
+    }
+    o
+}
+
+/// The sources ready to emit: each distant source once per port when there
+/// are ports (local sources then once per port as well, as Radiance's
+/// loop does, each carrying its share of the flux).
+fn emitters(rs: &RenderScene, srcsizerat: f64, ports: &[PortSpec]) -> Result<Vec<SourceEmitter>> {
     let mut out = Vec::new();
+    let port_sources: Vec<(PortSpec, crate::light::source::LightSource)> = ports
+        .iter()
+        .map(|p| crate::light::source::port_source(&port_object(rs, p.obj)).map(|s| (p.clone(), s)))
+        .collect::<Result<_>>()?;
     for (i, src) in rs.sources.iter().enumerate() {
         if src.virtual_of.is_some() {
             continue;
         }
         let m = &rs.scene.objects[src.material];
         let name = rs.scene.objects[src.obj].name.to_string();
-        if rs.materials.iter().any(|mat| mat.obj == src.material && mat.omod.is_some()) {
-            return Err(Error::unsupported(format!(
-                "mkpmap: light source {name}: patterned emitters (a modifier on {} \"{}\") are not built yet",
-                m.otype.name(),
-                m.name
-            )));
-        }
+        let pattern = rs.materials.iter().find(|mat| mat.obj == src.material).and_then(|mat| mat.omod);
         let a = &m.rargs;
         if a.len() < 3 {
             return Err(Error::user(format!("{}: bad number of arguments", m.name)));
         }
         let color = Color::new(a[0], a[1], a[2]);
         let reach = if m.otype == crate::scene::ObjType::Glow { a.get(3).copied().unwrap_or(0.0) } else { 0.0 };
-        out.push(SourceEmitter::new(i, src, color, reach, &name, srcsizerat, rs.cube)?);
+        let make = |port| {
+            SourceEmitter::new(i, src, color, reach, &name, srcsizerat, rs.cube, port).map(|mut e| {
+                e.pattern = pattern;
+                e
+            })
+        };
+        if port_sources.is_empty() {
+            out.push(make(None)?);
+        }
+        for (spec, ps) in &port_sources {
+            let port = Port::new(spec.obj, ps, spec.flags, srcsizerat, rs.cube.1);
+            out.push(make(Some((port, ps.area)))?);
+        }
     }
     Ok(out)
 }
 
 /// Distribute photons for `requests` and build their maps; `command` is
 /// the header's command line.
-pub fn distribute(rs: &RenderScene, requests: &[MapRequest], s: &Settings, command: &str) -> Result<Vec<PhotonMapFile>> {
+pub fn distribute(rs: &RenderScene, requests: &[MapRequest], s: &Settings, ports: &[PortSpec], command: &str) -> Result<Vec<PhotonMapFile>> {
     if requests.is_empty() {
         return Err(Error::user("no photon maps specified"));
     }
-    let emitters = emitters(rs, s.srcsizerat)?;
+    let emitters = emitters(rs, s.srcsizerat, ports)?;
     if emitters.is_empty() {
         crate::error::warning("no light sources found");
         return Err(Error::user("no light sources in distribPhotons"));
@@ -110,9 +142,10 @@ pub fn distribute(rs: &RenderScene, requests: &[MapRequest], s: &Settings, comma
     let mut emit = Rand48::seeded(EMIT_STATE, 0);
     let mut e = Emission::default();
     let mut total_flux = 0.0;
+    let mut tracer = Tracer::new(rs, 0);
     for em in &emitters {
         for p in 0..em.partitions() {
-            em.init(p, &mut part, &mut emit, s.pdf_samples, &mut e);
+            em.init(p, &mut part, &mut emit, s.pdf_samples, &mut e, &mut tracer);
             total_flux += mean(e.flux);
         }
     }
@@ -221,7 +254,7 @@ fn run_thread(
         }
         for em in emitters {
             for p in 0..em.partitions() {
-                em.init(p, &mut pt.rngs.part, &mut pt.rngs.emit, s.pdf_samples, &mut e);
+                em.init(p, &mut pt.rngs.part, &mut pt.rngs.emit, s.pdf_samples, &mut e, &mut pt.tracer);
                 let part_num = num_emit * mean(e.flux) / total_flux;
                 let mut count = part_num as u64;
                 if pt.rngs.count.next() < part_num - count as f64 {
@@ -230,7 +263,7 @@ fn run_thread(
                 emitted += count;
                 for _ in 0..count {
                     let ph = em.emit(p, &mut e, &mut pt.rngs.part, &mut pt.rngs.emit, s.max_dist);
-                    pt.trace(ph.org, ph.dir, ph.color, ph.rmax, em.src_index)?;
+                    pt.trace(ph.org, ph.dir, ph.color, ph.rmax, em.src_index, em.port.as_ref().map(|p| p.obj))?;
                 }
             }
         }

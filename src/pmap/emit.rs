@@ -4,12 +4,16 @@
 //! cells of the scene cube's six faces); a partition's flux is integrated
 //! (in closed form for a plain emitter facing its aperture, else from a
 //! sampled emission distribution), and photons leave it in proportion.
-//! Photon ports and patterned emitters are not built: they are refused.
+//! Distant sources may emit through photon ports instead (`-apo`): from
+//! the port's partitions, toward the scene, with the directions the scene
+//! hides from the source dropped. Patterned emitters are refused.
 
 use super::perpendicular;
 use super::random::Rand48;
 use crate::color::mean;
 use crate::light::source::{LightSource, SourceFlags};
+use crate::render::ray::Ray;
+use crate::render::trace::Tracer;
 use crate::{Color, Error, Result, Vec3, FTINY};
 use std::f64::consts::PI;
 
@@ -44,6 +48,37 @@ pub struct SourceEmitter {
     num_partitions: u64,
     part_area: f64,
     cube: (Vec3, f64),
+    /// The photon port a distant source emits through, if any.
+    pub port: Option<Port>,
+    /// The emitting material's modifier (a pattern on the emission).
+    pub pattern: Option<usize>,
+}
+
+/// A photon port: its surface's geometry and which way photons leave it
+/// into the scene (forward: against its normal, which points in as
+/// mkillum's do; backward: along it; both: alternating partitions).
+#[derive(Clone, Debug)]
+pub struct Port {
+    pub obj: usize,
+    center: Vec3,
+    axes: [Vec3; 3],
+    cells: Vec<FlatCell>,
+    forward: bool,
+    backward: bool,
+}
+
+impl Port {
+    /// `flags`: 1 forward, 2 backward, 3 both (pmapsrc.h `PMAP_PORT*`).
+    pub fn new(obj: usize, src: &LightSource, flags: u8, srcsizerat: f64, cube_size: f64) -> Port {
+        let pa = (srcsizerat * cube_size).powi(2);
+        let mut cells = Vec::new();
+        flat_cells(&mut cells, [0.0, 0.0], [1.0, 1.0], src.axes[0].length_squared() / pa, src.axes[1].length_squared() / pa);
+        Port { obj, center: src.center, axes: src.axes, cells, forward: flags & 1 != 0, backward: flags & 2 != 0 }
+    }
+
+    fn both(&self) -> bool {
+        self.forward && self.backward
+    }
 }
 
 /// The frame a photon leaves from and the emission distribution there.
@@ -73,16 +108,29 @@ pub struct Emitted {
 }
 
 impl SourceEmitter {
-    /// `color`: the emitting material's radiance; `patterned`: it has a
-    /// modifier (refused); `srcsizerat`: `-ds`.
-    pub fn new(src_index: usize, src: &LightSource, color: Color, reach: f64, name: &str, srcsizerat: f64, cube: (Vec3, f64)) -> Result<SourceEmitter> {
+    /// `color`: the emitting material's radiance; `pattern`: its modifier
+    /// (patterns and textures vary the emission); `srcsizerat`: `-ds`.
+    pub fn new(
+        src_index: usize,
+        src: &LightSource,
+        color: Color,
+        reach: f64,
+        name: &str,
+        srcsizerat: f64,
+        cube: (Vec3, f64),
+        port: Option<(Port, f64)>,
+    ) -> Result<SourceEmitter> {
         let unsupported = |what: &str| Err(Error::unsupported(format!("mkpmap: light source {name}: {what} are not built yet")));
         if src.flags.contains(SourceFlags::CYLINDER) {
             return unsupported("cylinder sources");
         }
         let cusize = cube.1;
         let distant = src.flags.contains(SourceFlags::DISTANT);
-        let (shape, num_partitions, part_area) = if distant {
+        let port = port.filter(|_| distant);
+        let (shape, num_partitions, part_area) = if let Some((p, area)) = &port {
+            let n = p.cells.len() as u64;
+            (Shape::Flat(Vec::new()), n << p.both() as u32, area / n as f64)
+        } else if distant {
             let per_dim = (1.0 / srcsizerat) as u64;
             let n = per_dim * per_dim;
             (Shape::Distant { per_dim }, n * 6, cusize * cusize / n as f64)
@@ -116,6 +164,8 @@ impl SourceEmitter {
             num_partitions,
             part_area,
             cube,
+            port: port.map(|(p, _)| p),
+            pattern: None,
         })
     }
 
@@ -125,6 +175,20 @@ impl SourceEmitter {
 
     /// A random origin in partition `part` and its frame (`photonOrigin`).
     fn origin(&self, part: u64, rng: &mut Rand48, e: &mut Emission) {
+        if let Some(p) = &self.port {
+            // On the port (`sourcePhotonOrigin` through `flatPhotonOrigin`),
+            // its normal turned to face the source side.
+            let c = p.cells[(part >> p.both() as u32) as usize];
+            let a = c.c[0] + (1.0 - 2.0 * rng.next()) * c.s[0];
+            let b = c.c[1] + (1.0 - 2.0 * rng.next()) * c.s[1];
+            e.org = p.center + p.axes[0] * a + p.axes[1] * b;
+            let flip = if p.both() { part & 1 == 0 } else { p.forward };
+            e.ws = if flip { -p.axes[2] } else { p.axes[2] };
+            e.wh = self.center;
+            (e.uh, e.vh) = perpendicular(e.wh);
+            e.cos_theta_max = (1.0 - self.solid_angle / (2.0 * PI)).clamp(-1.0, 1.0);
+            return;
+        }
         let (us, ws);
         match &self.shape {
             Shape::Flat(cells) => {
@@ -183,7 +247,9 @@ impl SourceEmitter {
     }
 
     /// The emission distribution of partition `part` (`initPhotonEmission`).
-    pub fn init(&self, part: u64, part_rng: &mut Rand48, emit_rng: &mut Rand48, pdf_samples: f64, e: &mut Emission) {
+    /// The tracer finds what hides a port's samples from the source (they
+    /// are dropped) and evaluates the emission's pattern.
+    pub fn init(&self, part: u64, part_rng: &mut Rand48, emit_rng: &mut Rand48, pdf_samples: f64, e: &mut Emission, tracer: &mut Tracer) {
         self.origin(part, part_rng, e);
         e.flux = Color::ZERO;
         e.cdf = 0.0;
@@ -192,7 +258,9 @@ impl SourceEmitter {
         if cos_t <= 0.0 && (1.0 - cos_t * cos_t).sqrt() <= e.cos_theta_max + FTINY {
             return;
         }
-        let closed_form = cos_t >= 1.0 - FTINY || (self.distant && cos_t.acos() + e.cos_theta_max.acos() <= 0.5 * PI);
+        let closed_form = self.port.is_none()
+            && self.pattern.is_none()
+            && (cos_t >= 1.0 - FTINY || (self.distant && cos_t.acos() + e.cos_theta_max.acos() <= 0.5 * PI));
         if closed_form {
             let c = e.cos_theta_max.max(0.0);
             e.flux = self.color * (PI * cos_t * (1.0 - c * c) * self.part_area);
@@ -214,7 +282,21 @@ impl SourceEmitter {
                 if rod <= 0.0 {
                     continue;
                 }
-                let c = self.color * rod;
+                // Toward the source for patterns: the ray runs from the
+                // source to the origin unless the source is distant.
+                let toward = if self.distant { dir } else { -dir };
+                if self.port.is_some() && tracer.local_hit(&mut Ray::primary(e.org, toward, 0.0)) {
+                    continue;
+                }
+                let mut c = self.color * rod;
+                if self.pattern.is_some() {
+                    let mut r = Ray::primary(e.org, toward, 0.0);
+                    r.point = e.org;
+                    r.normal = e.ws;
+                    r.rod = rod;
+                    tracer.raytexture(&mut r, self.pattern);
+                    c *= r.pcol;
+                }
                 if mean(c) != 0.0 {
                     e.cdf += mean(c);
                     e.samples.push((c, e.cdf, t, p));
@@ -228,9 +310,7 @@ impl SourceEmitter {
     /// One photon from partition `part` with distribution `e` (`emitPhoton`).
     pub fn emit(&self, part: u64, e: &mut Emission, part_rng: &mut Rand48, emit_rng: &mut Rand48, max_dist: f64) -> Emitted {
         // A fresh origin in the partition breaks up clustering.
-        let saved = (e.ws, e.uh, e.vh, e.wh, e.cos_theta_max);
         self.origin(part, part_rng, e);
-        let _ = saved;
         let rmax = if self.reach > FTINY && !self.distant { self.reach } else { max_dist };
         let (cos_t, sin_t, phi, color);
         if e.samples.is_empty() {
@@ -265,7 +345,9 @@ impl SourceEmitter {
         if self.distant {
             dir = -dir;
         }
-        Emitted { org: e.org, dir, color, rmax }
+        // From a port, start just outside so that the port itself is hit.
+        let org = if self.port.is_some() { e.org - dir * (2.0 * FTINY) } else { e.org };
+        Emitted { org, dir, color, rmax }
     }
 }
 

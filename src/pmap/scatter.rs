@@ -74,10 +74,14 @@ fn color_norm(c: Color) -> Color {
 
 impl PhotonTracer<'_> {
     /// Trace one emitted photon until it is absorbed or leaves the scene.
-    pub fn trace(&mut self, org: Vec3, dir: Vec3, color: Color, rmax: f64, src: usize) -> Result<()> {
+    /// A photon from a port (`port`: its surface) ends unless its first
+    /// surface is the port or shares its material (the rejection that
+    /// compensates the flux of partitions reaching past the port's edges).
+    pub fn trace(&mut self, org: Vec3, dir: Vec3, color: Color, rmax: f64, src: usize, port: Option<usize>) -> Result<()> {
         let mut ray = Ray::primary(org, dir.normalize_or_zero(), rmax);
         ray.source = Some(src);
         let mut p = Some(InFlight { ray, color });
+        let mut port = port;
         while let Some(InFlight { mut ray, color }) = p.take() {
             if ray.level > self.max_bounce {
                 return Ok(());
@@ -87,6 +91,11 @@ impl PhotonTracer<'_> {
             }
             let Target::Surface(obj) = ray.target else { return Ok(()) };
             let rs = self.tracer.rs;
+            if let Some(po) = port.take() {
+                if obj != po && rs.surface_material(po) != rs.surface_material(obj) {
+                    return Ok(());
+                }
+            }
             let o = &rs.scene.objects[obj];
             if o.modifier.is_none() {
                 p = self.next(&ray, rtype::TRANS, ray.dir, color, None);

@@ -57,3 +57,14 @@ for seed in 1 2; do
     $RADIANCE_BIN/getinfo mk_g$seed.pm mk_c$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > mk_header_seed$seed.txt
     rm -f mk_g$seed.pm mk_c$seed.pm mk_p$seed.pm
 done
+# Photon ports: the window room lit through its glass (real mkpmap -apo,
+# -ds 0.05 to keep the port's partitions few), two seeds, read by real
+# rtrace at window_points.txt.
+(export PATH="$RADIANCE_BIN:$PATH"; $RADIANCE_BIN/oconv -f window.rad > window.oct)
+for seed in 1 2; do
+    rm -f win_g$seed.pm
+    $RADIANCE_BIN/mkpmap -ds 0.05 -apg win_g$seed.pm 20000 -apo winglass -apr $seed window.oct
+    $RADIANCE_BIN/rtrace -h -ab -1 -lr 6 -ap win_g$seed.pm 50 window.oct < window_points.txt > win_global_seed$seed.txt
+    $RADIANCE_BIN/getinfo win_g$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > win_header_seed$seed.txt
+    rm -f win_g$seed.pm
+done
