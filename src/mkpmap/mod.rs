@@ -1,9 +1,9 @@
 //! mkpmap: make photon maps for an octree (Radiance 6's mkpmap.c command
 //! line): `-apg`, `-apc`, `-app`, `-apd` maps, with `-apD`, `-apM`, `-apm`/
 //! `-lr`, `-apr`, `-apP`, `-ae/-ai/-aE/-aI`, `-bv`, `-dp`, `-ds`, `-fo`,
-//! `-ld`, `-n`, `-t`, `-v`, photon ports `-apo`/`-apO`; the rest fails
-//! loudly naming itself (volume and contribution maps, sensors, regions of
-//! interest, participating media, a diagnostics file).
+//! `-ld`, `-n`, `-t`, `-v`, photon ports `-apo`/`-apO`, regions of
+//! interest `-api`/`-apI`; the rest fails loudly naming itself (volume and
+//! contribution maps, sensors, participating media, a diagnostics file).
 
 use crate::options::args::{atof, atoi, command_line_error, values_ok};
 use crate::options::expand::expand_at;
@@ -98,6 +98,7 @@ impl Default for Settings {
             srcsizerat: 0.01,
             final_gather: 0.25,
             backface_visible: true,
+            regions: Vec::new(),
         }
     }
 }
@@ -246,7 +247,29 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
                 i += 1;
             }
             (b'a', Some(b'p'), Some(b's' | b'S')) => return unsupported("antimatter photon sensors"),
-            (b'a', Some(b'p'), Some(b'i' | b'I')) => return unsupported("photon regions of interest"),
+            (b'a', Some(b'p'), Some(r @ (b'i' | b'I'))) => {
+                // -api xmin ymin zmin xmax ymax zmax, -apI x y z radius.
+                let sphere = r == b'I';
+                check(4, if sphere { "ffff" } else { "ffffff" })?;
+                let v: Vec<f64> = (1..=if sphere { 4 } else { 6 }).map(|k| atof(&words[i + k])).collect();
+                let pos = crate::Vec3::new(v[0], v[1], v[2]);
+                if sphere {
+                    let radius2 = v[3] * v[3];
+                    if radius2 <= crate::FTINY {
+                        return Err(Error::user("region of interest has invalid radius"));
+                    }
+                    s.regions.push(crate::pmap::scatter::Region::Sphere { center: pos, radius2 });
+                } else {
+                    let max = crate::Vec3::new(v[3], v[4], v[5]);
+                    let center = (pos + max) * 0.5;
+                    let half = (max - center).abs();
+                    if half.min_element() <= crate::FTINY {
+                        return Err(Error::user("region of interest has invalid size"));
+                    }
+                    s.regions.push(crate::pmap::scatter::Region::Box { center, half });
+                }
+                i += v.len();
+            }
             (b'b', Some(b'v'), _) => {
                 s.backface_visible = flag(s.backface_visible, 3)?;
             }
@@ -408,6 +431,8 @@ mod tests {
             ("mkpmap -apo- port -apOx f x.oct", "command line error at '-apOx'"),
             ("mkpmap -apg g.pm 100", "missing octree argument"),
             ("mkpmap -apD 0 x.oct", "predistrib factor must be > 0"),
+            ("mkpmap -api 0 0 0 1 1 0 x.oct", "region of interest has invalid size"),
+            ("mkpmap -apI 0 0 0 0 x.oct", "region of interest has invalid radius"),
         ] {
             let e = parse(&words(line)).err().unwrap();
             assert_eq!(e.message, want, "{line}");

@@ -53,6 +53,8 @@ pub struct Settings {
     pub srcsizerat: f64,
     pub final_gather: f64,
     pub backface_visible: bool,
+    /// `-api`/`-apI` regions of interest.
+    pub regions: Vec<super::scatter::Region>,
 }
 
 /// What one thread brings back.
@@ -216,6 +218,7 @@ fn run_thread(
         max_bounce: s.max_bounce,
         ambient_set,
         backface_visible: s.backface_visible,
+        regions: &s.regions,
     };
     let mut pre_distrib = s.pre_distrib;
     let (mut pass, mut pre_passes) = (0, 0u32);

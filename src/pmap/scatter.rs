@@ -58,6 +58,28 @@ pub struct PhotonTracer<'a> {
     pub max_bounce: i32,
     pub ambient_set: &'a AmbientSet,
     pub backface_visible: bool,
+    /// Regions of interest (`-api`, `-apI`): photons are stored only inside one.
+    pub regions: &'a [Region],
+}
+
+/// A region of interest: a box (centre and half sizes) or a sphere
+/// (centre and squared radius).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Region {
+    Box { center: Vec3, half: Vec3 },
+    Sphere { center: Vec3, radius2: f64 },
+}
+
+impl Region {
+    fn holds(&self, p: Vec3) -> bool {
+        match *self {
+            Region::Box { center, half } => {
+                let d = (p - center).abs();
+                d.x <= half.x && d.y <= half.y && d.z <= half.z
+            }
+            Region::Sphere { center, radius2 } => (p - center).length_squared() <= radius2,
+        }
+    }
 }
 
 /// A photon in flight: its ray and colour (mean 1).
@@ -152,6 +174,9 @@ impl PhotonTracer<'_> {
             return;
         }
         if !self.ambient_set.allows(direct_mod) {
+            return;
+        }
+        if !self.regions.is_empty() && !self.regions.iter().any(|r| r.holds(ray.point)) {
             return;
         }
         let caustic = ray.rtype & rtype::SPECULAR != 0;
