@@ -396,10 +396,10 @@ fn mkpmap_fails_loudly_naming_what_is_missing() {
     let scenes = [
         ("nolight", "void plastic w 0 0 5 .5 .5 .5 0 0\nw sphere s 0 0 4 0 0 0 1\n", "fatal - no light sources in distribPhotons"),
         (
-            "diel",
-            "void dielectric d 0 0 5 .9 .9 .9 1.5 0\nvoid light l 0 0 3 10 10 10\nl sphere lamp 0 0 4 0 0 3 .2\nd sphere s 0 0 4 0 0 0 1\n\
-             void plastic w 0 0 5 .5 .5 .5 0 0\nw polygon f 0 0 12 -5 -5 -1 5 -5 -1 5 5 -1 -5 5 -1\n",
-            "fatal - mkpmap: dielectric \"d\" (the material of \"s\"): photon scattering by dielectric is not built yet",
+            "clip",
+            "void plastic w 0 0 5 .5 .5 .5 0 0\nvoid antimatter am 1 w 0 0\nvoid light l 0 0 3 10 10 10\nl sphere lamp 0 0 4 0 0 3 .2\n\
+             am sphere s 0 0 4 0 0 0 1\nw polygon f 0 0 12 -5 -5 -1 5 -5 -1 5 5 -1 -5 5 -1\n",
+            "fatal - mkpmap: antimatter \"am\" (the material of \"s\"): photon scattering by antimatter is not built yet",
         ),
     ];
     for (name, text, want) in scenes {
@@ -472,4 +472,42 @@ fn noise_stats(a: &[f64], b: &[f64]) -> (f64, f64) {
     let mean_abs = pairs.iter().map(|(x, y)| ((x - y) / y).abs()).sum::<f64>() / n;
     let bias = pairs.iter().map(|(x, y)| (x - y) / y).sum::<f64>() / n;
     (mean_abs, bias)
+}
+
+/// Dielectric: our caustic map of tests/data/pmap/dielectric.rad (light
+/// refracted through a coloured ball, absorbed inside it) stores real
+/// mkpmap's flux per channel within 5% of the mean of real's two seeds
+/// (which differ by 2.6%), so the colour the ball gives matches too.
+#[test]
+fn dielectric_caustics_hold_real_mkpmaps_flux() {
+    let dir = workdir("dielectric");
+    std::fs::copy(data().join("dielectric.oct"), dir.join("dielectric.oct")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_mkpmap"))
+        .args(["-apc", "c.pm", "5000", "-apr", "1", "dielectric.oct"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let m = parse_photon_map(&std::fs::read(dir.join("c.pm")).unwrap(), "c.pm").unwrap();
+    let channels = |text: &str| -> Vec<f64> {
+        let mut count = 0.0;
+        let mut out = Vec::new();
+        for l in text.lines().map(str::trim) {
+            if let Some(v) = l.strip_prefix("NumPhotons\t= ") {
+                count = v.trim().parse().unwrap();
+            } else if let Some(v) = l.strip_prefix("AvgFlux\t\t= ") {
+                out = v.trim_matches(['[', ']']).split(", ").map(|x| count * x.parse::<f64>().unwrap()).collect();
+            }
+        }
+        out
+    };
+    let r1 = channels(&std::fs::read_to_string(data().join("diel_header_seed1.txt")).unwrap());
+    let r2 = channels(&std::fs::read_to_string(data().join("diel_header_seed2.txt")).unwrap());
+    for c in 0..3 {
+        let ours = m.photons.len() as f64 * m.avg_flux[c] as f64;
+        let real = 0.5 * (r1[c] + r2[c]);
+        println!("channel {c}: ours {ours:.4}, real {:.4} / {:.4}", r1[c], r2[c]);
+        assert!((ours - real).abs() < 0.05 * real, "channel {c}: ours {ours}, real {}/{}", r1[c], r2[c]);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -29,7 +29,7 @@ fn extinction(t: f64) -> f64 {
     }
 }
 
-fn extinctions(t: Color, pcol: Color) -> Color {
+pub(crate) fn extinctions(t: Color, pcol: Color) -> Color {
     Color::new(extinction(t.x * pcol.x), extinction(t.y * pcol.y), extinction(t.z * pcol.z))
 }
 

@@ -26,6 +26,7 @@ use crate::{Color, Error, Result, FTINY};
 const PART_STATE: [u16; 3] = [47717, 5519, 21521];
 const EMIT_STATE: [u16; 3] = [33997, 59693, 11003];
 const COUNT_STATE: [u16; 3] = [17077, 4111, 48907];
+const MEDIUM_STATE: [u16; 3] = [25247, 7507, 33797];
 const SCATTER_STATE: [u16; 3] = [21863, 45191, 5099];
 const ROULETTE_STATE: [u16; 3] = [10243, 39829, 9433];
 const MAP_STATE: [u16; 3] = [10243, 39829, 9433];
@@ -201,6 +202,7 @@ fn run_thread(
 ) -> Result<ThreadResult> {
     let seed = |k: usize| s.seed.wrapping_add(((proc + k) % threads) as u16);
     let rngs = Rngs {
+        medium: Rand48::seeded(MEDIUM_STATE, seed(3)),
         part: Rand48::seeded(PART_STATE, s.seed.wrapping_add(proc as u16)),
         emit: Rand48::seeded(EMIT_STATE, seed(1)),
         count: Rand48::seeded(COUNT_STATE, seed(2)),

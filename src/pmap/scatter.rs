@@ -3,8 +3,9 @@
 //! finds its next surface through the [`Tracer`] (the renderer's own
 //! intersection and patterns), is stored where the surface is diffuse, and
 //! is then reflected, transmitted or absorbed by Russian roulette on the
-//! material's albedo. Plastic, metal, trans, mirror, glass and the
-//! emitters (which absorb) are built; a photon meeting any other material
+//! material's albedo. Plastic, metal, trans, mirror, glass, dielectric and
+//! interface (absorbing along the way inside) and the emitters (which
+//! absorb) are built; a photon meeting any other material
 //! stops the run with an error naming it.
 
 use super::perpendicular as frame;
@@ -43,6 +44,7 @@ pub struct Heap {
 /// The generators a thread's photons draw from (pmaprand.c).
 #[derive(Clone, Debug)]
 pub struct Rngs {
+    pub medium: Rand48,
     pub part: Rand48,
     pub emit: Rand48,
     pub count: Rand48,
@@ -108,9 +110,23 @@ impl PhotonTracer<'_> {
             if ray.level > self.max_bounce {
                 return Ok(());
             }
+            // Inside an absorbing volume (a dielectric's), the photon meets
+            // the medium after a random free path and is absorbed there
+            // (`photonParticipate`, with no scattering albedo).
+            let ext = ray.extinction;
+            let m = mean(ext);
+            if m > FTINY {
+                ray.rmax = -self.rngs.medium.next().ln() / m;
+            }
             if !self.tracer.local_hit(&mut ray) {
                 return Ok(());
             }
+            let color = if m > FTINY {
+                let t = ray.t;
+                color_norm(color * Color::new((-t * ext.x).exp(), (-t * ext.y).exp(), (-t * ext.z).exp()))
+            } else {
+                color
+            };
             let Target::Surface(obj) = ray.target else { return Ok(()) };
             let rs = self.tracer.rs;
             if let Some(po) = port.take() {
@@ -131,6 +147,7 @@ impl PhotonTracer<'_> {
                 Model::Normal(n) => self.normal(&mut ray, obj, color, n, mat.omod),
                 Model::Mirror(m) => self.mirror(&mut ray, color, m.color, mat.omod),
                 Model::Glass(g) => self.glass(&mut ray, color, g.transmissivity, g.index, mat.omod),
+                Model::Dielectric(d) => self.dielectric(&mut ray, color, d, mat.omod),
                 Model::Emitter(_) => None,
                 _ => {
                     let m = &rs.scene.objects[mat.obj];
@@ -355,6 +372,56 @@ impl PhotonTracer<'_> {
             }
         }
         self.next(ray, SPECREFL, dir, color, Some(mcolor))
+    }
+
+    /// dielectric and interface (`dielectricPhotonScatter`): refracted or
+    /// reflected by Fresnel's odds; the volume entered absorbs on the way.
+    fn dielectric(&mut self, ray: &mut Ray, color: Color, d: &crate::material::Dielectric, omod: Option<usize>) -> Option<InFlight> {
+        use crate::material::dielectric::extinctions;
+        self.tracer.raytexture(ray, omod);
+        let has_texture = ray.has_texture();
+        let (mut dnorm, mut cos1) = if has_texture { ray.perturbed_normal() } else { (ray.normal, ray.rod) };
+        let mut sign = if has_texture { 1.0 } else { 0.0 };
+        let mut nratio = d.index_ratio;
+        let trans_ext;
+        if cos1 < 0.0 {
+            sign = -sign;
+            cos1 = -cos1;
+            dnorm = -dnorm;
+            ray.extinction = extinctions(d.inside, ray.pcol);
+            trans_ext = d.outside.map_or(Color::ZERO, |o| extinctions(o, ray.pcol));
+        } else {
+            nratio = 1.0 / nratio;
+            trans_ext = extinctions(d.inside, ray.pcol);
+            if let Some(o) = d.outside {
+                ray.extinction = extinctions(o, ray.pcol);
+            }
+        }
+        let d2 = 1.0 - nratio * nratio * (1.0 - cos1 * cos1);
+        let (refl, cos2) = if d2 < FTINY {
+            (1.0, 1.0)
+        } else {
+            let cos2 = d2.sqrt();
+            let s = (cos1 - nratio * cos2) / (cos1 + nratio * cos2);
+            let p = (1.0 / cos1 - nratio / cos2) / (1.0 / cos1 + nratio / cos2);
+            (0.5 * (s * s + p * p), cos2)
+        };
+        if self.rngs.roulette.next() > refl {
+            let d1 = nratio * cos1 - cos2;
+            let mut dir = ray.dir * nratio + dnorm * d1;
+            if has_texture && dir.dot(ray.normal) * sign >= -FTINY {
+                dir = ray.dir * nratio + ray.normal * (d1 * sign);
+            }
+            let mut out = self.next(ray, rtype::REFRACTED | rtype::RSPECULAR, dir, color, None)?;
+            out.ray.extinction = trans_ext;
+            Some(out)
+        } else {
+            let mut dir = ray.dir + dnorm * (2.0 * cos1);
+            if has_texture && dir.dot(ray.normal) * sign <= FTINY {
+                dir = ray.dir + ray.normal * (2.0 * ray.rod);
+            }
+            self.next(ray, SPECREFL, dir, color, None)
+        }
     }
 
     /// glass (`glassPhotonScatter`).

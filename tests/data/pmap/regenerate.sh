@@ -68,3 +68,11 @@ for seed in 1 2; do
     $RADIANCE_BIN/getinfo win_g$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > win_header_seed$seed.txt
     rm -f win_g$seed.pm
 done
+# Dielectric: the caustic map's stored flux of real mkpmap, two seeds.
+$RADIANCE_BIN/oconv -f dielectric.rad > dielectric.oct
+for seed in 1 2; do
+    rm -f diel_c$seed.pm
+    $RADIANCE_BIN/mkpmap -apc diel_c$seed.pm 5000 -apr $seed dielectric.oct
+    $RADIANCE_BIN/getinfo diel_c$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > diel_header_seed$seed.txt
+    rm -f diel_c$seed.pm
+done
