@@ -511,3 +511,28 @@ fn dielectric_caustics_hold_real_mkpmaps_flux() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Antimatter (tests/data/pmap/clip.rad: a sphere cutting a hole in a
+/// floor, its face inside the cut shaded as floor) and an antimatter photon
+/// sensor (`-aps`): our direct, global and sensor maps store real
+/// mkpmap's flux within 6% of the mean of real's two seeds (which differ
+/// by 2.7% direct, 4.7% global).
+#[test]
+fn antimatter_and_sensors_hold_real_mkpmaps_flux() {
+    let dir = workdir("clip");
+    std::fs::copy(data().join("clip.oct"), dir.join("clip.oct")).unwrap();
+    for args in [&["-apd", "d.pm", "5000", "-apg", "g.pm", "5000", "-apr", "1", "clip.oct"][..], &["-apd", "s.pm", "5000", "-aps", "am", "-apr", "1", "clip.oct"]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_mkpmap")).args(args).current_dir(&dir).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let r1 = header_totals(&std::fs::read_to_string(data().join("clip_header_seed1.txt")).unwrap());
+    let r2 = header_totals(&std::fs::read_to_string(data().join("clip_header_seed2.txt")).unwrap());
+    for (k, name) in ["g.pm", "d.pm", "s.pm"].iter().enumerate() {
+        let m = parse_photon_map(&std::fs::read(dir.join(name)).unwrap(), name).unwrap();
+        let ours = total_flux(m.photons.len() as f64, m.avg_flux.map(|v| v as f64));
+        let real = 0.5 * (r1[k].1 + r2[k].1);
+        println!("{name}: flux {ours:.3}, real {:.3} / {:.3}", r1[k].1, r2[k].1);
+        assert!((ours - real).abs() < 0.06 * real, "{name}: ours {ours}, real {}/{}", r1[k].1, r2[k].1);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

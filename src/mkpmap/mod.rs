@@ -2,8 +2,9 @@
 //! line): `-apg`, `-apc`, `-app`, `-apd` maps, with `-apD`, `-apM`, `-apm`/
 //! `-lr`, `-apr`, `-apP`, `-ae/-ai/-aE/-aI`, `-bv`, `-dp`, `-ds`, `-fo`,
 //! `-ld`, `-n`, `-t`, `-v`, photon ports `-apo`/`-apO`, regions of
-//! interest `-api`/`-apI`; the rest fails loudly naming itself (volume and
-//! contribution maps, sensors, participating media, a diagnostics file).
+//! interest `-api`/`-apI`, antimatter sensors `-aps`/`-apS`; the rest fails
+//! loudly naming itself (volume and contribution maps, participating media,
+//! a diagnostics file).
 
 use crate::options::args::{atof, atoi, command_line_error, values_ok};
 use crate::options::expand::expand_at;
@@ -27,6 +28,8 @@ pub struct Command {
     pub ambient: ModifierList,
     /// `-apo`/`-apO`: port modifier names and their orientation flags.
     pub ports: Vec<(String, u8)>,
+    /// `-aps`/`-apS`: antimatter sensor modifier names.
+    pub sensors: Vec<String>,
 }
 
 /// `parseMultiplier`: a count with an optional k/M/G suffix (one-character
@@ -99,6 +102,7 @@ impl Default for Settings {
             final_gather: 0.25,
             backface_visible: true,
             regions: Vec::new(),
+            sensors: Vec::new(),
         }
     }
 }
@@ -117,6 +121,7 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
     let mut clobber = false;
     let mut ambient = ModifierList::None;
     let mut ports = Vec::new();
+    let mut sensors: Vec<String> = Vec::new();
     let mut i = 1;
     while i < words.len() {
         expand_at(&mut words, i)?;
@@ -131,7 +136,7 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
             return Ok(Parsed::Print(defaults()));
         }
         if i == words.len() - 1 {
-            return finish(maps, s, clobber, w, ambient, ports);
+            return finish(maps, s, clobber, w, ambient, ports, sensors);
         }
         let b = w.as_bytes();
         let bad = || command_line_error(&w);
@@ -246,7 +251,18 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
                 }
                 i += 1;
             }
-            (b'a', Some(b'p'), Some(b's' | b'S')) => return unsupported("antimatter photon sensors"),
+            (b'a', Some(b'p'), Some(c @ (b's' | b'S'))) => {
+                check(4, "s")?;
+                if c == b'S' {
+                    let file = &words[i + 1];
+                    let names = crate::options::expand::word_file(file)
+                        .ok_or_else(|| Error::system(format!("cannot open antimatter sensor file {file}")))?;
+                    sensors.extend(names);
+                } else {
+                    sensors.push(words[i + 1].clone());
+                }
+                i += 1;
+            }
             (b'a', Some(b'p'), Some(r @ (b'i' | b'I'))) => {
                 // -api xmin ymin zmin xmax ymax zmax, -apI x y z radius.
                 let sphere = r == b'I';
@@ -332,11 +348,39 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
     Err(Error::user("missing octree argument"))
 }
 
-fn finish(maps: Vec<MapRequest>, settings: Settings, clobber: bool, octree: String, ambient: ModifierList, ports: Vec<(String, u8)>) -> Result<Parsed> {
+fn finish(
+    maps: Vec<MapRequest>,
+    settings: Settings,
+    clobber: bool,
+    octree: String,
+    ambient: ModifierList,
+    ports: Vec<(String, u8)>,
+    sensors: Vec<String>,
+) -> Result<Parsed> {
     // Radiance keeps one map of each type, in type order.
     let mut maps = maps;
     maps.sort_by_key(|m| m.kind);
-    Ok(Parsed::Run(Command { maps, settings, clobber, octree, ambient, ports }))
+    Ok(Parsed::Run(Command { maps, settings, clobber, octree, ambient, ports, sensors }))
+}
+
+/// The antimatter modifiers `-aps` names (`getPhotonSensors`).
+fn find_sensors(rs: &crate::render::scene::RenderScene, names: &[String]) -> Result<Vec<usize>> {
+    if names.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut out = Vec::new();
+    for (i, o) in rs.scene.objects.iter().enumerate() {
+        if names.iter().any(|n| *n == *o.name) {
+            if o.otype != crate::scene::ObjType::Antimatter {
+                return Err(Error::user(format!("photon sensor modifier {} is not antimatter", o.name)));
+            }
+            out.push(i);
+        }
+    }
+    if out.is_empty() {
+        return Err(Error::user("no photon sensors found"));
+    }
+    Ok(out)
 }
 
 /// The surfaces whose material is a port modifier (`getPhotonPorts`):
@@ -390,7 +434,9 @@ pub fn run(args: &[String]) -> Result<Option<String>> {
     let rs = crate::render::scene::RenderScene::new(oct.scene, options, oct.header, cube)?;
     let command = crate::io::header::command_line(args);
     let ports = find_ports(&rs, &cmd.ports)?;
-    let maps = distribute(&rs, &cmd.maps, &cmd.settings, &ports, &command)?;
+    let mut settings = cmd.settings.clone();
+    settings.sensors = find_sensors(&rs, &cmd.sensors)?;
+    let maps = distribute(&rs, &cmd.maps, &settings, &ports, &command)?;
     for (req, map) in cmd.maps.iter().zip(&maps) {
         std::fs::write(&req.file, encode_photon_map(map))
             .map_err(|e| Error::io(&format!("can't open photon map file {}", req.file), &e))?;

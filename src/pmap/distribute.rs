@@ -56,6 +56,8 @@ pub struct Settings {
     pub backface_visible: bool,
     /// `-api`/`-apI` regions of interest.
     pub regions: Vec<super::scatter::Region>,
+    /// `-aps`/`-apS`: antimatter sensor materials (found in the scene).
+    pub sensors: Vec<usize>,
 }
 
 /// What one thread brings back.
@@ -221,6 +223,7 @@ fn run_thread(
         ambient_set,
         backface_visible: s.backface_visible,
         regions: &s.regions,
+        sensors: &s.sensors,
     };
     let mut pre_distrib = s.pre_distrib;
     let (mut pass, mut pre_passes) = (0, 0u32);

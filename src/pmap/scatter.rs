@@ -62,6 +62,8 @@ pub struct PhotonTracer<'a> {
     pub backface_visible: bool,
     /// Regions of interest (`-api`, `-apI`): photons are stored only inside one.
     pub regions: &'a [Region],
+    /// Antimatter sensors (`-aps`): their materials (photons entering are stored).
+    pub sensors: &'a [usize],
 }
 
 /// A region of interest: a box (centre and half sizes) or a sphere
@@ -135,39 +137,72 @@ impl PhotonTracer<'_> {
                 }
             }
             let o = &rs.scene.objects[obj];
-            if o.modifier.is_none() {
-                p = self.next(&ray, rtype::TRANS, ray.dir, color, None);
-                continue;
-            }
-            let Some(mat) = rs.surface_shader(obj) else {
+            // Void surfaces, and those an antimatter the photon is inside
+            // clips, pass it on unchanged.
+            let clipped = o.modifier.is_some_and(|m| crate::render::clip::is_clipped(&ray.clip, m));
+            let Some(mat) = rs.surface_shader(obj).filter(|_| !clipped) else {
                 p = self.next(&ray, rtype::TRANS, ray.dir, color, None);
                 continue;
             };
-            p = match &mat.model {
-                Model::Normal(n) => self.normal(&mut ray, obj, color, n, mat.omod),
-                Model::Mirror(m) => self.mirror(&mut ray, color, m.color, mat.omod),
-                Model::Glass(g) => self.glass(&mut ray, color, g.transmissivity, g.index, mat.omod),
-                Model::Dielectric(d) => self.dielectric(&mut ray, color, d, mat.omod),
-                Model::Emitter(_) => None,
-                _ => {
-                    let m = &rs.scene.objects[mat.obj];
-                    return Err(Error::unsupported(format!(
-                        "mkpmap: {} \"{}\" (the material of \"{}\"): photon scattering by {} is not built yet",
-                        m.otype.name(),
-                        m.name,
-                        o.name,
-                        m.otype.name()
-                    )));
-                }
-            };
+            p = self.scatter(&mut ray, obj, color, mat)?;
         }
         Ok(())
+    }
+
+    /// Scatter by material `mat` (the per-material photon functions).
+    fn scatter(&mut self, ray: &mut Ray, obj: usize, color: Color, mat: &crate::material::Material) -> Result<Option<InFlight>> {
+        let rs = self.tracer.rs;
+        Ok(match &mat.model {
+            Model::Normal(n) => self.normal(ray, obj, color, n, mat.omod),
+            Model::Mirror(m) => self.mirror(ray, color, m.color, mat.omod),
+            Model::Glass(g) => self.glass(ray, color, g.transmissivity, g.index, mat.omod),
+            Model::Dielectric(d) => self.dielectric(ray, color, d, mat.omod),
+            Model::Emitter(_) => None,
+            Model::Antimatter(a) => {
+                // `clipPhotonScatter`: entering adds its modifiers to the
+                // clip set, leaving removes them; a sensor stores photons
+                // entering it; inside a cut-out volume the face is
+                // scattered by mod1, flipped.
+                let entering = ray.rod > 0.0;
+                ray.next_clip = crate::render::clip::after_antimatter(&ray.clip, &a.mods, entering);
+                if entering && self.sensors.contains(&mat.obj) {
+                    self.store(ray, obj, color);
+                }
+                if a.shades_face && crate::render::clip::crossings_of(&ray.clip, &a.mods) > 0 {
+                    if let Some(face) = a.face.and_then(|f| rs.material_of_modifier(f)) {
+                        ray.flip_surface();
+                        return self.scatter(ray, obj, color, face);
+                    }
+                }
+                self.next(ray, rtype::TRANS, ray.dir, color, None)
+            }
+            _ => {
+                let m = &rs.scene.objects[mat.obj];
+                return Err(Error::unsupported(format!(
+                    "mkpmap: {} \"{}\" (the material of \"{}\"): photon scattering by {} is not built yet",
+                    m.otype.name(),
+                    m.name,
+                    rs.scene.objects[obj].name,
+                    m.otype.name()
+                )));
+            }
+        })
     }
 
     /// The next photon ray from `ray`'s hit (`photonRay`): type `rt`,
     /// direction `dir`, colour attenuated by `atten` and renormalised.
     fn next(&mut self, ray: &Ray, rt: u32, dir: Vec3, color: Color, atten: Option<Color>) -> Option<InFlight> {
-        let mut out = ray.spawn(rt, None)?;
+        // A transfer takes on the type of the photon it continues, so one
+        // that continues a reflected photon does not count as crossing an
+        // antimatter's listed surface (clipPhotonScatter's count skips
+        // reflected links).
+        let mut out = if rt == rtype::TRANS && ray.rtype & rtype::RAYREFL != 0 && ray.clip_hit != crate::render::ray::NO_CLIP_MOD {
+            let mut r = ray.clone();
+            r.clip_hit = crate::render::ray::NO_CLIP_MOD;
+            r.spawn(rt, None)?
+        } else {
+            ray.spawn(rt, None)?
+        };
         if rt == rtype::TRANS {
             out.rtype |= ray.rtype;
         }

@@ -76,3 +76,13 @@ for seed in 1 2; do
     $RADIANCE_BIN/getinfo diel_c$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > diel_header_seed$seed.txt
     rm -f diel_c$seed.pm
 done
+# Antimatter: direct and global maps, and a direct map with the antimatter
+# as a sensor, stored flux of real mkpmap, two seeds.
+$RADIANCE_BIN/oconv -f clip.rad > clip.oct
+for seed in 1 2; do
+    rm -f clip_d$seed.pm clip_g$seed.pm clip_s$seed.pm
+    $RADIANCE_BIN/mkpmap -apd clip_d$seed.pm 5000 -apg clip_g$seed.pm 5000 -apr $seed clip.oct
+    $RADIANCE_BIN/mkpmap -apd clip_s$seed.pm 5000 -aps am -apr $seed clip.oct
+    $RADIANCE_BIN/getinfo clip_g$seed.pm clip_d$seed.pm clip_s$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > clip_header_seed$seed.txt
+    rm -f clip_d$seed.pm clip_g$seed.pm clip_s$seed.pm
+done
