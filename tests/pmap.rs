@@ -60,8 +60,8 @@ fn numbers(text: &str) -> Vec<f64> {
 /// `which` is "det" or "noise".
 fn cases(which: &str) -> Vec<(String, String)> {
     let script = std::fs::read_to_string(data().join("regenerate.sh")).unwrap();
-    let marker = if which == "det" { "run \"det_" } else { "run \"noise_" };
-    let at = script.find(marker).unwrap();
+    let marker = format!("run \"{which}_");
+    let at = script.find(&marker).unwrap();
     let block = &script[at..];
     let start = block.find("<<'CASES'\n").unwrap() + "<<'CASES'\n".len();
     let end = block[start..].find("CASES\n").unwrap();
@@ -88,11 +88,16 @@ fn rtrace_with_real_maps_gives_real_rtraces_numbers() {
     let mut failures = Vec::new();
     let det = cases("det");
     assert!(det.len() >= 8);
-    for (name, opts) in &det {
-        let want = numbers(&std::fs::read_to_string(data().join(format!("det_{name}.txt"))).unwrap());
+    let seq = cases("seq");
+    assert!(seq.len() >= 2);
+    let all = det.iter().map(|c| ("det", c)).chain(seq.iter().map(|c| ("seq", c)));
+    for (which, (name, opts)) in all {
+        let want = numbers(&std::fs::read_to_string(data().join(format!("{which}_{name}.txt"))).unwrap());
         // One thread follows real's sequence of adaptive search radii; two
         // share it in another order, which these maps' lookups never feel.
-        for threads in ["1", "2"] {
+        // Bias compensation's draws follow the lookups: one thread only.
+        let threads: &[&str] = if which == "det" { &["1", "2"] } else { &["1"] };
+        for &threads in threads {
             let got = ours(&dir, opts, threads);
             assert_eq!(got.len(), want.len(), "{opts}");
             for (i, (g, w)) in got.iter().zip(&want).enumerate() {
@@ -143,12 +148,17 @@ fn bad_maps_and_options_fail_with_one_line_naming_the_file() {
     std::fs::write(dir.join("cut.pm"), &global[..global.len() / 2]).unwrap();
     std::fs::write(dir.join("empty.pm"), b"").unwrap();
     std::fs::copy(dir.join("room.oct"), dir.join("octree.pm")).unwrap();
+    // A volume map's header on a global map's photons.
+    let mut volume = global.clone();
+    let at = volume.windows(19).position(|w| w == b"Radiance_Global_kdT").unwrap();
+    volume[at..at + 19].copy_from_slice(b"Radiance_Volume_kdT");
+    std::fs::write(dir.join("volume.pm"), volume).unwrap();
     let cases: &[(&[&str], &str)] = &[
         (&["-ap", "missing.pm", "10"], "can't open photon map file missing.pm: No such file or directory"),
         (&["-ap", "cut.pm", "10"], "error reading photon map file cut.pm: truncated"),
         (&["-ap", "empty.pm", "10"], "photon map file empty.pm has no header"),
         (&["-ap", "octree.pm", "10"], "photon map file octree.pm has unknown format Radiance_octree"),
-        (&["-ap", "global.pm", "10", "20"], "global.pm: bias compensation"),
+        (&["-ap", "volume.pm", "10"], "photon map file volume.pm: volume photon maps (participating media) are not built yet"),
         (&["-ap", "global.pm", "0"], "command line error at '-ap'"),
         (&["-am", "0", "-ap", "global.pm", "10"], "invalid max photon search radius"),
     ];
@@ -396,10 +406,10 @@ fn mkpmap_fails_loudly_naming_what_is_missing() {
     let scenes = [
         ("nolight", "void plastic w 0 0 5 .5 .5 .5 0 0\nw sphere s 0 0 4 0 0 0 1\n", "fatal - no light sources in distribPhotons"),
         (
-            "clip",
-            "void plastic w 0 0 5 .5 .5 .5 0 0\nvoid antimatter am 1 w 0 0\nvoid light l 0 0 3 10 10 10\nl sphere lamp 0 0 4 0 0 3 .2\n\
-             am sphere s 0 0 4 0 0 0 1\nw polygon f 0 0 12 -5 -5 -1 5 -5 -1 5 5 -1 -5 5 -1\n",
-            "fatal - mkpmap: antimatter \"am\" (the material of \"s\"): photon scattering by antimatter is not built yet",
+            "plastic2",
+            "void plastic2 p2 4 1 0 0 . 0 6 .5 .5 .5 0 .1 .1\nvoid light l 0 0 3 10 10 10\nl sphere lamp 0 0 4 0 0 3 .2\n\
+             p2 sphere s 0 0 4 0 0 0 1\nvoid plastic w 0 0 5 .5 .5 .5 0 0\nw polygon f 0 0 12 -5 -5 -1 5 -5 -1 5 5 -1 -5 5 -1\n",
+            "fatal - mkpmap: plastic2 \"p2\" (the material of \"s\"): photon scattering by plastic2 is not built yet",
         ),
     ];
     for (name, text, want) in scenes {

@@ -8,7 +8,11 @@
 
 use super::file::PhotonMapFile;
 use super::kdtree::{find_nearest, find_one, Query, SearchQueue};
+use super::random::Rand48;
 use super::PmapType;
+
+/// The initial state of a map's own generator (pmapdata.c `initPhotonMap`).
+pub(crate) const MAP_STATE: [u16; 3] = [10243, 39829, 9433];
 use std::sync::Mutex;
 
 /// Fraction of the bandwidth below which a lookup is short (`gatherTolerance`).
@@ -29,14 +33,18 @@ struct LookupState {
     max_dist2_limit: f32,
     num_lookups: u32,
     queue: SearchQueue,
+    /// The map's own generator (`randState`): bias compensation's draws.
+    rng: Rand48,
 }
 
 /// A photon map loaded for rendering, with its bandwidth.
 pub struct LoadedMap {
     pub file: PhotonMapFile,
     pub name: String,
-    /// Photons per density estimate (`-ap file N`).
+    /// Photons per density estimate (`-ap file N`; with bias compensation,
+    /// `-ap file N M`, the most, `min_gather` the least).
     pub gather: usize,
+    pub min_gather: usize,
     /// `-am`: fixed maximum search radius (0: adaptive).
     pub max_dist_fix: f64,
     state: Mutex<LookupState>,
@@ -44,14 +52,21 @@ pub struct LoadedMap {
 
 impl LoadedMap {
     pub fn new(file: PhotonMapFile, name: String, gather: usize, max_dist_fix: f64) -> LoadedMap {
+        LoadedMap::with_bias_compensation(file, name, gather, gather, max_dist_fix)
+    }
+
+    /// A map whose estimates take between `min_gather` and `max_gather`
+    /// photons, as many as keep the estimate within its noise (pmapbias.c).
+    pub fn with_bias_compensation(file: PhotonMapFile, name: String, min_gather: usize, max_gather: usize, max_dist_fix: f64) -> LoadedMap {
         let state = LookupState {
             started: false,
             max_dist0: 0.0,
             max_dist2_limit: 0.0,
             num_lookups: 0,
-            queue: SearchQueue::new(gather + 1),
+            queue: SearchQueue::new(max_gather + 1),
+            rng: Rand48::seeded(MAP_STATE, 0),
         };
-        LoadedMap { file, name, gather, max_dist_fix, state: Mutex::new(state) }
+        LoadedMap { file, name, gather: max_gather, min_gather, max_dist_fix, state: Mutex::new(state) }
     }
 
     pub fn kind(&self) -> PmapType {
@@ -112,6 +127,9 @@ impl LoadedMap {
         if found < 2 {
             return [0.0; 3];
         }
+        if self.min_gather < self.gather {
+            return self.bias_compensated(st);
+        }
         let sq = &st.queue.nodes;
         // The radius: between the furthest photon (the extra one, not
         // summed) and the further of the next two.
@@ -127,6 +145,88 @@ impl LoadedMap {
         }
         let s = 1.0 / (std::f64::consts::PI * std::f64::consts::PI * r2 as f64);
         irr.map(|v| (v as f64 * s) as f32)
+    }
+}
+
+impl LoadedMap {
+    /// The bias-compensated estimate (`biasComp`): estimates from the
+    /// nearest 1..min photons make a weighted history (weights n²); a
+    /// binary search between min and max then takes more photons while the
+    /// larger estimate's deviation from the history's mean is likely noise
+    /// (drawn against its Gaussian probability), and the last estimate kept
+    /// is the answer.
+    fn bias_compensated(&self, st: &mut LookupState) -> [f32; 3] {
+        let tail = st.queue.tail;
+        let mut near: Vec<super::kdtree::Found> = st.queue.nodes[..tail].to_vec();
+        near.sort_by(|a, b| a.dist2.total_cmp(&b.dist2));
+        let flux = |i: usize| self.file.photons[near[i - 1].idx as usize].flux();
+        // Squared radius between the n-th and (n+1)-th nearest (1-based).
+        let radius2 = |n: usize| {
+            let (a, b) = (near[n - 1].dist2, near[n].dist2);
+            0.25 * (a + b + 2.0 * (a * b).sqrt())
+        };
+        let num_lo0 = self.min_gather.min(tail - 1);
+        let mut num_hi = self.gather.min(tail - 1);
+        let mut hist: Vec<([f32; 3], f32)> = Vec::new();
+        let mut flux_lo = [0f32; 3];
+        let mut total = 0f32;
+        for i in 1..=num_lo0 {
+            let f = flux(i);
+            for c in 0..3 {
+                flux_lo[c] += f[c];
+            }
+            let r = radius2(i);
+            let w = (i as f32) * (i as f32);
+            hist.push((flux_lo.map(|v| v / r), w));
+            total += w;
+        }
+        let stats = |hist: &[([f32; 3], f32)], total: f32| {
+            let (mut avg, mut var) = ([0f32; 3], [0f32; 3]);
+            for (irr, w) in hist {
+                for c in 0..3 {
+                    let r = w * irr[c];
+                    avg[c] += r;
+                    var[c] += r * irr[c];
+                }
+            }
+            for c in 0..3 {
+                avg[c] /= total;
+                var[c] = var[c] / total - avg[c] * avg[c];
+            }
+            (avg, var)
+        };
+        let (mut avg, mut var) = stats(&hist, total);
+        let mut num_lo = num_lo0;
+        while num_hi - num_lo > 1 {
+            let mid = (num_lo + num_hi) >> 1;
+            let mut flux_mid = flux_lo;
+            for i in num_lo + 1..=mid {
+                let f = flux(i);
+                for c in 0..3 {
+                    flux_mid[c] += f[c];
+                }
+            }
+            let r = radius2(mid);
+            let irr = flux_mid.map(|v| v / r);
+            let mut p = [0f32; 3];
+            for c in 0..3 {
+                let d = avg[c] - irr[c];
+                p[c] = (-0.5 * d * d / var[c]).exp();
+            }
+            if st.rng.next() < ((p[0] + p[1] + p[2]) / 3.0) as f64 {
+                let w = (mid as f32) * (mid as f32);
+                hist.push((irr, w));
+                total += w;
+                (avg, var) = stats(&hist, total);
+                num_lo = mid;
+                flux_lo = flux_mid;
+            } else {
+                num_hi = mid;
+            }
+        }
+        let last = hist.last().map_or([0.0; 3], |h| h.0);
+        let pi2 = (std::f64::consts::PI * std::f64::consts::PI) as f32;
+        last.map(|v| v / pi2)
     }
 }
 

@@ -84,8 +84,8 @@ impl PhotonMaps {
                 min = n - 1;
                 max = n - 1;
             }
-            if max > min {
-                return refuse("bias compensation (-ap file bwidth1 bwidth2)");
+            if max > min && kind == PmapType::Volume {
+                return Err(Error::user("bias compensation is not available with volume photon maps"));
             }
             let slot = match kind {
                 PmapType::Global => &mut maps.global,
@@ -96,7 +96,7 @@ impl PhotonMaps {
             if slot.is_some() {
                 warning(format!("multiple {} photon maps, dropping previous", kind.name()));
             }
-            *slot = Some(LoadedMap::new(file, p.file.clone(), min, max_dist_fix));
+            *slot = Some(LoadedMap::with_bias_compensation(file, p.file.clone(), min, max, max_dist_fix));
         }
         Ok(maps)
     }

@@ -15,7 +15,7 @@ $RADIANCE_BIN/mkpmap -apg global2.pm 2000 -apr 13 room.oct
 $RADIANCE_BIN/mkpmap -apd direct.pm 2000 -apr 14 room.oct
 touch global.pm caustic.pm precomp.pm global2.pm direct.pm
 run() { out=$1; shift; $RADIANCE_BIN/rtrace -h "$@" room.oct < points.txt > "$out"; }
-rm -f det_*.txt noise_*.txt
+rm -f det_*.txt seq_*.txt noise_*.txt
 # Deterministic for a fixed map (-ab -1: the maps' irradiance at the
 # primary hits; -lr 6: no Russian roulette in the glass and mirror paths).
 while read -r name opts; do
@@ -29,6 +29,14 @@ precomp -ab -1 -lr 6 -ap precomp.pm
 caustic -ab -1 -lr 6 -ap caustic.pm 20
 global_caustic -ab -1 -lr 6 -ap global.pm 40 -ap caustic.pm 20
 direct -ab -1 -lr 6 -ap direct.pm 50
+CASES
+# Deterministic in one process only (bias compensation draws from the
+# map's own generator, in lookup order).
+while read -r name opts; do
+    run "seq_$name.txt" $opts
+done <<'CASES'
+global_bias_20_80 -ab -1 -lr 6 -ap global.pm 20 80
+global_bias_10_200 -ab -1 -lr 6 -ap global.pm 10 200
 CASES
 # Random (final gathering through the ambient calculation): recorded
 # twice, so the tests measure real's own run-to-run noise (real rtrace -u+
