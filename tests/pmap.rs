@@ -13,7 +13,7 @@ fn data() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pmap")
 }
 
-const MAPS: &[&str] = &["global.pm", "global2.pm", "caustic.pm", "precomp.pm", "direct.pm"];
+const MAPS: &[&str] = &["global.pm", "global2.pm", "caustic.pm", "precomp.pm", "direct.pm", "contrib.pm"];
 
 #[test]
 fn real_maps_read_and_write_back_byte_for_byte() {
@@ -87,7 +87,7 @@ fn rtrace_with_real_maps_gives_real_rtraces_numbers() {
     let dir = workdir("rtrace");
     let mut failures = Vec::new();
     let det = cases("det");
-    assert!(det.len() >= 8);
+    assert!(det.len() >= 10);
     let seq = cases("seq");
     assert!(seq.len() >= 2);
     let all = det.iter().map(|c| ("det", c)).chain(seq.iter().map(|c| ("seq", c)));

@@ -152,8 +152,9 @@ impl Tracer<'_> {
                 return coef * self.photon_irradiance(m, r, false);
             }
         }
-        let caustic = match &pm.caustic {
-            Some(c) if self.ambient_depth == 0 || pm.ambient_map().is_none() => coef * self.photon_irradiance(c, r, true),
+        let no_global = pm.global.is_none() && pm.precomp.is_none() && pm.contrib.is_none();
+        let caustic = match pm.caustic_map() {
+            Some(c) if self.ambient_depth == 0 || no_global => coef * self.photon_irradiance(c, r, true),
             _ => Color::ZERO,
         };
         self.usual_ambient_term(coef, r, normal) + caustic

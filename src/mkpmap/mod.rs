@@ -185,7 +185,7 @@ pub fn parse(args: &[String]) -> Result<Parsed> {
                 }
                 match kind {
                     PmapType::Volume => return unsupported("volume photon maps (participating media)"),
-                    PmapType::Contrib => return unsupported("contribution photon maps"),
+                    PmapType::Contrib => return unsupported("contribution photon maps (mkpmap's -apC)"),
                     _ => {}
                 }
                 let req = MapRequest { kind, file: words[i + 1].clone(), target, gather: gather.max(0) as usize };

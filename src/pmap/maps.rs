@@ -29,6 +29,9 @@ pub struct PhotonMaps {
     pub caustic: Option<LoadedMap>,
     /// Direct photons replace the direct calculation (for validation).
     pub direct: Option<LoadedMap>,
+    /// A contribution map: rtrace and rpict use it as a global map (and
+    /// its caustic photons as a caustic map).
+    pub contrib: Option<LoadedMap>,
     /// `-ab` < 0: global irradiance straight at primary hits.
     pub preview: bool,
 }
@@ -36,19 +39,26 @@ pub struct PhotonMaps {
 impl PhotonMaps {
     /// Photon mapping is on (`photonMapping` for the types built).
     pub fn enabled(&self) -> bool {
-        self.global.is_some() || self.precomp.is_some() || self.caustic.is_some()
+        self.global.is_some() || self.precomp.is_some() || self.caustic.is_some() || self.contrib.is_some()
     }
 
     /// Do the maps carry the light that reaches sources through
     /// transmitting surfaces (`srcRayInPmap`: a global map at `-ab` < 0,
     /// or a caustic map)?
     pub fn holds_transmitted_source_rays(&self) -> bool {
-        (self.global.is_some() && self.preview) || self.caustic.is_some()
+        (self.global.is_some() && self.preview) || self.caustic.is_some() || self.contrib.is_some()
     }
 
-    /// The map ambient lookups use: precomputed before global (`ambPmap`).
+    /// The map caustic lookups use: a contribution map before a caustic
+    /// one (`ambPmapCaustic`).
+    pub fn caustic_map(&self) -> Option<&LoadedMap> {
+        self.contrib.as_ref().or(self.caustic.as_ref())
+    }
+
+    /// The map ambient lookups use: contribution, then precomputed, then
+    /// global (`ambPmap`).
     pub fn ambient_map(&self) -> Option<&LoadedMap> {
-        self.precomp.as_ref().or(self.global.as_ref())
+        self.contrib.as_ref().or(self.precomp.as_ref()).or(self.global.as_ref())
     }
 
     /// Load every map `-ap` named, in order, as `loadPmaps`; `octree` is
@@ -70,7 +80,6 @@ impl PhotonMaps {
             let refuse = |what: &str| Err(Error::unsupported(format!("photon map file {}: {what} are not built yet", p.file)));
             match kind {
                 PmapType::Volume => return refuse("volume photon maps (participating media)"),
-                PmapType::Contrib => return refuse("contribution photon maps"),
                 _ => {}
             }
             if kind == PmapType::PreComp && (min > 1 || max > 1) {
@@ -91,6 +100,7 @@ impl PhotonMaps {
                 PmapType::Global => &mut maps.global,
                 PmapType::PreComp => &mut maps.precomp,
                 PmapType::Direct => &mut maps.direct,
+                PmapType::Contrib => &mut maps.contrib,
                 _ => &mut maps.caustic,
             };
             if slot.is_some() {

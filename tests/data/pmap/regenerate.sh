@@ -7,13 +7,14 @@ set -e
 cd "$(dirname "$0")"
 : "${RADIANCE_BIN:?set RADIANCE_BIN to real Radiance 6's bin directory}"
 export RAYPATH=.:$RADIANCE_LIB
-rm -f global.pm global2.pm caustic.pm precomp.pm direct.pm
+rm -f global.pm global2.pm caustic.pm precomp.pm direct.pm contrib.pm
 (export PATH="$RADIANCE_BIN:$PATH"; $RADIANCE_BIN/oconv -f room.rad > room.oct)
 $RADIANCE_BIN/mkpmap -apg global.pm 2000 -apc caustic.pm 1000 -apr 11 room.oct
 $RADIANCE_BIN/mkpmap -app precomp.pm 4000 40 -apP 0.25 -apr 12 room.oct
 $RADIANCE_BIN/mkpmap -apg global2.pm 2000 -apr 13 room.oct
 $RADIANCE_BIN/mkpmap -apd direct.pm 2000 -apr 14 room.oct
-touch global.pm caustic.pm precomp.pm global2.pm direct.pm
+$RADIANCE_BIN/mkpmap -apC contrib.pm 2000 -apr 15 room.oct
+touch global.pm caustic.pm precomp.pm global2.pm direct.pm contrib.pm
 run() { out=$1; shift; $RADIANCE_BIN/rtrace -h "$@" room.oct < points.txt > "$out"; }
 rm -f det_*.txt seq_*.txt noise_*.txt
 # Deterministic for a fixed map (-ab -1: the maps' irradiance at the
@@ -29,6 +30,8 @@ precomp -ab -1 -lr 6 -ap precomp.pm
 caustic -ab -1 -lr 6 -ap caustic.pm 20
 global_caustic -ab -1 -lr 6 -ap global.pm 40 -ap caustic.pm 20
 direct -ab -1 -lr 6 -ap direct.pm 50
+contrib -ab -1 -lr 6 -ap contrib.pm 40
+contrib_global -ab -1 -lr 6 -ap contrib.pm 40 -ap global.pm 50
 CASES
 # Deterministic in one process only (bias compensation draws from the
 # map's own generator, in lookup order).
