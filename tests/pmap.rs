@@ -546,3 +546,28 @@ fn antimatter_and_sensors_hold_real_mkpmaps_flux() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A cylinder source (tests/data/pmap/tube.rad): our global and direct
+/// maps store real mkpmap's flux within 5% of the mean of real's two seeds
+/// (real's own three seeds spread over 2.4%).
+#[test]
+fn cylinder_sources_hold_real_mkpmaps_flux() {
+    let dir = workdir("tube");
+    std::fs::copy(data().join("tube.oct"), dir.join("tube.oct")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_mkpmap"))
+        .args(["-apd", "d.pm", "5000", "-apg", "g.pm", "5000", "-apr", "1", "tube.oct"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r1 = header_totals(&std::fs::read_to_string(data().join("tube_header_seed1.txt")).unwrap());
+    let r2 = header_totals(&std::fs::read_to_string(data().join("tube_header_seed2.txt")).unwrap());
+    for (k, name) in ["g.pm", "d.pm"].iter().enumerate() {
+        let m = parse_photon_map(&std::fs::read(dir.join(name)).unwrap(), name).unwrap();
+        let ours = total_flux(m.photons.len() as f64, m.avg_flux.map(|v| v as f64));
+        let real = 0.5 * (r1[k].1 + r2[k].1);
+        println!("{name}: flux {ours:.3}, real {:.3} / {:.3}", r1[k].1, r2[k].1);
+        assert!((ours - real).abs() < 0.05 * real, "{name}: ours {ours}, real {}/{}", r1[k].1, r2[k].1);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

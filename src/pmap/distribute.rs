@@ -100,7 +100,6 @@ fn emitters(rs: &RenderScene, srcsizerat: f64, ports: &[PortSpec]) -> Result<Vec
             continue;
         }
         let m = &rs.scene.objects[src.material];
-        let name = rs.scene.objects[src.obj].name.to_string();
         let pattern = rs.materials.iter().find(|mat| mat.obj == src.material).and_then(|mat| mat.omod);
         let a = &m.rargs;
         if a.len() < 3 {
@@ -109,7 +108,7 @@ fn emitters(rs: &RenderScene, srcsizerat: f64, ports: &[PortSpec]) -> Result<Vec
         let color = Color::new(a[0], a[1], a[2]);
         let reach = if m.otype == crate::scene::ObjType::Glow { a.get(3).copied().unwrap_or(0.0) } else { 0.0 };
         let make = |port| {
-            SourceEmitter::new(i, src, color, reach, &name, srcsizerat, rs.cube, port).map(|mut e| {
+            SourceEmitter::new(i, src, color, reach, srcsizerat, rs.cube, port).map(|mut e| {
                 e.pattern = pattern;
                 e
             })

@@ -14,7 +14,7 @@ use crate::color::mean;
 use crate::light::source::{LightSource, SourceFlags};
 use crate::render::ray::Ray;
 use crate::render::trace::Tracer;
-use crate::{Color, Error, Result, Vec3, FTINY};
+use crate::{Color, Result, Vec3, FTINY};
 use std::f64::consts::PI;
 
 /// A flat partition: centre and half size in units of the source's U and V.
@@ -27,6 +27,8 @@ struct FlatCell {
 #[derive(Clone, Debug)]
 enum Shape {
     Flat(Vec<FlatCell>),
+    /// Cells along the axis: centre and half length in units of U.
+    Cylinder(Vec<FlatCell>),
     Sphere { num_theta: u32, num_phi: u32 },
     Distant { per_dim: u64 },
 }
@@ -115,15 +117,10 @@ impl SourceEmitter {
         src: &LightSource,
         color: Color,
         reach: f64,
-        name: &str,
         srcsizerat: f64,
         cube: (Vec3, f64),
         port: Option<(Port, f64)>,
     ) -> Result<SourceEmitter> {
-        let unsupported = |what: &str| Err(Error::unsupported(format!("mkpmap: light source {name}: {what} are not built yet")));
-        if src.flags.contains(SourceFlags::CYLINDER) {
-            return unsupported("cylinder sources");
-        }
         let cusize = cube.1;
         let distant = src.flags.contains(SourceFlags::DISTANT);
         let port = port.filter(|_| distant);
@@ -134,6 +131,15 @@ impl SourceEmitter {
             let per_dim = (1.0 / srcsizerat) as u64;
             let n = per_dim * per_dim;
             (Shape::Distant { per_dim }, n * 6, cusize * cusize / n as f64)
+        } else if src.flags.contains(SourceFlags::CYLINDER) {
+            // Halve along the axis while the cell is long (`cylPhotonPartition`).
+            let s = srcsizerat * cusize;
+            let mut d2 = PI * src.area / (2.0 * src.radius * s * s);
+            d2 *= d2 * src.axes[0].length_squared();
+            let mut cells = Vec::new();
+            cylinder_cells(&mut cells, 0.0, 1.0, d2);
+            let n = cells.len() as u64;
+            (Shape::Cylinder(cells), n, PI * src.area / n as f64)
         } else if src.flags.contains(SourceFlags::FLAT) {
             let pa = (srcsizerat * cusize).powi(2);
             let du2 = src.axes[0].length_squared() / pa;
@@ -198,6 +204,21 @@ impl SourceEmitter {
                 e.org = self.center + self.axes[0] * a + self.axes[1] * b;
                 us = self.axes[0].normalize_or_zero();
                 ws = self.axes[2];
+            }
+            Shape::Cylinder(cells) => {
+                // A radial direction from a square sample, and (as
+                // Radiance's, which scales it by the whole length) a
+                // position within ±U of the cell's centre.
+                let c = cells[part as usize];
+                let sv = 1.0 - 2.0 * rng.next();
+                let sw = 1.0 - 2.0 * rng.next();
+                let l = (sv * sv + sw * sw).sqrt();
+                let (sv, sw) = if l > 0.0 { (sv / l, sw / l) } else { (0.0, 0.0) };
+                let su = (1.0 - 2.0 * rng.next()) + c.c[0];
+                let radial = (self.axes[1] * sv + self.axes[2] * sw) / 0.8559;
+                ws = radial.normalize_or_zero();
+                e.org = self.center + radial + self.axes[0] * su;
+                us = self.axes[0].normalize_or_zero();
             }
             Shape::Sphere { num_theta, num_phi } => {
                 let t = (part / *num_phi as u64) as f64;
@@ -349,6 +370,17 @@ impl SourceEmitter {
         let org = if self.port.is_some() { e.org - dir * (2.0 * FTINY) } else { e.org };
         Emitted { org, dir, color, rmax }
     }
+}
+
+/// Halve a cylinder's cells along its axis while `d2` is above 1.
+fn cylinder_cells(out: &mut Vec<FlatCell>, c: f64, s: f64, d2: f64) {
+    if d2 <= 1.0 {
+        out.push(FlatCell { c: [c, 0.0], s: [s, 0.0] });
+        return;
+    }
+    let h = 0.5 * s;
+    cylinder_cells(out, c - h, h, d2 * 0.25);
+    cylinder_cells(out, c + h, h, d2 * 0.25);
 }
 
 /// Halve the longer side while the cell's area is above the target.

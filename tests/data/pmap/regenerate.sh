@@ -97,3 +97,11 @@ for seed in 1 2; do
     $RADIANCE_BIN/getinfo clip_g$seed.pm clip_d$seed.pm clip_s$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > clip_header_seed$seed.txt
     rm -f clip_d$seed.pm clip_g$seed.pm clip_s$seed.pm
 done
+# A cylinder source: direct and global maps' stored flux, two seeds.
+$RADIANCE_BIN/oconv -f tube.rad > tube.oct
+for seed in 1 2; do
+    rm -f tube_d$seed.pm tube_g$seed.pm
+    $RADIANCE_BIN/mkpmap -apd tube_d$seed.pm 5000 -apg tube_g$seed.pm 5000 -apr $seed tube.oct
+    $RADIANCE_BIN/getinfo tube_g$seed.pm tube_d$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > tube_header_seed$seed.txt
+    rm -f tube_d$seed.pm tube_g$seed.pm
+done
