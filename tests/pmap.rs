@@ -529,22 +529,8 @@ fn dielectric_caustics_hold_real_mkpmaps_flux() {
 /// by 2.7% direct, 4.7% global).
 #[test]
 fn antimatter_and_sensors_hold_real_mkpmaps_flux() {
-    let dir = workdir("clip");
-    std::fs::copy(data().join("clip.oct"), dir.join("clip.oct")).unwrap();
-    for args in [&["-apd", "d.pm", "5000", "-apg", "g.pm", "5000", "-apr", "1", "clip.oct"][..], &["-apd", "s.pm", "5000", "-aps", "am", "-apr", "1", "clip.oct"]] {
-        let out = Command::new(env!("CARGO_BIN_EXE_mkpmap")).args(args).current_dir(&dir).output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    }
-    let r1 = header_totals(&std::fs::read_to_string(data().join("clip_header_seed1.txt")).unwrap());
-    let r2 = header_totals(&std::fs::read_to_string(data().join("clip_header_seed2.txt")).unwrap());
-    for (k, name) in ["g.pm", "d.pm", "s.pm"].iter().enumerate() {
-        let m = parse_photon_map(&std::fs::read(dir.join(name)).unwrap(), name).unwrap();
-        let ours = total_flux(m.photons.len() as f64, m.avg_flux.map(|v| v as f64));
-        let real = 0.5 * (r1[k].1 + r2[k].1);
-        println!("{name}: flux {ours:.3}, real {:.3} / {:.3}", r1[k].1, r2[k].1);
-        assert!((ours - real).abs() < 0.06 * real, "{name}: ours {ours}, real {}/{}", r1[k].1, r2[k].1);
-    }
-    let _ = std::fs::remove_dir_all(&dir);
+    let runs: [&[&str]; 2] = [&["-apd", "d.pm", "5000", "-apg", "g.pm", "5000", "-apr", "1", "clip.oct"], &["-apd", "s.pm", "5000", "-aps", "am", "-apr", "1", "clip.oct"]];
+    check_stored_flux("clip", &runs, &["g.pm", "d.pm", "s.pm"], 0.06);
 }
 
 /// A cylinder source (tests/data/pmap/tube.rad): our global and direct
@@ -552,22 +538,28 @@ fn antimatter_and_sensors_hold_real_mkpmaps_flux() {
 /// (real's own three seeds spread over 2.4%).
 #[test]
 fn cylinder_sources_hold_real_mkpmaps_flux() {
-    let dir = workdir("tube");
-    std::fs::copy(data().join("tube.oct"), dir.join("tube.oct")).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_mkpmap"))
-        .args(["-apd", "d.pm", "5000", "-apg", "g.pm", "5000", "-apr", "1", "tube.oct"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let r1 = header_totals(&std::fs::read_to_string(data().join("tube_header_seed1.txt")).unwrap());
-    let r2 = header_totals(&std::fs::read_to_string(data().join("tube_header_seed2.txt")).unwrap());
-    for (k, name) in ["g.pm", "d.pm"].iter().enumerate() {
+    let runs: [&[&str]; 1] = [&["-apd", "d.pm", "5000", "-apg", "g.pm", "5000", "-apr", "1", "tube.oct"]];
+    check_stored_flux("tube", &runs, &["g.pm", "d.pm"], 0.05);
+}
+
+/// Run our mkpmap with each of `runs` on `{scene}.oct` and check that each
+/// map of `names` stores, within `tolerance`, the mean flux of real
+/// mkpmap's maps listed in `{scene}_header_seed{1,2}.txt` (in that order).
+fn check_stored_flux(scene: &str, runs: &[&[&str]], names: &[&str], tolerance: f64) {
+    let dir = workdir(scene);
+    std::fs::copy(data().join(format!("{scene}.oct")), dir.join(format!("{scene}.oct"))).unwrap();
+    for args in runs {
+        let out = Command::new(env!("CARGO_BIN_EXE_mkpmap")).args(*args).current_dir(&dir).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let real = |seed: u32| header_totals(&std::fs::read_to_string(data().join(format!("{scene}_header_seed{seed}.txt"))).unwrap());
+    let (r1, r2) = (real(1), real(2));
+    for (k, name) in names.iter().enumerate() {
         let m = parse_photon_map(&std::fs::read(dir.join(name)).unwrap(), name).unwrap();
         let ours = total_flux(m.photons.len() as f64, m.avg_flux.map(|v| v as f64));
         let real = 0.5 * (r1[k].1 + r2[k].1);
-        println!("{name}: flux {ours:.3}, real {:.3} / {:.3}", r1[k].1, r2[k].1);
-        assert!((ours - real).abs() < 0.05 * real, "{name}: ours {ours}, real {}/{}", r1[k].1, r2[k].1);
+        println!("{scene} {name}: flux {ours:.3}, real {:.3} / {:.3}", r1[k].1, r2[k].1);
+        assert!((ours - real).abs() < tolerance * real, "{scene} {name}: ours {ours}, real {}/{}", r1[k].1, r2[k].1);
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -33,7 +33,46 @@ pub(crate) fn extinctions(t: Color, pcol: Color) -> Color {
     Color::new(extinction(t.x * pcol.x), extinction(t.y * pcol.y), extinction(t.z * pcol.z))
 }
 
+/// A boundary as a ray meets it (after its texture): the normal facing the
+/// ray and the cosine, the sign a texture's bend takes (0: none), the
+/// index ratio across it, and the extinction of the medium beyond.
+pub(crate) struct Boundary {
+    pub dnorm: crate::Vec3,
+    pub cos1: f64,
+    pub texture_sign: f64,
+    pub nratio: f64,
+    pub trans_ext: Color,
+}
+
 impl Dielectric {
+    /// Orient the boundary for ray `r`, setting the extinction of the
+    /// medium it travelled (`global`: the mist's, outside a dielectric).
+    pub(crate) fn boundary(&self, r: &mut Ray, global: Color) -> Boundary {
+        let has_texture = r.has_texture();
+        let (mut dnorm, mut cos1) = if has_texture { r.perturbed_normal() } else { (r.normal, r.rod) };
+        let mut texture_sign = if has_texture { 1.0 } else { 0.0 };
+        let mut nratio = self.index_ratio;
+        let trans_ext;
+        if cos1 < 0.0 {
+            // Leaving the volume: the arriving ray travelled inside it.
+            texture_sign = -texture_sign;
+            cos1 = -cos1;
+            dnorm = -dnorm;
+            r.extinction = extinctions(self.inside, r.pcol);
+            trans_ext = match self.outside {
+                Some(o) => extinctions(o, r.pcol),
+                None => global,
+            };
+        } else {
+            nratio = 1.0 / nratio;
+            trans_ext = extinctions(self.inside, r.pcol);
+            if let Some(o) = self.outside {
+                r.extinction = extinctions(o, r.pcol);
+            }
+        }
+        Boundary { dnorm, cos1, texture_sign, nratio, trans_ext }
+    }
+
     pub fn new(otype: ObjType, a: &[f64]) -> Option<Dielectric> {
         match (otype, a.len()) {
             (ObjType::Dielectric, 5) => Some(Dielectric {
@@ -57,29 +96,8 @@ impl Dielectric {
         }
         tracer.raytexture(r, omod);
         let has_texture = r.has_texture();
-        let (mut dnorm, mut cos1) = if has_texture { r.perturbed_normal() } else { (r.normal, r.rod) };
-        let mut texture_sign = if has_texture { 1.0 } else { 0.0 };
         let flat = tracer.hit_is_flat(r) && (!has_texture || r.crtype & rtype::AMBIENT != 0);
-        let mut nratio = self.index_ratio;
-        let global = tracer.options().mist_extinction;
-        let trans_ext;
-        if cos1 < 0.0 {
-            // Leaving the volume: the arriving ray travelled inside it.
-            texture_sign = -texture_sign;
-            cos1 = -cos1;
-            dnorm = -dnorm;
-            r.extinction = extinctions(self.inside, r.pcol);
-            trans_ext = match self.outside {
-                Some(o) => extinctions(o, r.pcol),
-                None => global,
-            };
-        } else {
-            nratio = 1.0 / nratio;
-            trans_ext = extinctions(self.inside, r.pcol);
-            if let Some(o) = self.outside {
-                r.extinction = extinctions(o, r.pcol);
-            }
-        }
+        let Boundary { dnorm, cos1, texture_sign, nratio, trans_ext } = self.boundary(r, tracer.options().mist_extinction);
         let d2 = 1.0 - nratio * nratio * (1.0 - cos1 * cos1);
         let refl = if d2 < FTINY {
             1.0 // total internal reflection

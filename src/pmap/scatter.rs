@@ -412,26 +412,9 @@ impl PhotonTracer<'_> {
     /// dielectric and interface (`dielectricPhotonScatter`): refracted or
     /// reflected by Fresnel's odds; the volume entered absorbs on the way.
     fn dielectric(&mut self, ray: &mut Ray, color: Color, d: &crate::material::Dielectric, omod: Option<usize>) -> Option<InFlight> {
-        use crate::material::dielectric::extinctions;
         self.tracer.raytexture(ray, omod);
         let has_texture = ray.has_texture();
-        let (mut dnorm, mut cos1) = if has_texture { ray.perturbed_normal() } else { (ray.normal, ray.rod) };
-        let mut sign = if has_texture { 1.0 } else { 0.0 };
-        let mut nratio = d.index_ratio;
-        let trans_ext;
-        if cos1 < 0.0 {
-            sign = -sign;
-            cos1 = -cos1;
-            dnorm = -dnorm;
-            ray.extinction = extinctions(d.inside, ray.pcol);
-            trans_ext = d.outside.map_or(Color::ZERO, |o| extinctions(o, ray.pcol));
-        } else {
-            nratio = 1.0 / nratio;
-            trans_ext = extinctions(d.inside, ray.pcol);
-            if let Some(o) = d.outside {
-                ray.extinction = extinctions(o, ray.pcol);
-            }
-        }
+        let crate::material::dielectric::Boundary { dnorm, cos1, texture_sign: sign, nratio, trans_ext } = d.boundary(ray, Color::ZERO);
         let d2 = 1.0 - nratio * nratio * (1.0 - cos1 * cos1);
         let (refl, cos2) = if d2 < FTINY {
             (1.0, 1.0)
