@@ -141,6 +141,19 @@ impl PhotonTracer<'_> {
             // clips, pass it on unchanged.
             let clipped = o.modifier.is_some_and(|m| crate::render::clip::is_clipped(&ray.clip, m));
             let Some(mat) = rs.surface_shader(obj).filter(|_| !clipped) else {
+                if !clipped {
+                    if let Some(m) = rs.surface_material(obj) {
+                        // A mixture or other modifier photons cannot meet yet.
+                        let m = &rs.scene.objects[m];
+                        return Err(Error::unsupported(format!(
+                            "mkpmap: {} \"{}\" (the modifier of \"{}\"): photon scattering by {} is not built yet",
+                            m.otype.name(),
+                            m.name,
+                            o.name,
+                            m.otype.name()
+                        )));
+                    }
+                }
                 p = self.next(&ray, rtype::TRANS, ray.dir, color, None);
                 continue;
             };
