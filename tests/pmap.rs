@@ -406,12 +406,6 @@ fn mkpmap_fails_loudly_naming_what_is_missing() {
     let scenes = [
         ("nolight", "void plastic w 0 0 5 .5 .5 .5 0 0\nw sphere s 0 0 4 0 0 0 1\n", "fatal - no light sources in distribPhotons"),
         (
-            "mixfunc",
-            "void plastic a 0 0 5 .5 .5 .5 0 0\nvoid plastic b 0 0 5 .2 .2 .2 0 0\nvoid mixfunc mx 4 a b .5 . 0 0\n\
-             void light l 0 0 3 10 10 10\nl sphere lamp 0 0 4 0 0 3 .2\nmx polygon f 0 0 12 -5 -5 -1 5 -5 -1 5 5 -1 -5 5 -1\n",
-            "fatal - mkpmap: mixfunc \"mx\" (the modifier of \"f\"): photon scattering by mixfunc is not built yet",
-        ),
-        (
             "plastic2",
             "void plastic2 p2 4 1 0 0 . 0 6 .5 .5 .5 0 .1 .1\nvoid light l 0 0 3 10 10 10\nl sphere lamp 0 0 4 0 0 3 .2\n\
              p2 sphere s 0 0 4 0 0 0 1\nvoid plastic w 0 0 5 .5 .5 .5 0 0\nw polygon f 0 0 12 -5 -5 -1 5 -5 -1 5 5 -1 -5 5 -1\n",
@@ -568,4 +562,13 @@ fn check_stored_flux(scene: &str, runs: &[&[&str]], names: &[&str], tolerance: f
         assert!((ours - real).abs() < tolerance * real, "{scene} {name}: ours {ours}, real {}/{}", r1[k].1, r2[k].1);
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A mixture (tests/data/pmap/mixture.rad: a floor half bright, half dark
+/// by a mixfunc): photons pick a material by the mixture's coefficient, and
+/// the global map stores real mkpmap's flux within 5%.
+#[test]
+fn mixtures_hold_real_mkpmaps_flux() {
+    let runs: [&[&str]; 1] = [&["-apg", "g.pm", "5000", "-apr", "1", "mixture.oct"]];
+    check_stored_flux("mixture", &runs, &["g.pm"], 0.05);
 }

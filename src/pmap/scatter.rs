@@ -140,26 +140,40 @@ impl PhotonTracer<'_> {
             // Void surfaces, and those an antimatter the photon is inside
             // clips, pass it on unchanged.
             let clipped = o.modifier.is_some_and(|m| crate::render::clip::is_clipped(&ray.clip, m));
-            let Some(mat) = rs.surface_shader(obj).filter(|_| !clipped) else {
-                if !clipped {
-                    if let Some(m) = rs.surface_material(obj) {
-                        // A mixture or other modifier photons cannot meet yet.
-                        let m = &rs.scene.objects[m];
-                        return Err(Error::unsupported(format!(
-                            "mkpmap: {} \"{}\" (the modifier of \"{}\"): photon scattering by {} is not built yet",
-                            m.otype.name(),
-                            m.name,
-                            o.name,
-                            m.otype.name()
-                        )));
-                    }
-                }
-                p = self.next(&ray, rtype::TRANS, ray.dir, color, None);
-                continue;
+            p = if clipped {
+                self.next(&ray, rtype::TRANS, ray.dir, color, None)
+            } else {
+                self.shade_chain(&mut ray, obj, color, o.modifier)?
             };
-            p = self.scatter(&mut ray, obj, color, mat)?;
         }
         Ok(())
+    }
+
+    /// Walk the modifier chain from `m` as `rayshade` does: patterns and
+    /// textures apply to the photon, a mixture picks one of its two
+    /// modifiers by roulette on its coefficient (`mx_funcPhotonScatter`),
+    /// the material scatters; no material (void) passes the photon on.
+    fn shade_chain(&mut self, ray: &mut Ray, obj: usize, color: Color, m: Option<usize>) -> Result<Option<InFlight>> {
+        use crate::pattern::Outcome;
+        use crate::render::scene::Shader;
+        let rs = self.tracer.rs;
+        let mut m = m;
+        for _ in 0..=rs.scene.len() {
+            let Some(mi) = m else { break };
+            match rs.shaders[mi] {
+                None => break,
+                Some(Shader::Synonym(t)) => m = Some(t),
+                Some(Shader::Material(i)) => return self.scatter(ray, obj, color, &rs.materials[i]),
+                Some(Shader::Pattern(p)) => match self.tracer.apply_modifier(ray, p) {
+                    Outcome::Mix { fore, back, coef } => {
+                        m = if self.rngs.roulette.next() < coef.clamp(0.0, 1.0) { fore } else { back };
+                    }
+                    Outcome::Select(chosen) => m = chosen,
+                    Outcome::Done => m = rs.scene.objects[rs.patterns.mods[p].obj].modifier,
+                },
+            }
+        }
+        Ok(self.next(ray, rtype::TRANS, ray.dir, color, None))
     }
 
     /// Scatter by material `mat` (the per-material photon functions).

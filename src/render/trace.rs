@@ -323,7 +323,7 @@ impl<'a> Tracer<'a> {
     }
 
     /// Evaluate pattern, texture or mixture `p` for the ray.
-    fn apply_modifier(&mut self, r: &mut Ray, p: usize) -> Outcome {
+    pub(crate) fn apply_modifier(&mut self, r: &mut Ray, p: usize) -> Outcome {
         let rs = self.rs;
         let md = &rs.patterns.mods[p];
         let o = &rs.scene.objects[md.obj];

@@ -105,3 +105,11 @@ for seed in 1 2; do
     $RADIANCE_BIN/getinfo tube_g$seed.pm tube_d$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > tube_header_seed$seed.txt
     rm -f tube_d$seed.pm tube_g$seed.pm
 done
+# A mixture: the global map's stored flux, two seeds.
+$RADIANCE_BIN/oconv -f mixture.rad > mixture.oct
+for seed in 1 2; do
+    rm -f mix_g$seed.pm
+    $RADIANCE_BIN/mkpmap -apg mix_g$seed.pm 5000 -apr $seed mixture.oct
+    $RADIANCE_BIN/getinfo mix_g$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > mixture_header_seed$seed.txt
+    rm -f mix_g$seed.pm
+done
