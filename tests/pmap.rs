@@ -406,10 +406,10 @@ fn mkpmap_fails_loudly_naming_what_is_missing() {
     let scenes = [
         ("nolight", "void plastic w 0 0 5 .5 .5 .5 0 0\nw sphere s 0 0 4 0 0 0 1\n", "fatal - no light sources in distribPhotons"),
         (
-            "plastic2",
-            "void plastic2 p2 4 1 0 0 . 0 6 .5 .5 .5 0 .1 .1\nvoid light l 0 0 3 10 10 10\nl sphere lamp 0 0 4 0 0 3 .2\n\
-             p2 sphere s 0 0 4 0 0 0 1\nvoid plastic w 0 0 5 .5 .5 .5 0 0\nw polygon f 0 0 12 -5 -5 -1 5 -5 -1 5 5 -1 -5 5 -1\n",
-            "fatal - mkpmap: plastic2 \"p2\" (the material of \"s\"): photon scattering by plastic2 is not built yet",
+            "ashik2",
+            "void ashik2 a2 4 1 0 0 . 0 8 .5 .5 .5 .1 .1 .1 10 10\nvoid light l 0 0 3 10 10 10\nl sphere lamp 0 0 4 0 0 3 .2\n\
+             a2 sphere s 0 0 4 0 0 0 1\nvoid plastic w 0 0 5 .5 .5 .5 0 0\nw polygon f 0 0 12 -5 -5 -1 5 -5 -1 5 5 -1 -5 5 -1\n",
+            "fatal - mkpmap: ashik2 \"a2\" (the material of \"s\"): photon scattering by ashik2 is not built yet",
         ),
     ];
     for (name, text, want) in scenes {
@@ -571,4 +571,12 @@ fn check_stored_flux(scene: &str, runs: &[&[&str]], names: &[&str], tolerance: f
 fn mixtures_hold_real_mkpmaps_flux() {
     let runs: [&[&str]; 1] = [&["-apg", "g.pm", "5000", "-apr", "1", "mixture.oct"]];
     check_stored_flux("mixture", &runs, &["g.pm"], 0.05);
+}
+
+/// Anisotropic metal (tests/data/pmap/aniso.rad: a brushed metal2 plate):
+/// our global and caustic maps store real mkpmap's flux within 5%.
+#[test]
+fn anisotropic_caustics_hold_real_mkpmaps_flux() {
+    let runs: [&[&str]; 1] = [&["-apc", "c.pm", "5000", "-apg", "g.pm", "5000", "-apr", "1", "aniso.oct"]];
+    check_stored_flux("aniso", &runs, &["g.pm", "c.pm"], 0.05);
 }

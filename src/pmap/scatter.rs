@@ -184,6 +184,7 @@ impl PhotonTracer<'_> {
             Model::Mirror(m) => self.mirror(ray, color, m.color, mat.omod),
             Model::Glass(g) => self.glass(ray, color, g.transmissivity, g.index, mat.omod),
             Model::Dielectric(d) => self.dielectric(ray, color, d, mat.omod),
+            Model::Aniso(a) => self.aniso(ray, obj, color, a, mat.omod),
             Model::Emitter(_) => None,
             Model::Antimatter(a) => {
                 // `clipPhotonScatter`: entering adds its modifiers to the
@@ -410,6 +411,116 @@ impl PhotonTracer<'_> {
             let dir = prdir + (u * phi.cos() + v * phi.sin()) * d;
             if dir.dot(ray.normal) < -FTINY {
                 return Some(dir.normalize_or_zero());
+            }
+        }
+        None
+    }
+
+    /// plastic2, metal2, trans2 (`anisoPhotonScatter`): as plastic, with
+    /// the specular directions drawn from the anisotropic Gaussian about
+    /// the material's u and v; a u along the normal (no v) absorbs the
+    /// specular part.
+    fn aniso(&mut self, ray: &mut Ray, obj: usize, color: Color, m: &crate::material::Aniso, omod: Option<usize>) -> Option<InFlight> {
+        use crate::material::AnisoKind;
+        let trans_kind = m.kind == AnisoKind::Trans2;
+        if ray.rod < 0.0 {
+            if !self.backface_visible && !trans_kind {
+                return None;
+            }
+            self.tracer.raytexture(ray, omod);
+            ray.flip_surface();
+        } else {
+            self.tracer.raytexture(ray, omod);
+        }
+        let (pnorm, _) = ray.perturbed_normal();
+        let mcolor = m.color * ray.pcol;
+        let rspec = m.spec;
+        let (trans, tspec, tdiff) = if trans_kind {
+            let t = m.trans * (1.0 - rspec);
+            (t, t * m.tspec, t - t * m.tspec)
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        let base = if m.kind == AnisoKind::Metal2 { mcolor } else { Color::ONE };
+        let scolor = if rspec > FTINY { base * rspec } else { Color::ZERO };
+        let rdiff = 1.0 - trans - rspec;
+        let avg = mean(mcolor);
+        let (prdiff, ptdiff, prspec, ptspec) = (avg * rdiff, avg * tdiff, mean(scolor), avg * tspec);
+        if prdiff > FTINY || ptdiff > FTINY {
+            self.store(ray, obj, color);
+        }
+        let xi = self.rngs.roulette.next();
+        let mut albedo = prdiff + ptdiff + prspec + ptspec;
+        if xi > albedo {
+            return None;
+        }
+        let (ua, va) = (m.urough, m.vrough);
+        albedo -= prspec;
+        if xi > albedo {
+            let (u, v) = self.aniso_axes(ray, m, pnorm)?;
+            let dir = self.aniso_dir(ray, pnorm, u, v, ua, va, false)?;
+            return self.next(ray, SPECREFL, dir, color, Some(scolor));
+        }
+        albedo -= ptspec;
+        if xi > albedo {
+            let (u, v) = self.aniso_axes(ray, m, pnorm)?;
+            let dir = self.aniso_dir(ray, pnorm, u, v, ua, va, true)?;
+            return self.next(ray, SPECTRANS, dir, color, Some(mcolor));
+        }
+        albedo -= prdiff;
+        if xi > albedo {
+            let dir = self.diffuse_dir(pnorm);
+            return self.next(ray, DIFFREFL, dir, color, Some(mcolor));
+        }
+        ray.flip_surface();
+        let dir = self.diffuse_dir(-pnorm);
+        self.next(ray, DIFFTRANS, dir, color, Some(mcolor))
+    }
+
+    /// The material's u and v at the hit (`getacoords`), None when u lies
+    /// along the normal (`SP_BADU`).
+    fn aniso_axes(&mut self, ray: &Ray, m: &crate::material::Aniso, pnorm: Vec3) -> Option<(Vec3, Vec3)> {
+        let u = crate::material::aniso::orientation_vector(&mut self.tracer, ray, m.obj, &m.space, &m.u);
+        let v = pnorm.cross(u);
+        let len = v.length();
+        if len == 0.0 {
+            return None;
+        }
+        let v = v / len;
+        Some((v.cross(pnorm), v))
+    }
+
+    /// A direction from the anisotropic Gaussian (`anisoSpecPhotonScatter`).
+    #[allow(clippy::too_many_arguments)]
+    fn aniso_dir(&mut self, ray: &Ray, pnorm: Vec3, u: Vec3, v: Vec3, ua: f64, va: f64, transmit: bool) -> Option<Vec3> {
+        let prdir = if transmit && ray.has_texture() {
+            let p = ray.dir - ray.pert;
+            if p.dot(ray.normal) < -FTINY { p.normalize_or_zero() } else { ray.dir }
+        } else {
+            ray.dir
+        };
+        for _ in 0..MAX_ITER {
+            let phi = 2.0 * PI * self.rngs.scatter.next();
+            let (mut cosp, mut sinp) = (phi.cos() * ua, phi.sin() * va);
+            let d = (cosp * cosp + sinp * sinp).sqrt();
+            cosp /= d;
+            sinp /= d;
+            let d2 = self.rngs.scatter.next();
+            // Radiance's transmission divides by v·u where reflection has v².
+            let vv = if transmit { va * ua } else { va * va };
+            let d = if d2 <= FTINY { 1.0 } else { (-d2.ln() / (cosp * cosp / (ua * ua) + sinp * sinp / vv)).sqrt() };
+            if transmit {
+                let dir = prdir + (u * cosp + v * sinp) * d;
+                if dir.dot(ray.normal) < -FTINY {
+                    return Some(dir.normalize_or_zero());
+                }
+            } else {
+                let h = pnorm + (u * cosp + v * sinp) * d;
+                let k = -2.0 * h.dot(ray.dir) / (1.0 + d * d);
+                let dir = ray.dir + h * k;
+                if dir.dot(ray.normal) > FTINY {
+                    return Some(dir);
+                }
             }
         }
         None

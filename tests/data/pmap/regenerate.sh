@@ -113,3 +113,11 @@ for seed in 1 2; do
     $RADIANCE_BIN/getinfo mix_g$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > mixture_header_seed$seed.txt
     rm -f mix_g$seed.pm
 done
+# Anisotropic (metal2) caustics: caustic and global maps' stored flux.
+$RADIANCE_BIN/oconv -f aniso.rad > aniso.oct
+for seed in 1 2; do
+    rm -f an_c$seed.pm an_g$seed.pm
+    $RADIANCE_BIN/mkpmap -apc an_c$seed.pm 5000 -apg an_g$seed.pm 5000 -apr $seed aniso.oct
+    $RADIANCE_BIN/getinfo an_g$seed.pm an_c$seed.pm | grep -a -E 'NumPhotons|AvgFlux' > aniso_header_seed$seed.txt
+    rm -f an_c$seed.pm an_g$seed.pm
+done
