@@ -452,6 +452,23 @@ mod tests {
         s.split(' ').map(String::from).collect()
     }
 
+    proptest::proptest! {
+        #[test]
+        fn arbitrary_command_lines_never_panic(words in proptest::collection::vec(
+            proptest::prop_oneof![
+                proptest::string::string_regex("-ap[gcdpvCDMmProOsSiI]?[+0-]?").unwrap(),
+                proptest::string::string_regex("-(bv|dp|ds|fo|ld|lr|me|ma|mg|n|t|v|e)[+-]?").unwrap(),
+                proptest::string::string_regex("[0-9.kKMGx-]{0,6}").unwrap(),
+                proptest::string::string_regex("[a-z.]{0,5}").unwrap(),
+            ],
+            0..12,
+        )) {
+            let mut argv = vec!["mkpmap".to_string()];
+            argv.extend(words);
+            let _ = parse(&argv);
+        }
+    }
+
     #[test]
     fn counts_take_radiances_multipliers() {
         assert_eq!(multiplier("20k").unwrap(), 20000);
