@@ -86,6 +86,14 @@ impl Region {
     }
 }
 
+/// What a photon does at a plastic-like surface.
+enum Lobe {
+    SpecularReflection,
+    SpecularTransmission,
+    DiffuseReflection,
+    DiffuseTransmission,
+}
+
 /// A photon in flight: its ray and colour (mean 1).
 struct InFlight {
     ray: Ray,
@@ -292,17 +300,24 @@ impl PhotonTracer<'_> {
         (u * (phi.cos() * sin_t) + v * (phi.sin() * sin_t) + n * cos_t).normalize_or_zero()
     }
 
+    /// Turn the hit to face the photon, applying the material's patterns;
+    /// false when a back face absorbs it (`-bv-`, opaque materials).
+    fn face(&mut self, ray: &mut Ray, transmits: bool, omod: Option<usize>) -> bool {
+        if ray.rod < 0.0 && !self.backface_visible && !transmits {
+            return false;
+        }
+        self.tracer.raytexture(ray, omod);
+        if ray.rod < 0.0 {
+            ray.flip_surface();
+        }
+        true
+    }
+
     /// plastic, metal, trans (`normalPhotonScatter`).
     fn normal(&mut self, ray: &mut Ray, obj: usize, color: Color, m: &crate::material::Normal, omod: Option<usize>) -> Option<InFlight> {
         let trans_kind = m.kind == NormalKind::Trans;
-        if ray.rod < 0.0 {
-            if !self.backface_visible && !trans_kind {
-                return None;
-            }
-            self.tracer.raytexture(ray, omod);
-            ray.flip_surface();
-        } else {
-            self.tracer.raytexture(ray, omod);
+        if !self.face(ray, trans_kind, omod) {
+            return None;
         }
         let mut alpha2 = m.rough * m.rough;
         let pure = alpha2 <= FTINY;
@@ -337,7 +352,47 @@ impl PhotonTracer<'_> {
         } else {
             Color::ZERO
         };
-        let rdiff = 1.0 - trans - rspec;
+        let lobe = self.choose_lobe(ray, obj, color, mcolor, scolor, 1.0 - trans - rspec, tdiff, tspec)?;
+        match lobe {
+            Lobe::SpecularReflection => {
+                let dir = if pure {
+                    let mut v = ray.dir + pnorm * (2.0 * pdot);
+                    if has_texture && v.dot(ray.normal) <= FTINY {
+                        v = ray.dir + ray.normal * (2.0 * ray.rod);
+                    }
+                    v
+                } else {
+                    self.rough_reflection(ray, pnorm, alpha2)?
+                };
+                self.next(ray, SPECREFL, dir, color, Some(scolor))
+            }
+            Lobe::SpecularTransmission => {
+                let prdir = ray.dir; // a texture's bend is not applied (Phong smoothing aside)
+                let dir = if pure {
+                    prdir
+                } else {
+                    alpha2 = alpha2.max(0.0);
+                    self.rough_transmission(ray, pnorm, prdir, alpha2)?
+                };
+                self.next(ray, SPECTRANS, dir, color, Some(mcolor))
+            }
+            Lobe::DiffuseReflection => {
+                let dir = self.diffuse_dir(if has_texture { pnorm } else { ray.normal });
+                self.next(ray, DIFFREFL, dir, color, Some(mcolor))
+            }
+            Lobe::DiffuseTransmission => {
+                ray.flip_surface();
+                let dir = self.diffuse_dir(if has_texture { -pnorm } else { ray.normal });
+                self.next(ray, DIFFTRANS, dir, color, Some(mcolor))
+            }
+        }
+    }
+
+    /// Store the photon where the surface is diffuse, then pick what
+    /// becomes of it by Russian roulette on the lobes' albedos (None:
+    /// absorbed), as `normalPhotonScatter` and `anisoPhotonScatter` do.
+    #[allow(clippy::too_many_arguments)]
+    fn choose_lobe(&mut self, ray: &Ray, obj: usize, color: Color, mcolor: Color, scolor: Color, rdiff: f64, tdiff: f64, tspec: f64) -> Option<Lobe> {
         let avg = mean(mcolor);
         let (prdiff, ptdiff, prspec, ptspec) = (avg * rdiff, avg * tdiff, mean(scolor), avg * tspec);
         if prdiff > FTINY || ptdiff > FTINY {
@@ -350,38 +405,14 @@ impl PhotonTracer<'_> {
         }
         albedo -= prspec;
         if xi > albedo {
-            let dir = if pure {
-                let mut v = ray.dir + pnorm * (2.0 * pdot);
-                if has_texture && v.dot(ray.normal) <= FTINY {
-                    v = ray.dir + ray.normal * (2.0 * ray.rod);
-                }
-                v
-            } else {
-                self.rough_reflection(ray, pnorm, alpha2)?
-            };
-            return self.next(ray, SPECREFL, dir, color, Some(scolor));
+            return Some(Lobe::SpecularReflection);
         }
         albedo -= ptspec;
         if xi > albedo {
-            let prdir = ray.dir; // a texture's bend is not applied (Phong smoothing aside)
-            let dir = if pure {
-                prdir
-            } else {
-                alpha2 = alpha2.max(0.0);
-                self.rough_transmission(ray, pnorm, prdir, alpha2)?
-            };
-            return self.next(ray, SPECTRANS, dir, color, Some(mcolor));
+            return Some(Lobe::SpecularTransmission);
         }
         albedo -= prdiff;
-        if xi > albedo {
-            let n = if has_texture { pnorm } else { ray.normal };
-            let dir = self.diffuse_dir(n);
-            return self.next(ray, DIFFREFL, dir, color, Some(mcolor));
-        }
-        ray.flip_surface();
-        let n = if has_texture { -pnorm } else { ray.normal };
-        let dir = self.diffuse_dir(n);
-        self.next(ray, DIFFTRANS, dir, color, Some(mcolor))
+        Some(if xi > albedo { Lobe::DiffuseReflection } else { Lobe::DiffuseTransmission })
     }
 
     /// A Gaussian-rough reflection about `pnorm` (`isoSpecPhotonScatter`).
@@ -423,14 +454,8 @@ impl PhotonTracer<'_> {
     fn aniso(&mut self, ray: &mut Ray, obj: usize, color: Color, m: &crate::material::Aniso, omod: Option<usize>) -> Option<InFlight> {
         use crate::material::AnisoKind;
         let trans_kind = m.kind == AnisoKind::Trans2;
-        if ray.rod < 0.0 {
-            if !self.backface_visible && !trans_kind {
-                return None;
-            }
-            self.tracer.raytexture(ray, omod);
-            ray.flip_surface();
-        } else {
-            self.tracer.raytexture(ray, omod);
+        if !self.face(ray, trans_kind, omod) {
+            return None;
         }
         let (pnorm, _) = ray.perturbed_normal();
         let mcolor = m.color * ray.pcol;
@@ -443,38 +468,28 @@ impl PhotonTracer<'_> {
         };
         let base = if m.kind == AnisoKind::Metal2 { mcolor } else { Color::ONE };
         let scolor = if rspec > FTINY { base * rspec } else { Color::ZERO };
-        let rdiff = 1.0 - trans - rspec;
-        let avg = mean(mcolor);
-        let (prdiff, ptdiff, prspec, ptspec) = (avg * rdiff, avg * tdiff, mean(scolor), avg * tspec);
-        if prdiff > FTINY || ptdiff > FTINY {
-            self.store(ray, obj, color);
-        }
-        let xi = self.rngs.roulette.next();
-        let mut albedo = prdiff + ptdiff + prspec + ptspec;
-        if xi > albedo {
-            return None;
-        }
         let (ua, va) = (m.urough, m.vrough);
-        albedo -= prspec;
-        if xi > albedo {
-            let (u, v) = self.aniso_axes(ray, m, pnorm)?;
-            let dir = self.aniso_dir(ray, pnorm, u, v, ua, va, false)?;
-            return self.next(ray, SPECREFL, dir, color, Some(scolor));
+        match self.choose_lobe(ray, obj, color, mcolor, scolor, 1.0 - trans - rspec, tdiff, tspec)? {
+            Lobe::SpecularReflection => {
+                let (u, v) = self.aniso_axes(ray, m, pnorm)?;
+                let dir = self.aniso_dir(ray, pnorm, u, v, ua, va, false)?;
+                self.next(ray, SPECREFL, dir, color, Some(scolor))
+            }
+            Lobe::SpecularTransmission => {
+                let (u, v) = self.aniso_axes(ray, m, pnorm)?;
+                let dir = self.aniso_dir(ray, pnorm, u, v, ua, va, true)?;
+                self.next(ray, SPECTRANS, dir, color, Some(mcolor))
+            }
+            Lobe::DiffuseReflection => {
+                let dir = self.diffuse_dir(pnorm);
+                self.next(ray, DIFFREFL, dir, color, Some(mcolor))
+            }
+            Lobe::DiffuseTransmission => {
+                ray.flip_surface();
+                let dir = self.diffuse_dir(-pnorm);
+                self.next(ray, DIFFTRANS, dir, color, Some(mcolor))
+            }
         }
-        albedo -= ptspec;
-        if xi > albedo {
-            let (u, v) = self.aniso_axes(ray, m, pnorm)?;
-            let dir = self.aniso_dir(ray, pnorm, u, v, ua, va, true)?;
-            return self.next(ray, SPECTRANS, dir, color, Some(mcolor));
-        }
-        albedo -= prdiff;
-        if xi > albedo {
-            let dir = self.diffuse_dir(pnorm);
-            return self.next(ray, DIFFREFL, dir, color, Some(mcolor));
-        }
-        ray.flip_surface();
-        let dir = self.diffuse_dir(-pnorm);
-        self.next(ray, DIFFTRANS, dir, color, Some(mcolor))
     }
 
     /// The material's u and v at the hit (`getacoords`), None when u lies
