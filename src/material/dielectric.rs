@@ -29,36 +29,32 @@ fn extinction(t: f64) -> f64 {
     }
 }
 
-fn extinctions(t: Color, pcol: Color) -> Color {
+pub(crate) fn extinctions(t: Color, pcol: Color) -> Color {
     Color::new(extinction(t.x * pcol.x), extinction(t.y * pcol.y), extinction(t.z * pcol.z))
 }
 
-impl Dielectric {
-    pub fn new(otype: ObjType, a: &[f64]) -> Option<Dielectric> {
-        match (otype, a.len()) {
-            (ObjType::Dielectric, 5) => Some(Dielectric {
-                inside: Color::new(a[0], a[1], a[2]),
-                outside: None,
-                index_ratio: a[3] + a[4] / HARTMANN_WAVELENGTH,
-            }),
-            (ObjType::Interface, 8) => Some(Dielectric {
-                inside: Color::new(a[0], a[1], a[2]),
-                outside: Some(Color::new(a[4], a[5], a[6])),
-                index_ratio: a[3] / a[7],
-            }),
-            _ => None,
-        }
-    }
+/// A boundary as a ray meets it (after its texture): the normal facing the
+/// ray and the cosine, the sign a texture's bend takes (0: none), the
+/// index ratio across it, and the extinction and albedo of the medium
+/// beyond.
+pub(crate) struct Boundary {
+    pub dnorm: crate::Vec3,
+    pub cos1: f64,
+    pub texture_sign: f64,
+    pub nratio: f64,
+    pub trans_ext: Color,
+    pub trans_albedo: Color,
+}
 
-    /// Shade a ray that hit the boundary (`m_dielectric`).
-    pub fn shade(&self, tracer: &mut Tracer, r: &mut Ray, omod: Option<ObjIndex>) -> bool {
-        tracer.raytexture(r, omod);
+impl Dielectric {
+    /// Orient the boundary for ray `r`, setting the extinction of the
+    /// medium it travelled (`global`, `global_albedo`: the mist's, outside a
+    /// dielectric).
+    pub(crate) fn boundary(&self, r: &mut Ray, global: Color, global_albedo: Color) -> Boundary {
         let has_texture = r.has_texture();
         let (mut dnorm, mut cos1) = if has_texture { r.perturbed_normal() } else { (r.normal, r.rod) };
         let mut texture_sign = if has_texture { 1.0 } else { 0.0 };
-        let flat = tracer.hit_is_flat(r) && (!has_texture || r.crtype & rtype::AMBIENT != 0);
         let mut nratio = self.index_ratio;
-        let (global, global_albedo) = (tracer.options().mist_extinction, tracer.options().mist_albedo);
         // The medium of the transmitted ray: extinction and albedo (the
         // inside of a dielectric only absorbs).
         let trans_ext;
@@ -85,6 +81,35 @@ impl Dielectric {
                 (r.albedo, r.eccentricity) = (Color::ZERO, 0.0);
             }
         }
+        Boundary { dnorm, cos1, texture_sign, nratio, trans_ext, trans_albedo }
+    }
+
+    pub fn new(otype: ObjType, a: &[f64]) -> Option<Dielectric> {
+        match (otype, a.len()) {
+            (ObjType::Dielectric, 5) => Some(Dielectric {
+                inside: Color::new(a[0], a[1], a[2]),
+                outside: None,
+                index_ratio: a[3] + a[4] / HARTMANN_WAVELENGTH,
+            }),
+            (ObjType::Interface, 8) => Some(Dielectric {
+                inside: Color::new(a[0], a[1], a[2]),
+                outside: Some(Color::new(a[4], a[5], a[6])),
+                index_ratio: a[3] / a[7],
+            }),
+            _ => None,
+        }
+    }
+
+    /// Shade a ray that hit the boundary (`m_dielectric`).
+    pub fn shade(&self, tracer: &mut Tracer, r: &mut Ray, omod: Option<ObjIndex>) -> bool {
+        if tracer.ambient_ray_in_pmap(r) {
+            return true; // the photon maps carry what it refracts
+        }
+        tracer.raytexture(r, omod);
+        let has_texture = r.has_texture();
+        let flat = tracer.hit_is_flat(r) && (!has_texture || r.crtype & rtype::AMBIENT != 0);
+        let o = tracer.options();
+        let Boundary { dnorm, cos1, texture_sign, nratio, trans_ext, trans_albedo } = self.boundary(r, o.mist_extinction, o.mist_albedo);
         let d2 = 1.0 - nratio * nratio * (1.0 - cos1 * cos1);
         let refl = if d2 < FTINY {
             1.0 // total internal reflection

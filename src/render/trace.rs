@@ -117,6 +117,13 @@ impl<'a> Tracer<'a> {
         if r.crtype & rtype::SHADOW != 0 {
             return Some(r);
         }
+        // Below an ambient ray the photon maps hold the rest of the path:
+        // only plain transfers continue (all stop with a caustic map).
+        if parent.crtype & rtype::AMBIENT != 0 && self.rs.photon_maps.enabled() {
+            if self.rs.photon_maps.caustic.is_some() || rt != rtype::TRANS {
+                return None;
+            }
+        }
         let maxdepth = self.rs.options.limit_reflection;
         let minweight = self.rs.options.limit_weight;
         if maxdepth <= 0 && coef.is_some() {
@@ -134,6 +141,14 @@ impl<'a> Tracer<'a> {
             return Some(r);
         }
         if r.weight >= minweight && r.level <= maxdepth.abs() { Some(r) } else { None }
+    }
+
+    /// Does ray `r` descend from an ambient ray below which the photon maps
+    /// hold the light (`ambRayInPmap`: at once with `-ab` < 0, else past
+    /// the first reflection)? Materials then skip their specular parts.
+    pub fn ambient_ray_in_pmap(&self, r: &Ray) -> bool {
+        let pm = &self.rs.photon_maps;
+        r.crtype & rtype::AMBIENT != 0 && pm.enabled() && (pm.preview || r.level > 1)
     }
 
     /// Trace a ray and compute its value (`raytrace`).
@@ -312,7 +327,7 @@ impl<'a> Tracer<'a> {
     }
 
     /// Evaluate pattern, texture or mixture `p` for the ray.
-    fn apply_modifier(&mut self, r: &mut Ray, p: usize) -> Outcome {
+    pub(crate) fn apply_modifier(&mut self, r: &mut Ray, p: usize) -> Outcome {
         let rs = self.rs;
         let md = &rs.patterns.mods[p];
         let o = &rs.scene.objects[md.obj];
