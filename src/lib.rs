@@ -25,6 +25,7 @@ pub mod oconv;
 pub mod options;
 pub mod pattern;
 pub mod pkgbsdf;
+pub mod random;
 pub mod render;
 pub mod rpict;
 pub mod rtrace;

@@ -54,10 +54,10 @@ impl KlemsMatrix {
         }
     }
 
-    fn incoming(&self) -> Oriented<'_> {
+    pub fn incoming(&self) -> Oriented<'_> {
         Oriented { basis: &self.inc, orient: self.inc_orient }
     }
-    fn outgoing(&self) -> Oriented<'_> {
+    pub fn outgoing(&self) -> Oriented<'_> {
         Oriented { basis: &self.out, orient: self.out_orient }
     }
 

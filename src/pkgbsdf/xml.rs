@@ -126,12 +126,38 @@ fn clip_text(s: &str) -> String {
     format!("{}...", String::from_utf8_lossy(&b[..NAME_LEN - 4]))
 }
 
+/// The text of a BSDF file, as `SDloadFile` fails to open it.
+fn read_text(path: &str) -> Result<String, SdError> {
+    let data = std::fs::read(path).map_err(|_| SdError::new(SdKind::File, format!("Cannot open BSDF \"{path}\"")))?;
+    Ok(String::from_utf8_lossy(&data).into_owned())
+}
+
+fn parse_doc<'i>(text: &'i str, path: &str) -> Result<roxmltree::Document<'i>, SdError> {
+    roxmltree::Document::parse(text).map_err(|e| SdError::new(SdKind::Format, format!("BSDF \"{path}\" {e}")))
+}
+
 /// Read the parts of `path` pkgBSDF uses; `name` is the BSDF's name.
 pub fn load(path: &str, name: &str) -> Result<Bsdf, SdError> {
-    let data = std::fs::read(path).map_err(|_| SdError::new(SdKind::File, format!("Cannot open BSDF \"{path}\"")))?;
-    let text_all = String::from_utf8_lossy(&data);
-    let doc = roxmltree::Document::parse(&text_all)
-        .map_err(|e| SdError::new(SdKind::Format, format!("BSDF \"{path}\" {e}")))?;
+    let text = read_text(path)?;
+    let doc = parse_doc(&text, path)?;
+    let (mut b, layer) = header(&doc, name)?;
+    if b.mgf.is_some() {
+        b.back_reflection = back_reflection(layer, name)?;
+    }
+    Ok(b)
+}
+
+/// The header of `path` (`SDloadFile`'s checks and `SDloadGeometry`):
+/// material name, maker, dimensions and geometry, without the
+/// distributions (`back_reflection` is left false).
+pub fn load_header(path: &str, name: &str) -> Result<Bsdf, SdError> {
+    let text = read_text(path)?;
+    let doc = parse_doc(&text, path)?;
+    header(&doc, name).map(|(b, _)| b)
+}
+
+/// The header of a parsed file and its first optical layer.
+fn header<'a, 'i>(doc: &'a roxmltree::Document<'i>, name: &str) -> Result<(Bsdf, Node<'a, 'i>), SdError> {
     let root = doc.root_element();
     if root.tag_name().name() != "WindowElement" {
         return Err(SdError::new(SdKind::Format, format!("BSDF \"{name}\": top level node not 'WindowElement'")));
@@ -188,10 +214,7 @@ pub fn load(path: &str, name: &str) -> Result<Bsdf, SdError> {
             }
         }
     }
-    if b.mgf.is_some() {
-        b.back_reflection = back_reflection(layer, name)?;
-    }
-    Ok(b)
+    Ok((b, layer))
 }
 
 /// The built-in angle bases: name, and per latitude (lower theta, phis),
