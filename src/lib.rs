@@ -6,6 +6,7 @@
 pub mod accel;
 pub mod ambient;
 pub mod bsdf;
+pub mod checkbsdf;
 pub mod cal;
 pub mod color;
 pub mod error;

@@ -50,3 +50,10 @@ bsdf2ttree -t4 -g 3 -p0 -n 16 \
 	-e 'lobe(ix,iy,iz,ox,oy,oz,s)=exp(-((ix+ox)^2+(iy+oy-0.35)^2)/s)/(PI*s)' \
 	-e 'f(ix,iy,iz,ox,oy,oz)=if(iz*oz, 0.05/PI, 0.05/PI+0.4*lobe(ix,iy,iz,ox,oy,oz,0.03))' \
 	f > redirect_t4.xml 2>/dev/null
+
+# For checkBSDF: an anisotropic tree with data on both sides, so that its
+# nested hemisphere sampling runs (tests/data/checkbsdf).
+bsdf2ttree -t4 -g 3 -p0 -n 4 +forward +backward \
+	-e 'lobe(ix,iy,iz,ox,oy,oz,s)=exp(-((ix+ox)^2+(iy+oy-0.35)^2)/s)/(PI*s)' \
+	-e 'f(ix,iy,iz,ox,oy,oz)=if(iz*oz, 0.04/PI+0.2*lobe(ix,iy,iz,ox,oy,oz,0.05), 0.05/PI+0.4*lobe(ix,iy,iz,ox,oy,oz,0.03))' \
+	f > aniso_t4.xml 2>/dev/null
