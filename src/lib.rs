@@ -6,6 +6,7 @@
 pub mod accel;
 pub mod ambient;
 pub mod bsdf;
+pub mod checkbsdf;
 pub mod cal;
 pub mod color;
 pub mod error;
@@ -27,6 +28,7 @@ pub mod options;
 pub mod pattern;
 pub mod pkgbsdf;
 pub mod pmap;
+pub mod random;
 pub mod render;
 pub mod rpict;
 pub mod rtrace;
