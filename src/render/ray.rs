@@ -126,7 +126,8 @@ pub const NO_CLIP_MOD: u32 = u32::MAX;
 impl Ray {
     /// A primary ray (Radiance's `rayorigin(r, PRIMARY, NULL, NULL)`).
     pub fn primary(org: Vec3, dir: Vec3, rmax: f64) -> Ray {
-        let mut r = Ray {
+        // Every field as `clear` would leave it (a test checks).
+        Ray {
             org,
             dir,
             rmax,
@@ -162,9 +163,7 @@ impl Ray {
             albedo: Color::ZERO,
             eccentricity: 0.0,
             lights: 0,
-        };
-        r.clear();
-        r
+        }
     }
 
     /// Forget what the ray hit, for (re)evaluation (`rayclear`).
@@ -302,6 +301,15 @@ impl Ray {
 
 #[cfg(test)]
 mod tests {
+    /// A primary ray is already as `clear` leaves a ray.
+    #[test]
+    fn a_primary_ray_is_clear() {
+        let r = Ray::primary(Vec3::new(1.0, 2.0, 3.0), Vec3::new(0.0, 0.6, 0.8), 5.0);
+        let mut c = r.clone();
+        c.clear();
+        assert_eq!(format!("{r:?}"), format!("{c:?}"));
+    }
+
     use super::*;
 
     /// A ray that hit something at distance 1, its clip set {3}, and {3, 5}
