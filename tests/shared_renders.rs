@@ -4,7 +4,8 @@
 //! there, never copied here; skipped with a notice when absent) and our
 //! daylit courtyard radiance-scenes/daylight/daylight.rad (a `!gensky`
 //! sky) and office with a mirror light shelf radiance-scenes/lightshelf
-//! (virtual sources of the sun). Each case folder holds scene.txt (the scene files, oconv's
+//! (virtual sources of the sun) and office behind a quarter-Klems BSDF
+//! window radiance-scenes/bsdf_klems. Each case folder holds scene.txt (the scene files, oconv's
 //! arguments), the hash of real oconv's frozen octree of them, the rays
 //! (rays.txt: real vwrays of the views; points.rays: irradiance points;
 //! sparse.rays: every fourth view ray), runs.txt and noise.txt. The octree
@@ -72,6 +73,7 @@ fn case(name: &'static str) -> Option<Case> {
     let scene = match name {
         "daylight" => repo().join("radiance-scenes/daylight"),
         "lightshelf" => repo().join("radiance-scenes/lightshelf"),
+        "bsdf_klems" => repo().join("radiance-scenes/bsdf_klems"),
         _ => repo().join("../shared/radiance-tests/renders"),
     };
     if !scene.is_dir() {
@@ -353,6 +355,17 @@ fn lightshelf_matches_real_rtrace() {
 #[test]
 fn lightshelf_ab2_within_real_noise() {
     check_noise("lightshelf");
+}
+
+/// Our office behind a quarter-Klems BSDF window.
+#[test]
+fn bsdf_klems_matches_real_rtrace() {
+    check_runs("bsdf_klems");
+}
+
+#[test]
+fn bsdf_klems_ab2_within_real_noise() {
+    check_noise("bsdf_klems");
 }
 
 #[test]

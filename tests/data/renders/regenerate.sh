@@ -3,8 +3,9 @@
 # Cases: trans and patterns (Radiance's own trans.rif and patterns.rif, read
 # in ../shared/radiance-tests/renders, never copied here, nor any octree of
 # them), daylight (our radiance-scenes/daylight/daylight.rad, a !gensky
-# sky) and lightshelf (our radiance-scenes/lightshelf: a mirror light shelf,
-# virtual sources at rtrace's default -dr 2). In each case folder:
+# sky), lightshelf (our radiance-scenes/lightshelf: a mirror light shelf,
+# virtual sources at rtrace's default -dr 2) and bsdf_klems (our office
+# behind a quarter-Klems BSDF window). In each case folder:
 #   scene.txt   the scene files (the arguments of `oconv -f`, in the rif's
 #               order: its materials and scene lines), hand-written
 #   real.oct.sha256  the hash of real `oconv -f` of them, made in a
@@ -32,7 +33,7 @@
 # rifs' text patterns ask for helvet.fnt, which is Radiance's and not ours;
 # the test gives our rtrace the same font the same way).
 #
-# Usage: tests/data/renders/regenerate.sh [CASE...]   (default: all four;
+# Usage: tests/data/renders/regenerate.sh [CASE...]   (default: all five;
 #   RADIANCE_ORACLE_BIN=dir, REF_PASSES (64), REF_AD (1024), REAL_RUNS (5))
 # Takes about 15 minutes on 2 cores.
 set -euo pipefail
@@ -53,6 +54,7 @@ folder() {
   case "$1" in
     daylight) echo "$repo/radiance-scenes/daylight" ;;
     lightshelf) echo "$repo/radiance-scenes/lightshelf" ;;
+    bsdf_klems) echo "$repo/radiance-scenes/bsdf_klems" ;;
     *) echo "$renders" ;;
   esac
 }
@@ -97,6 +99,12 @@ views_lightshelf() {
   "$bin/vwrays" -fa -x 16 -y 16 -vtv -vp 3 2.5 1.2 -vd 0 -0.3 1 -vh 90 -vv 90
 }
 extra_lightshelf() { :; }
+# The Klems office: its own view (view.vf) and one up at the ceiling.
+views_bsdf_klems() {
+  "$bin/vwrays" -fa -x 20 -y 16 -vf view.vf
+  "$bin/vwrays" -fa -x 12 -y 12 -vtv -vp 3 2.5 1.2 -vd 0 -0.3 1 -vh 90 -vv 90
+}
+extra_bsdf_klems() { :; }
 extra_patterns() { :; }
 extra_daylight() { :; }
 
@@ -150,7 +158,7 @@ regenerate() {
 }
 
 cases=("$@")
-[ ${#cases[@]} -gt 0 ] || cases=(trans patterns daylight lightshelf)
+[ ${#cases[@]} -gt 0 ] || cases=(trans patterns daylight lightshelf bsdf_klems)
 for c in "${cases[@]}"; do
   regenerate "$c"
 done
